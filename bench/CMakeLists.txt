@@ -1,0 +1,7 @@
+# Google Benchmark micro-benchmarks (ctest label `bench`, not part of the default test run).
+add_executable(binn_bench lattice_bench.cpp)
+target_link_libraries(binn_bench PRIVATE binn::lattice binn::tools_core benchmark::benchmark)
+target_compile_definitions(binn_bench PRIVATE BINN_DATA_DIR="${PROJECT_SOURCE_DIR}/bench/data/movingai")
+binn_set_warnings(binn_bench)
+add_test(NAME bench.lattice COMMAND binn_bench --benchmark_min_time=0.2)
+set_tests_properties(bench.lattice PROPERTIES LABELS bench)

@@ -1,0 +1,76 @@
+// Neuron-update throughput of the lattice kernel, and time to a settled landscape on
+// Boston_2_256.map against a Dijkstra baseline on the same move graph.
+// Run: build/bench/binn_bench   (figures recorded in docs/performance.md)
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "binn/lattice/dijkstra.hpp"
+#include "binn/lattice/network.hpp"
+#include "binn/lattice/planner.hpp"
+#include "movingai.hpp"
+
+namespace {
+
+using namespace binn::lattice;
+
+Shape shape_of(int kind) {
+  switch (kind) {
+    case 0: return Shape::grid2d(256, 256);
+    case 1: return Shape({Axis{90, 1.0, false}, Axis{90, 1.0, false}, Axis{24, 0.2618, true}});
+    default: return Shape({Axis{200, 1.0, false}, Axis{200, 1.0, false}, Axis{72, 0.0873, true}});
+  }
+}
+
+// args: lattice kind (0: 2-D 256x256, 1: 90x90x24, 2: 200x200x72), threads.
+template <class T>
+void BM_NeuronUpdates(benchmark::State& state) {
+  const Shape s = shape_of(static_cast<int>(state.range(0)));
+  ShuntingParams p;
+  if (s.axes() == 3) p.A = 50;  // sub-critical with 26 neighbours
+  Network<T> net(s, p);
+  net.set_threads(static_cast<int>(state.range(1)));
+  Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
+  net.set_target(goal, true);
+  for (int i = 0; i < 5; ++i) net.step(0.01);
+  for (auto _ : state) net.step(0.01);  // the dynamic (finite-h) update
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
+  state.SetLabel(s.describe() + ", " + std::to_string(net.neighbourhood().size()) + " neighbours");
+}
+BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"lattice", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"lattice", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+const binn::tools::GridMap& boston() {
+  static const auto m = binn::tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  return m;
+}
+
+// The longest row of Boston_2_256.map.scen: (254,4) -> (74,247), optimal 343.33.
+void BM_BostonPlan(benchmark::State& state) {
+  const auto& m = boston();
+  PlanOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto r = plan(Shape::grid2d(m.width, m.height), m.blocked, {254, 4, 0}, {74, 247, 0}, o);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.length);
+  }
+  state.counters["settle_iterations"] = iterations;
+}
+BENCHMARK(BM_BostonPlan)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_BostonDijkstra(benchmark::State& state) {
+  const auto& m = boston();
+  for (auto _ : state) {
+    const auto r = dijkstra(Shape::grid2d(m.width, m.height), m.blocked, {254, 4, 0}, {74, 247, 0});
+    benchmark::DoNotOptimize(r.length);
+  }
+}
+BENCHMARK(BM_BostonDijkstra)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

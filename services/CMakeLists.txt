@@ -1,0 +1,2 @@
+add_subdirectory(lattice)
+add_subdirectory(tools)

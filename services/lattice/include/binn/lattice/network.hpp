@@ -1,0 +1,114 @@
+#pragma once
+/// The shunting neural lattice, eq. (2.7)/(4.1), with external inputs eq. (2.4).
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "binn/lattice/neighbourhood.hpp"
+#include "binn/lattice/shape.hpp"
+#include "binn/lattice/shunting.hpp"
+
+namespace binn::lattice {
+
+/// Result of the next-move rule, eq. (2.8).
+struct Move {
+  Cell to{};          ///< the chosen cell (== from when staying)
+  int offset{-1};     ///< index into Neighbourhood::offsets(), -1 when staying
+  bool stay() const { return offset < 0; }
+};
+
+/// h for Network::step() meaning "infinitely long step": the update jumps to the
+/// equilibrium of each neuron for its current inputs (a contraction when the gain is < 1).
+inline constexpr double kSteadyStep = std::numeric_limits<double>::infinity();
+
+/// A lattice of shunting neurons. T is the number type of the activity (float or double).
+///
+/// Buffers are padded with ghost cells (Indexer's memory order, axis 0 fastest) so the
+/// lateral sum reads neighbours without bounds checks; periodic axes copy their ghosts
+/// after each step, non-periodic ghosts stay at zero activity.
+template <class T>
+class Network {
+ public:
+  /// @throws ParameterError when parameters are invalid or the gain is super-critical.
+  Network(const Shape& shape, const ShuntingParams& params, const NeighbourhoodSpec& spec = {});
+
+  const Shape& shape() const { return shape_; }
+  const Neighbourhood& neighbourhood() const { return nb_; }
+  const ShuntingParams& params() const { return params_; }
+  /// Gain of the linearised far field, B·μ·Σ(1/d)/A.
+  double gain() const { return params_.gain(nb_.inverse_distance_sum()); }
+
+  // --- external input, eq. (2.4) --------------------------------------------------
+  /// Marks every cell from a dense occupancy array (Indexer order, pad 0; non-zero = obstacle).
+  void set_obstacles(std::span<const std::uint8_t> blocked);
+  void set_obstacle(const Cell& c, bool blocked);
+  void set_target(const Cell& c, bool target);
+  void clear_targets();
+  bool blocked(const Cell& c) const { return blocked_[pix_.index(c)] != 0; }
+  bool target(const Cell& c) const { return target_[pix_.index(c)] != 0; }
+
+  // --- dynamics ------------------------------------------------------------------------
+  /// Advances the network by h time units with the default integrator: for frozen neighbour
+  /// activity eq. (2.7) is linear in ξ_i, and the linearly-implicit (backward-Euler in ξ_i)
+  /// update is a convex combination of ξ_i and its equilibrium, so ξ stays in [−D, B] for
+  /// every h > 0. h = kSteadyStep jumps to the equilibrium (fixed-point iteration).
+  /// @returns the number of neurons whose activity changed by more than rel_tol·|ξ| (0 if rel_tol < 0).
+  std::size_t step(double h, double rel_tol = -1.0);
+  /// Number of OpenMP threads step() uses (>= 1).
+  void set_threads(int n);
+  int threads() const { return threads_; }
+
+  /// Right-hand side of eq. (2.7) for a dense activity vector, computed cell by cell with
+  /// explicit coordinates (the naive reference for the fast kernel, and RKF45's f).
+  void derivative(std::span<const double> xi, std::span<double> dxi) const;
+
+  // --- state --------------------------------------------------------------------------
+  T activity(const Cell& c) const { return xi_[pix_.index(c)]; }
+  std::vector<double> activity() const;            ///< dense snapshot
+  void set_activity(std::span<const double> xi);    ///< dense; values are clamped to [−D, B]
+  void reset();                                     ///< all activity to zero
+
+  // --- motion -------------------------------------------------------------------------
+  /// True when the robot may move from c along offset k: the destination is inside the lattice
+  /// (or wraps), is not an obstacle, and (unless corner cutting) every cell between is free.
+  bool legal_move(const Cell& c, std::size_t k) const;
+  /// Next-move rule, eq. (2.8): the legal neighbour of highest activity; ties go to the
+  /// first in Neighbourhood order; stay when no legal neighbour is higher than c itself.
+  Move next_move(const Cell& c) const;
+
+ private:
+  void rebuild_irregular();
+  void refresh_ghosts(std::vector<T>& buf) const;
+  std::int64_t padded(std::size_t dense) const;
+  bool connection_legal(std::int64_t pi, std::size_t k) const;
+
+  Shape shape_;
+  ShuntingParams params_;
+  Neighbourhood nb_;
+  Indexer pix_;                     // padded indexer
+  Indexer dix_;                     // dense indexer
+  std::vector<std::int64_t> off_;   // flat offsets of the neighbourhood (padded buffer)
+  std::vector<T> w_;                // μ/d per offset, eq. (2.6)
+  std::vector<T> xi_;               // activity ξ
+  std::vector<T> pos_, pos_next_;   // [ξ]^+ (read by the lateral sum), double-buffered
+  std::vector<T> input_;            // I of eq. (2.4)
+  std::vector<std::uint8_t> blocked_, target_;  // padded; non-periodic ghosts are blocked
+  // Cells whose connections are not all legal (corner cutting): CSR of legal offsets,
+  // indexed per row so the row kernel can patch them.
+  bool irregular_dirty_{true};
+  std::vector<std::int64_t> irr_cell_;
+  std::vector<std::uint32_t> irr_begin_;
+  std::vector<std::uint16_t> irr_k_;
+  std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
+  int threads_{1};
+};
+
+extern template class Network<float>;
+extern template class Network<double>;
+
+/// The engine's default number type; see docs/numerics.md for why.
+using Real = double;
+
+}  // namespace binn::lattice

@@ -1,0 +1,53 @@
+#pragma once
+/// Static planning facade: settle the landscape for one target, then follow eq. (2.8).
+/// What `binn plan` runs; the dynamic scene driver comes with the model-family work.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "binn/lattice/neighbourhood.hpp"
+#include "binn/lattice/shunting.hpp"
+
+namespace binn::lattice {
+
+/// Number type of the activity.
+enum class Precision { Float, Double };
+const char* to_string(Precision p);
+/// @throws ParameterError listing the allowed names.
+Precision precision_from_string(const std::string& s);
+
+struct PlanOptions {
+  ShuntingParams model{};
+  NeighbourhoodSpec neighbourhood{};
+  Precision precision{Precision::Double};  ///< docs/numerics.md: float underflows past ~60 cells
+  /// The landscape is settled when no neuron changes by more than tolerance·|ξ| in one
+  /// steady-state iteration.
+  double tolerance{1e-6};
+  /// Iteration cap; 0 = 20 × (sum of the lattice's sizes) + 100.
+  int max_iterations{0};
+  int threads{1};
+
+  /// @throws ParameterError naming the field and range.
+  void validate() const;
+};
+
+struct PlanResult {
+  bool reached{false};
+  std::vector<Cell> path;     ///< start … last cell reached
+  double length{0.0};         ///< Σ metric distance of the moves
+  int steps{0};               ///< moves made
+  int iterations{0};          ///< steady-state iterations until settled
+  bool settled{false};
+  double settle_ms{0.0};      ///< wall time to settle the landscape
+  double plan_ms{0.0};        ///< wall time of the whole query (settle + path)
+  std::string outcome;        ///< "reached", or why not ("stalled at (x,y)")
+};
+
+/// Plans from start to goal on a static occupancy grid (dense, non-zero = blocked).
+/// @throws ParameterError for invalid options, a start/goal outside the lattice or blocked.
+PlanResult plan(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                const Cell& goal, const PlanOptions& options);
+
+}  // namespace binn::lattice

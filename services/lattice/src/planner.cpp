@@ -1,0 +1,118 @@
+#include "binn/lattice/planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "binn/lattice/error.hpp"
+#include "binn/lattice/network.hpp"
+
+namespace binn::lattice {
+namespace {
+
+struct PrecisionName {
+  Precision value;
+  const char* name;
+};
+constexpr PrecisionName kPrecisions[] = {{Precision::Float, "float"}, {Precision::Double, "double"}};
+
+std::string cell_text(const Shape& shape, const Cell& c) {
+  std::ostringstream s;
+  s << '(';
+  for (int a = 0; a < shape.axes(); ++a) s << (a ? "," : "") << c[a];
+  s << ')';
+  return s.str();
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class T>
+PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                     const Cell& goal, const PlanOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Network<T> net(shape, opt.model, opt.neighbourhood);
+  net.set_threads(opt.threads);
+  net.set_obstacles(blocked);
+  net.set_target(goal, true);
+  PlanResult r;
+  int cap = opt.max_iterations;
+  if (cap == 0) {
+    cap = 100;
+    for (int a = 0; a < shape.axes(); ++a) cap += 20 * shape.size(a);
+  }
+  while (r.iterations < cap) {
+    ++r.iterations;
+    if (net.step(kSteadyStep, opt.tolerance) == 0) {
+      r.settled = true;
+      break;
+    }
+  }
+  r.settle_ms = ms_since(t0);
+  Cell at = start;
+  r.path.push_back(at);
+  const std::size_t max_steps = shape.cells();
+  while (at != goal && r.path.size() <= max_steps) {
+    const Move m = net.next_move(at);  // eq. (2.8)
+    if (m.stay()) break;
+    r.length += net.neighbourhood().offsets()[m.offset].distance;
+    at = m.to;
+    r.path.push_back(at);
+  }
+  r.steps = static_cast<int>(r.path.size()) - 1;
+  r.reached = at == goal;
+  if (r.reached)
+    r.outcome = "reached";
+  else if (r.path.size() > max_steps)
+    r.outcome = "step limit at " + cell_text(shape, at);
+  else
+    r.outcome = "stalled at " + cell_text(shape, at) +
+                (net.activity(at) > T(0) ? " (no higher legal neighbour)" : " (activity is zero: landscape did not reach it)");
+  r.plan_ms = ms_since(t0);
+  return r;
+}
+
+}  // namespace
+
+const char* to_string(Precision p) {
+  for (const auto& e : kPrecisions)
+    if (e.value == p) return e.name;
+  return "?";
+}
+
+Precision precision_from_string(const std::string& s) {
+  for (const auto& e : kPrecisions)
+    if (s == e.name) return e.value;
+  throw ParameterError("precision = '" + s + "': must be one of float, double");
+}
+
+void PlanOptions::validate() const {
+  model.validate();
+  neighbourhood.validate();
+  if (!(tolerance > 0.0 && tolerance < 1.0))
+    throw ParameterError("plan.tolerance = " + std::to_string(tolerance) + ": must be in (0, 1)");
+  if (max_iterations < 0)
+    throw ParameterError("plan.max_iterations = " + std::to_string(max_iterations) + ": must be >= 0");
+  if (threads < 1 || threads > 1024)
+    throw ParameterError("plan.threads = " + std::to_string(threads) + ": must be in [1, 1024]");
+}
+
+PlanResult plan(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                const Cell& goal, const PlanOptions& options) {
+  options.validate();
+  const Indexer ix(shape);
+  if (blocked.size() != ix.total())
+    throw ParameterError("plan: occupancy has " + std::to_string(blocked.size()) + " cells, lattice has " +
+                         std::to_string(ix.total()));
+  for (const auto& [name, c] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
+    if (!shape.contains(c))
+      throw ParameterError(std::string(name) + " " + cell_text(shape, c) + " is outside the " +
+                           shape.describe() + " lattice");
+    if (blocked[ix.index(c)]) throw ParameterError(std::string(name) + " " + cell_text(shape, c) + " is blocked");
+  }
+  return options.precision == Precision::Float ? plan_with<float>(shape, blocked, start, goal, options)
+                                               : plan_with<double>(shape, blocked, start, goal, options);
+}
+
+}  // namespace binn::lattice

@@ -1,0 +1,15 @@
+# binn::tools_core — file formats and pictures for the user CLI; `binn` — the CLI itself.
+add_library(binn_tools_core
+  movingai.cpp
+  render.cpp
+  plan_command.cpp
+)
+add_library(binn::tools_core ALIAS binn_tools_core)
+target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(binn_tools_core PUBLIC binn::lattice CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::CAIRO spdlog::spdlog)
+binn_set_warnings(binn_tools_core)
+
+add_executable(binn main.cpp)
+target_link_libraries(binn PRIVATE binn::tools_core spdlog::spdlog)
+binn_set_warnings(binn)

@@ -1,0 +1,32 @@
+// binn — the user CLI. Subcommands are registered by their own files.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <exception>
+
+#include "plan_command.hpp"
+
+int main(int argc, char** argv) {
+  spdlog::set_pattern("binn: %^%l%$: %v");
+  CLI::App app{"binn — distributed multi-robot motion planning with Yang–Meng neural lattices"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "binn 0.1.0");
+  int code = 0;
+  binn::tools::add_plan_command(app, &code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // usage error
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 3;
+  }
+  return code;
+}

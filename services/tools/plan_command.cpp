@@ -1,0 +1,238 @@
+#include "plan_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "binn/lattice/dijkstra.hpp"
+#include "binn/lattice/error.hpp"
+#include "binn/lattice/planner.hpp"
+#include "movingai.hpp"
+#include "render.hpp"
+
+namespace binn::tools {
+namespace {
+
+namespace lat = binn::lattice;
+using nlohmann::json;
+
+struct PlanArgs {
+  std::string map, scen, start, goal, png, precision{"double"};
+  bool json_out{false}, quiet{false};
+  int max_rows{0};
+  lat::PlanOptions opt;
+};
+
+lat::Cell parse_xy(const std::string& text, const char* flag) {
+  int x = 0, y = 0;
+  char comma = 0, extra = 0;
+  std::istringstream ss(text);
+  if (!(ss >> x >> comma >> y) || comma != ',' || (ss >> extra))
+    throw lat::ParameterError(std::string(flag) + " '" + text + "': expected x,y (two integers, e.g. 3,7)");
+  return {x, y, 0};
+}
+
+std::string xy(const lat::Cell& c) { return "(" + std::to_string(c[0]) + "," + std::to_string(c[1]) + ")"; }
+
+json path_json(const std::vector<lat::Cell>& p) {
+  json a = json::array();
+  for (const auto& c : p) a.push_back({c[0], c[1]});
+  return a;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (static_cast<double>(v.size()) - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const auto j = std::min(i + 1, v.size() - 1);
+  return v[i] + (v[j] - v[i]) * (pos - static_cast<double>(i));
+}
+
+std::string model_text(const lat::PlanOptions& o) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "A=%g B=%g D=%g E=%g mu=%g r0=%g", o.model.A, o.model.B, o.model.D,
+                o.model.E, o.model.mu, o.neighbourhood.r0);
+  return buf;
+}
+
+int run_single(const PlanArgs& a) {
+  const GridMap m = load_map(a.map);
+  const lat::Shape shape = lat::Shape::grid2d(m.width, m.height);
+  const lat::Cell s = parse_xy(a.start, "--start"), g = parse_xy(a.goal, "--goal");
+  const lat::PlanResult r = lat::plan(shape, m.blocked, s, g, a.opt);
+  const lat::ShortestPath best = lat::dijkstra(shape, m.blocked, s, g, a.opt.neighbourhood);
+  if (!a.png.empty()) write_plan_png(a.png, m, r.path, s, g);
+  if (a.json_out) {
+    json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
+           {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
+           {"settled", r.settled}, {"outcome", r.outcome}};
+    if (best.found) j["optimal"] = best.length;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::printf("binn plan: %s (%dx%d), start %s -> goal %s\n", m.file.c_str(), m.width, m.height, xy(s).c_str(),
+                xy(g).c_str());
+    std::printf("  result     %s: %d steps, length %.3f", r.reached ? "reached" : "NOT reached", r.steps, r.length);
+    if (best.found && best.length > 0)
+      std::printf(" (shortest %.3f, ratio %.4f)", best.length, r.length / best.length);
+    else if (!best.found)
+      std::printf(" (no path exists)");
+    std::printf("\n");
+    if (!r.reached) std::printf("  outcome    %s\n", r.outcome.c_str());
+    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s)\n", r.settled ? "settled" : "NOT settled",
+                r.iterations, r.settle_ms, a.precision.c_str(), model_text(a.opt).c_str());
+    std::printf("  total      %.1f ms\n", r.plan_ms);
+    if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
+  }
+  return r.reached ? 0 : 1;
+}
+
+int run_scen(const PlanArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rows = load_scen(a.scen);
+  if (a.max_rows > 0 && static_cast<int>(rows.size()) > a.max_rows) rows.resize(a.max_rows);
+  std::map<std::string, GridMap> maps;
+  auto map_for = [&](const ScenRow& r) -> const GridMap& {
+    // The map column may carry the benchmark's folder (maps/dao/arena.map): try it as written
+    // next to the .scen file, then its file name alone.
+    const auto dir = std::filesystem::path(a.scen).parent_path();
+    std::string file = a.map;
+    if (file.empty()) {
+      file = (dir / r.map).string();
+      if (!std::filesystem::exists(file) && std::filesystem::exists(dir / std::filesystem::path(r.map).filename()))
+        file = (dir / std::filesystem::path(r.map).filename()).string();
+    }
+    auto it = maps.find(file);
+    if (it == maps.end()) it = maps.emplace(file, load_map(file)).first;
+    const GridMap& m = it->second;
+    if (m.width != r.width || m.height != r.height)
+      throw InputError(a.scen + ":" + std::to_string(r.line) + ": row says the map is " + std::to_string(r.width) +
+                       "x" + std::to_string(r.height) + " but " + file + " is " + std::to_string(m.width) + "x" +
+                       std::to_string(m.height));
+    return m;
+  };
+  for (const auto& r : rows) {  // validate every row before planning any
+    const GridMap& m = map_for(r);
+    for (const auto& [name, x, y] : {std::tuple{"start", r.start_x, r.start_y}, std::tuple{"goal", r.goal_x, r.goal_y}}) {
+      const std::string where = a.scen + ":" + std::to_string(r.line) + ": " + name + " (" + std::to_string(x) + "," +
+                                std::to_string(y) + ")";
+      if (x < 0 || y < 0 || x >= m.width || y >= m.height) throw InputError(where + " is outside the map");
+      if (m.is_blocked(x, y)) throw InputError(where + " is blocked in " + m.file);
+    }
+  }
+  json results = json::array();
+  std::vector<double> ratios;
+  int reached = 0;
+  auto last_progress = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ScenRow& row = rows[i];
+    const GridMap& m = map_for(row);
+    const lat::Shape shape = lat::Shape::grid2d(m.width, m.height);
+    const lat::PlanResult r = lat::plan(shape, m.blocked, {row.start_x, row.start_y, 0},
+                                        {row.goal_x, row.goal_y, 0}, a.opt);
+    const double ratio = row.optimal > 0 ? r.length / row.optimal : 1.0;
+    if (r.reached) {
+      ++reached;
+      ratios.push_back(ratio);
+    }
+    json j{{"row", i + 1}, {"line", row.line}, {"reached", r.reached}, {"length", r.length},
+           {"optimal", row.optimal}, {"ratio", r.reached ? json(ratio) : json(nullptr)}};
+    if (!r.reached) j["outcome"] = r.outcome;
+    results.push_back(j);
+    if (!a.json_out)
+      std::printf("  row %4zu  %-8s length %9.3f  optimal %9.3f  ratio %.4f%s\n", i + 1, r.reached ? "reached" : "FAILED",
+                  r.length, row.optimal, ratio, r.reached ? "" : ("  " + r.outcome).c_str());
+    const auto now = std::chrono::steady_clock::now();
+    if (!a.quiet && a.json_out && now - last_progress > std::chrono::seconds(2)) {
+      std::fprintf(stderr, "binn plan: %zu/%zu rows, %d reached\n", i + 1, rows.size(), reached);
+      last_progress = now;
+    }
+  }
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double rate = rows.empty() ? 0.0 : static_cast<double>(reached) / static_cast<double>(rows.size());
+  json summary{{"rows", rows.size()},
+               {"success_rate", rate},
+               {"median_ratio", percentile(ratios, 0.5)},
+               {"p95_ratio", percentile(ratios, 0.95)},
+               {"p99_ratio", percentile(ratios, 0.99)},
+               {"max_ratio", ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end())},
+               {"total_ms", total_ms}};
+  if (a.json_out) {
+    std::cout << json{{"scen", a.scen}, {"results", results}, {"summary", summary}}.dump() << "\n";
+  } else {
+    std::printf("binn plan: %s: %zu rows, success %.1f %%, ratio median %.4f p95 %.4f p99 %.4f max %.4f, %.0f ms (%s, %s)\n",
+                a.scen.c_str(), rows.size(), 100.0 * rate, summary["median_ratio"].get<double>(),
+                summary["p95_ratio"].get<double>(), summary["p99_ratio"].get<double>(),
+                summary["max_ratio"].get<double>(), total_ms, a.precision.c_str(), model_text(a.opt).c_str());
+  }
+  return reached == static_cast<int>(rows.size()) ? 0 : 1;
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Plan on a MovingAI .map with the shunting neural lattice (no DDS): one query (--start/--goal) "
+      "or every row of a MovingAI .scen file (--scen).\n"
+      "Exit codes: 0 reached (every row with --scen), 1 not reached, 2 bad input or usage.");
+  auto& pa = *args;
+  auto& o = pa.opt;
+  cmd->add_option("map", pa.map, "MovingAI .map file (with --scen: default is the map named in each row, "
+                                "next to the .scen file)");
+  cmd->add_option("--start", pa.start, "start cell x,y (x = column, y = row, 0,0 top-left)");
+  cmd->add_option("--goal", pa.goal, "goal cell x,y");
+  cmd->add_option("--scen", pa.scen, "MovingAI .scen file: plan every row");
+  cmd->add_option("--rows", pa.max_rows, "with --scen: only the first N rows (0 = all)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", pa.json_out, "machine-readable JSON on stdout");
+  cmd->add_option("--png", pa.png, "write a picture of the path to this PNG file (single query)");
+  cmd->add_flag("--quiet", pa.quiet, "no progress lines on stderr");
+  cmd->add_option("-A,--A", o.model.A, "passive decay rate A, eq. (2.7)")->capture_default_str();
+  cmd->add_option("-B,--B", o.model.B, "upper activity bound B")->capture_default_str();
+  cmd->add_option("-D,--D", o.model.D, "lower activity bound -D")->capture_default_str();
+  cmd->add_option("-E,--E", o.model.E, "external input E of targets (+E) and obstacles (-E), eq. (2.4)")->capture_default_str();
+  cmd->add_option("--mu", o.model.mu, "lateral weight scale mu, w = mu/d, eq. (2.6)")->capture_default_str();
+  cmd->add_option("--r0", o.neighbourhood.r0, "receptive-field radius r0 in cells, eq. (2.6)")->capture_default_str();
+  cmd->add_flag("--corner-cutting", o.neighbourhood.corner_cutting,
+                "allow diagonal moves (and connections) past a blocked side cell");
+  cmd->add_flag("--allow-supercritical", o.model.allow_supercritical,
+                "accept gain B*mu*sum(1/d)/A >= 1 (activity saturates; for reproducing the thesis' failures)");
+  cmd->add_option("--precision", pa.precision, "activity number type: double or float (see docs/numerics.md)")
+      ->capture_default_str();
+  cmd->add_option("--tolerance", o.tolerance, "settled when no neuron changes by more than this fraction")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", o.max_iterations, "cap on settling iterations (0 = 20 x (width+height) + 100)")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads for the lattice update")->capture_default_str();
+  cmd->callback([args, exit_code]() {
+    auto& a = *args;
+    const bool single = !a.start.empty() || !a.goal.empty();
+    if (single == !a.scen.empty())
+      throw CLI::ValidationError("plan", "give either --start and --goal, or --scen (not both)");
+    if (single && (a.start.empty() || a.goal.empty()))
+      throw CLI::ValidationError("plan", "--start and --goal go together");
+    if (single && a.map.empty()) throw CLI::ValidationError("plan", "a map file is required with --start/--goal");
+    if (!a.png.empty() && !single) throw CLI::ValidationError("plan", "--png needs a single query (--start/--goal)");
+    try {
+      a.opt.precision = lat::precision_from_string(a.precision);
+      *exit_code = single ? run_single(a) : run_scen(a);
+    } catch (const lat::ParameterError& e) {
+      spdlog::error("plan: {}", e.what());
+      *exit_code = 2;
+    } catch (const InputError& e) {
+      spdlog::error("plan: {}", e.what());
+      *exit_code = 2;
+    }
+  });
+}
+
+}  // namespace binn::tools

@@ -1,0 +1,60 @@
+#include "render.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace binn::tools {
+
+void write_plan_png(const std::string& file, const GridMap& map, const std::vector<lattice::Cell>& path,
+                    const lattice::Cell& start, const lattice::Cell& goal, const std::vector<double>& activity) {
+  const double px = std::clamp(1024.0 / std::max(map.width, map.height), 2.0, 24.0);
+  const int W = static_cast<int>(std::ceil(map.width * px)), H = static_cast<int>(std::ceil(map.height * px));
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H), &cairo_surface_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
+  cairo_t* c = cr.get();
+  // Activity on a log scale between the smallest positive value and B: the landscape's shape.
+  double lo = 0.0, hi = 0.0;
+  if (!activity.empty()) {
+    double mn = 1e300, mx = 0.0;
+    for (double v : activity)
+      if (v > 0.0) { mn = std::min(mn, v); mx = std::max(mx, v); }
+    if (mx > 0.0) { lo = std::log(mn); hi = std::log(mx); }
+  }
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * map.width + x;
+      if (map.blocked[i]) {
+        cairo_set_source_rgb(c, 0.15, 0.15, 0.18);
+      } else if (hi > lo && activity[i] > 0.0) {
+        const double t = (std::log(activity[i]) - lo) / (hi - lo);
+        cairo_set_source_rgb(c, 0.95 - 0.25 * t, 0.95 - 0.1 * t, 0.95);
+      } else {
+        cairo_set_source_rgb(c, 0.96, 0.96, 0.94);
+      }
+      cairo_rectangle(c, x * px, y * px, px, px);
+      cairo_fill(c);
+    }
+  if (!path.empty()) {
+    cairo_set_source_rgb(c, 0.85, 0.1, 0.1);
+    cairo_set_line_width(c, std::max(1.5, px * 0.35));
+    cairo_set_line_join(c, CAIRO_LINE_JOIN_ROUND);
+    cairo_move_to(c, (path[0][0] + 0.5) * px, (path[0][1] + 0.5) * px);
+    for (const auto& p : path) cairo_line_to(c, (p[0] + 0.5) * px, (p[1] + 0.5) * px);
+    cairo_stroke(c);
+  }
+  auto dot = [&](const lattice::Cell& p, double r, double g, double b) {
+    cairo_set_source_rgb(c, r, g, b);
+    cairo_arc(c, (p[0] + 0.5) * px, (p[1] + 0.5) * px, std::max(3.0, px * 0.8), 0, 2 * M_PI);
+    cairo_fill(c);
+  };
+  dot(start, 0.1, 0.65, 0.2);
+  dot(goal, 0.1, 0.3, 0.9);
+  if (cairo_surface_write_to_png(surface.get(), file.c_str()) != CAIRO_STATUS_SUCCESS)
+    throw InputError(file + ": cannot write PNG");
+}
+
+}  // namespace binn::tools

@@ -1,0 +1,34 @@
+include(GoogleTest)
+set(BINN_DATA_DIR ${PROJECT_SOURCE_DIR}/bench/data/movingai)
+
+# Engine tests: binn::lattice only (no DDS, no I/O besides test data).
+add_executable(binn_unit_tests
+  unit/shape_test.cpp
+  unit/neighbourhood_test.cpp
+  unit/shunting_test.cpp
+  unit/network_test.cpp
+  unit/planner_test.cpp
+  unit/movingai_test.cpp
+)
+target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::tools_core GTest::gtest_main)
+target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}")
+binn_set_warnings(binn_unit_tests)
+gtest_discover_tests(binn_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The CLI as a user runs it: a real process, exit codes and messages.
+add_executable(binn_cli_tests unit/cli_test.cpp)
+target_link_libraries(binn_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(binn_cli_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_DATA_DIR="${BINN_DATA_DIR}")
+add_dependencies(binn_cli_tests binn)
+binn_set_warnings(binn_cli_tests)
+gtest_discover_tests(binn_cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Reach: every row of every shipped MovingAI scenario file is reached with the defaults.
+file(GLOB BINN_SCEN_FILES CONFIGURE_DEPENDS ${BINN_DATA_DIR}/*.scen)
+foreach(scen ${BINN_SCEN_FILES})
+  get_filename_component(name ${scen} NAME_WE)
+  add_test(NAME reach.${name}
+           COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DSCEN=${scen}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/reach_check.cmake)
+  set_tests_properties(reach.${name} PROPERTIES LABELS "unit;reach" TIMEOUT 1200)
+endforeach()

@@ -1,0 +1,15 @@
+# Runs `binn plan --scen SCEN --json` and fails unless every row was reached.
+execute_process(COMMAND ${BINN} plan --scen ${SCEN} --json --quiet
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "binn plan exited ${rc}: ${err}")
+endif()
+string(JSON rate GET "${out}" summary success_rate)
+string(JSON rows GET "${out}" summary rows)
+string(JSON median GET "${out}" summary median_ratio)
+string(JSON p99 GET "${out}" summary p99_ratio)
+string(JSON maxr GET "${out}" summary max_ratio)
+message(STATUS "${SCEN}: ${rows} rows, success ${rate}, ratio median ${median} p99 ${p99} max ${maxr}")
+if(NOT rate EQUAL 1)
+  message(FATAL_ERROR "success rate ${rate} < 1")
+endif()

@@ -1,0 +1,135 @@
+// `binn plan` as a user runs it: a real process, its exit code, stdout and stderr.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code{-1};
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+const std::string kData = BINN_DATA_DIR;
+
+TEST(Cli, SingleQueryJsonHasTheDocumentedFields) {
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("reached").get<bool>());
+  EXPECT_EQ(j.at("steps").get<int>() + 1, static_cast<int>(j.at("path").size()));
+  EXPECT_EQ(j.at("path").front(), (nlohmann::json{1, 3}));
+  EXPECT_EQ(j.at("path").back(), (nlohmann::json{40, 40}));
+  EXPECT_NEAR(j.at("length").get<double>(), j.at("optimal").get<double>(), 1e-9);
+  EXPECT_GE(j.at("plan_ms").get<double>(), j.at("settle_ms").get<double>());
+}
+
+TEST(Cli, HumanSummaryAndPicture) {
+  const auto png = (std::filesystem::temp_directory_path() / "binn_cli_plan.png").string();
+  std::filesystem::remove(png);
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --png " + png);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("reached: 42 steps, length 56.083 (shortest 56.083, ratio 1.0000)"), std::string::npos) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(png));
+  std::ifstream f(png, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+}
+
+TEST(Cli, ScenarioJsonSummary) {
+  const Result r = run("plan --scen " + kData + "/room-32-32-4-random-1.scen --rows 25 --json --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("results").size(), 25u);
+  const auto& row = j.at("results")[0];
+  for (const char* k : {"row", "reached", "length", "optimal", "ratio"}) EXPECT_TRUE(row.contains(k)) << k;
+  const auto& s = j.at("summary");
+  EXPECT_EQ(s.at("rows").get<int>(), 25);
+  EXPECT_EQ(s.at("success_rate").get<double>(), 1.0);
+  EXPECT_GE(s.at("median_ratio").get<double>(), 1.0);
+  EXPECT_LE(s.at("median_ratio").get<double>(), s.at("p95_ratio").get<double>());
+  EXPECT_LE(s.at("p95_ratio").get<double>(), s.at("p99_ratio").get<double>());
+  EXPECT_LE(s.at("p99_ratio").get<double>(), s.at("max_ratio").get<double>());
+  EXPECT_TRUE(s.contains("total_ms"));
+}
+
+TEST(Cli, UnknownFlagIsAUsageError) {
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --speed 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--speed"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BlockedStartIsAClearError) {
+  const Result r = run("plan " + kData + "/arena.map --start 0,0 --goal 40,40");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("start (0,0) is blocked"), std::string::npos) << r.out;
+}
+
+TEST(Cli, OutOfRangeGoalIsAClearError) {
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 49,3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("goal (49,3) is outside the 49x49 lattice"), std::string::npos) << r.out;
+}
+
+TEST(Cli, MalformedCoordinatesAreAClearError) {
+  const Result r = run("plan " + kData + "/arena.map --start '1;3' --goal 40,40");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--start '1;3': expected x,y"), std::string::npos) << r.out;
+}
+
+TEST(Cli, MalformedMapNamesTheLine) {
+  const auto f = (std::filesystem::temp_directory_path() / "binn_cli_bad.map").string();
+  std::ofstream(f) << "type octile\nheight 2\nwidth 2\nmap\n..\n.?\n";
+  const Result r = run("plan " + f + " --start 0,0 --goal 1,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(f + ":6: column 2: unknown terrain '?'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SupercriticalParametersAreRefused) {
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 -A 5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("gain"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ScenarioRowWithBlockedStartNamesTheLine) {
+  const auto f = (std::filesystem::temp_directory_path() / "binn_cli_bad.scen").string();
+  std::ofstream(f) << "version 1\n0\tarena.map\t49\t49\t1\t3\t40\t40\t56.08\n0\tarena.map\t49\t49\t0\t0\t40\t40\t1\n";
+  const Result r = run("plan " + kData + "/arena.map --scen " + f);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(f + ":3: start (0,0) is blocked"), std::string::npos) << r.out;
+}
+
+TEST(Cli, HelpListsTheModelParameters) {
+  const Result r = run("plan --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* s : {"--start", "--goal", "--scen", "--json", "--mu", "--r0", "--precision", "--png"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST(Cli, UnreachableGoalExitsOne) {
+  const auto f = (std::filesystem::temp_directory_path() / "binn_cli_split.map").string();
+  std::ofstream(f) << "type octile\nheight 3\nwidth 3\nmap\n.@.\n.@.\n.@.\n";
+  const Result r = run("plan " + f + " --start 0,0 --goal 2,2");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("NOT reached"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no path exists"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,201 @@
+#include "binn/lattice/network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "binn/lattice/error.hpp"
+#include "binn/lattice/rkf45.hpp"
+#include "test_maps.hpp"
+
+namespace binn::lattice {
+namespace {
+
+const Shape kCube({Axis{9, 1.0, false}, Axis{7, 1.0, false}, Axis{8, 0.785, true}});
+
+ShuntingParams cube_params() {
+  ShuntingParams p;
+  p.A = 50;  // sub-critical with 26 neighbours
+  return p;
+}
+
+std::vector<std::uint8_t> random_occupancy(const Shape& s, double density, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution b(density);
+  std::vector<std::uint8_t> occ(s.cells());
+  for (auto& c : occ) c = b(rng) ? 1 : 0;
+  return occ;
+}
+
+std::vector<double> random_activity(const Shape& s, const ShuntingParams& p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-p.D, p.B);
+  std::vector<double> xi(s.cells());
+  for (auto& v : xi) v = u(rng);
+  return xi;
+}
+
+// The fast padded kernel and the naive cell-by-cell eq. (2.7) agree: at the fixed point of
+// the steady-state iteration the naive right-hand side vanishes (corner masks, periodic θ).
+template <class Net>
+double max_abs_derivative_at_fixed_point(Net& net) {
+  for (int i = 0; i < 3000; ++i) net.step(kSteadyStep);
+  const auto xi = net.activity();
+  std::vector<double> f(xi.size());
+  net.derivative(xi, f);
+  double m = 0.0;
+  for (double v : f) m = std::max(m, std::abs(v));
+  return m;
+}
+
+TEST(Network, FastKernelMatchesNaiveEquationIn3DPeriodic) {
+  Network<double> net(kCube, cube_params());
+  net.set_obstacles(random_occupancy(kCube, 0.2, 7));
+  net.set_obstacle({4, 3, 0}, false);
+  net.set_target({4, 3, 0}, true);  // on θ = 0, so activity wraps to θ = 7
+  EXPECT_LT(max_abs_derivative_at_fixed_point(net), 1e-9);
+  EXPECT_GT(net.activity({4, 3, 7}), 0.0);
+}
+
+TEST(Network, FastKernelMatchesNaiveEquationIn2DWithCornerMasks) {
+  const Shape s = Shape::grid2d(23, 17);
+  for (bool cut : {false, true}) {
+    NeighbourhoodSpec spec;
+    spec.corner_cutting = cut;
+    Network<double> net(s, ShuntingParams{}, spec);
+    net.set_obstacles(random_occupancy(s, 0.3, 11));
+    net.set_obstacle({3, 3, 0}, false);
+    net.set_target({3, 3, 0}, true);
+    EXPECT_LT(max_abs_derivative_at_fixed_point(net), 1e-9) << "corner_cutting " << cut;
+  }
+}
+
+TEST(Network, SmallStepFollowsTheNaiveDerivative) {
+  const Shape s = Shape::grid2d(12, 9);
+  Network<double> net(s, ShuntingParams{});
+  net.set_obstacles(random_occupancy(s, 0.2, 3));
+  net.set_target({5, 5, 0}, true);
+  const auto xi0 = random_activity(s, net.params(), 5);
+  net.set_activity(xi0);
+  std::vector<double> f(xi0.size());
+  net.derivative(xi0, f);
+  const double h = 1e-9;
+  net.step(h);
+  const auto xi1 = net.activity();
+  for (std::size_t i = 0; i < xi0.size(); ++i)
+    EXPECT_NEAR((xi1[i] - xi0[i]) / h, f[i], 1e-4 * (1.0 + std::abs(f[i]))) << "cell " << i;
+}
+
+TEST(Network, ActivityStaysInBoundsForAnyStep) {
+  for (double h : {1e-4, 0.05, 1.0, 1e3, 1e9, kSteadyStep}) {
+    Network<double> net(kCube, cube_params());
+    net.set_obstacles(random_occupancy(kCube, 0.25, 17));
+    net.set_target({1, 1, 1}, true);
+    net.set_target({7, 5, 4}, true);
+    net.set_activity(random_activity(kCube, net.params(), 19));
+    double lo = 0.0, hi = 0.0;
+    for (int i = 0; i < 40; ++i) {
+      net.step(h);
+      const auto xi = net.activity();
+      lo = std::min(lo, *std::min_element(xi.begin(), xi.end()));
+      hi = std::max(hi, *std::max_element(xi.begin(), xi.end()));
+    }
+    EXPECT_GE(lo, -1.0 - 1e-12) << "h = " << h;  // −D, within rounding
+    EXPECT_LE(hi, 1.0 + 1e-12) << "h = " << h;   // B
+    // The inputs really drive it: a target's equilibrium is ≥ B·E/(A+E) = 2/3, an obstacle's ≤ −2/3.
+    EXPECT_GT(hi, 0.66) << "h = " << h;
+    EXPECT_LT(lo, -0.66) << "h = " << h;
+  }
+}
+
+// Default integrator vs the thesis' RKF45 on the U-trap from rest. Measured: max |Δξ| is
+// 2.2e-3 at h = 1e-3 and shrinks ~linearly with h (first-order method).
+TEST(Network, DefaultIntegratorAgreesWithRkf45) {
+  const auto g = test::u_trap();
+  const Shape s = Shape::grid2d(g.w, g.h);
+  ShuntingParams p;  // A = 10, B = D = 1, μ = 1, E = 100 (fig. 2.1)
+  double previous = 1.0;
+  for (double h : {4e-3, 1e-3, 2.5e-4}) {
+    Network<double> net(s, p);
+    net.set_obstacles(g.blocked);
+    net.set_target({15, 27, 0}, true);
+    std::vector<double> y = net.activity();
+    const double T = 0.4;
+    rkf45([&](std::span<const double> a, std::span<double> d) { net.derivative(a, d); }, y, 0.0, T);
+    const int n = static_cast<int>(std::lround(T / h));
+    for (int i = 0; i < n; ++i) net.step(h);
+    const auto xi = net.activity();
+    double err = 0.0;
+    for (std::size_t i = 0; i < y.size(); ++i) err = std::max(err, std::abs(xi[i] - y[i]));
+    EXPECT_LT(err, 3.0 * h) << "h = " << h;
+    EXPECT_LT(err, previous) << "h = " << h;  // converges as h shrinks
+    previous = err;
+  }
+}
+
+TEST(Network, NextMoveTakesHighestLegalNeighbourAndBreaksTiesInOrder) {
+  const Shape s = Shape::grid2d(5, 5);
+  Network<double> net(s, ShuntingParams{});
+  std::vector<double> xi(25, 0.5);
+  xi[2 * 5 + 2] = 0.1;  // centre lower than every neighbour, all neighbours tie
+  net.set_activity(xi);
+  Move m = net.next_move({2, 2, 0});
+  EXPECT_EQ(m.to, (Cell{2, 1, 0}));  // first offset in order: up
+  xi[3 * 5 + 3] = 0.9;               // diagonal down-right is best
+  net.set_activity(xi);
+  EXPECT_EQ(net.next_move({2, 2, 0}).to, (Cell{3, 3, 0}));
+  net.set_obstacle({3, 2, 0}, true);  // block a side cell: no corner cutting
+  EXPECT_EQ(net.next_move({2, 2, 0}).to, (Cell{2, 1, 0}));
+  xi[2 * 5 + 2] = 0.95;  // centre above every neighbour: stay
+  net.set_activity(xi);
+  EXPECT_TRUE(net.next_move({2, 2, 0}).stay());
+}
+
+TEST(Network, NextMoveWrapsAroundThePeriodicAxis) {
+  Network<double> net(kCube, cube_params());
+  net.set_target({4, 3, 7}, true);
+  for (int i = 0; i < 200; ++i) net.step(kSteadyStep);
+  const Move m = net.next_move({4, 3, 0});
+  EXPECT_EQ(m.to, (Cell{4, 3, 7}));  // one step back across 0 = 360°
+}
+
+TEST(Network, FloatAndDoubleAgreeNearTheTarget) {
+  const auto g = test::u_trap();
+  const Shape s = Shape::grid2d(g.w, g.h);
+  Network<float> nf(s, ShuntingParams{});
+  Network<double> nd(s, ShuntingParams{});
+  nf.set_obstacles(g.blocked);
+  nd.set_obstacles(g.blocked);
+  nf.set_target({15, 27, 0}, true);
+  nd.set_target({15, 27, 0}, true);
+  for (int i = 0; i < 300; ++i) { nf.step(kSteadyStep); nd.step(kSteadyStep); }
+  for (int x = 10; x < 20; ++x) EXPECT_NEAR(nf.activity({x, 25, 0}), nd.activity({x, 25, 0}), 1e-5 * nd.activity({x, 25, 0}));
+}
+
+TEST(Network, ThreadsGiveBitIdenticalLandscapes) {
+  const Shape s({Axis{40, 1.0, false}, Axis{30, 1.0, false}, Axis{12, 0.52, true}});
+  std::vector<std::vector<double>> out;
+  for (int t : {1, 2}) {
+    Network<double> net(s, cube_params());
+    net.set_threads(t);
+    net.set_obstacles(random_occupancy(s, 0.1, 23));
+    net.set_target({20, 15, 6}, true);
+    for (int i = 0; i < 50; ++i) net.step(0.05);
+    out.push_back(net.activity());
+  }
+  EXPECT_EQ(out[0], out[1]);
+}
+
+TEST(Network, RejectsBadArguments) {
+  Network<double> net(Shape::grid2d(4, 4), ShuntingParams{});
+  EXPECT_THROW(net.step(0.0), ParameterError);
+  EXPECT_THROW(net.step(-1.0), ParameterError);
+  EXPECT_THROW(net.set_threads(0), ParameterError);
+  EXPECT_THROW(net.set_target({4, 0, 0}, true), ParameterError);
+  EXPECT_THROW(net.set_obstacles(std::vector<std::uint8_t>(15, 0)), ParameterError);
+}
+
+}  // namespace
+}  // namespace binn::lattice

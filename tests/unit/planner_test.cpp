@@ -1,0 +1,144 @@
+#include "binn/lattice/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "binn/lattice/dijkstra.hpp"
+#include "binn/lattice/error.hpp"
+#include "movingai.hpp"
+#include "test_maps.hpp"
+
+namespace binn::lattice {
+namespace {
+
+void expect_collision_free(const test::Grid& g, const PlanResult& r) {
+  for (const auto& c : r.path) EXPECT_FALSE(g.at(c[0], c[1])) << "path enters obstacle (" << c[0] << "," << c[1] << ")";
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    const int dx = r.path[i][0] - r.path[i - 1][0], dy = r.path[i][1] - r.path[i - 1][1];
+    EXPECT_LE(std::abs(dx) + std::abs(dy), 2);
+    if (dx != 0 && dy != 0) {  // no corner cutting
+      EXPECT_FALSE(g.at(r.path[i - 1][0] + dx, r.path[i - 1][1]));
+      EXPECT_FALSE(g.at(r.path[i - 1][0], r.path[i - 1][1] + dy));
+    }
+  }
+}
+
+// Fig. 2.1: the robot starts inside the concave U, the target is behind its bottom.
+// A potential field stalls at the bottom; the landscape leads out and around.
+TEST(Planner, EscapesTheUShapedTrap) {
+  const auto g = test::u_trap();
+  const Shape s = Shape::grid2d(g.w, g.h);
+  const PlanResult r = plan(s, g.blocked, {15, 17, 0}, {15, 27, 0}, PlanOptions{});
+  ASSERT_TRUE(r.reached) << r.outcome;
+  expect_collision_free(g, r);
+  const auto best = dijkstra(s, g.blocked, {15, 17, 0}, {15, 27, 0});
+  // Leaves by the opening, nearly the shortest way round: measured 37.21 vs 35.56 (the
+  // landscape's metric weighs a diagonal 1.15x a straight step, not √2: docs/numerics.md).
+  EXPECT_LT(r.length / best.length, 1.05);
+  int min_y = 30;
+  for (const auto& c : r.path) min_y = std::min(min_y, c[1]);
+  EXPECT_LE(min_y, 9);  // it really went out through the top of the U
+}
+
+// Fig. 2.2: a 17x17 maze is solved by the globally shortest (here: the only) path.
+TEST(Planner, SolvesThe17x17MazeOptimally) {
+  const auto g = test::maze17();
+  const Shape s = Shape::grid2d(g.w, g.h);
+  const PlanResult r = plan(s, g.blocked, {1, 1, 0}, {9, 9, 0}, PlanOptions{});
+  ASSERT_TRUE(r.reached) << r.outcome;
+  expect_collision_free(g, r);
+  const auto best = dijkstra(s, g.blocked, {1, 1, 0}, {9, 9, 0});
+  EXPECT_EQ(r.path, best.path);
+  EXPECT_GT(r.steps, 16);  // a real maze, not a straight corridor
+}
+
+// Seeded random 32x32 maps, 20 % obstacles, 8 queries each: every connected query is
+// reached and the length ratio to Dijkstra over the same move graph stays bounded.
+// Measured (80 queries): median 1.02, max 1.26.
+TEST(Planner, RandomMapsStayCloseToDijkstra) {
+  int queries = 0;
+  double worst = 1.0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const auto g = test::random_grid(32, 32, 0.2, seed);
+    const Shape s = Shape::grid2d(g.w, g.h);
+    std::mt19937 rng(seed * 77);
+    for (int q = 0; q < 8; ++q) {
+      Cell a{}, b{};
+      do { a = {int(rng() % 32), int(rng() % 32), 0}; } while (g.at(a[0], a[1]));
+      do { b = {int(rng() % 32), int(rng() % 32), 0}; } while (g.at(b[0], b[1]) || b == a);
+      const auto best = dijkstra(s, g.blocked, a, b);
+      const PlanResult r = plan(s, g.blocked, a, b, PlanOptions{});
+      EXPECT_EQ(r.reached, best.found) << "seed " << seed << " query " << q << ": " << r.outcome;
+      if (!best.found) {
+        EXPECT_EQ(r.steps, 0);  // no landscape reaches it: the robot stays, it does not wander
+        continue;
+      }
+      expect_collision_free(g, r);
+      ++queries;
+      worst = std::max(worst, r.length / best.length);
+      EXPECT_GE(r.length, best.length - 1e-9);
+    }
+  }
+  EXPECT_GT(queries, 60);
+  EXPECT_LT(worst, 1.30);
+}
+
+TEST(Planner, SamePathForSameInputAndAnyThreadCount) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/arena.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  PlanOptions o;
+  const PlanResult a = plan(s, m.blocked, {1, 3, 0}, {40, 40, 0}, o);
+  o.threads = 2;
+  const PlanResult b = plan(s, m.blocked, {1, 3, 0}, {40, 40, 0}, o);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.iterations, b.iterations);
+  // Golden values of this query (arena.map is the MovingAI 'dao' arena).
+  EXPECT_EQ(a.steps, 42);
+  EXPECT_NEAR(a.length, 56.0833, 1e-4);
+  EXPECT_EQ(a.path[1], (Cell{2, 4, 0}));
+}
+
+// Reach: the longest row of Boston_2_256.map.scen (343.3 cells). Double reaches it; float's
+// landscape underflows to exactly zero long before (docs/numerics.md).
+TEST(Planner, ReachesTheFarCornerOfBostonInDoubleButNotInFloat) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  PlanOptions o;
+  const PlanResult r = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
+  ASSERT_TRUE(r.reached) << r.outcome;
+  EXPECT_TRUE(r.settled);
+  EXPECT_LT(r.length / 343.33304443, 1.01);
+  o.precision = Precision::Float;
+  const PlanResult f = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
+  EXPECT_FALSE(f.reached);
+  EXPECT_NE(f.outcome.find("activity is zero"), std::string::npos) << f.outcome;
+}
+
+TEST(Planner, RejectsBlockedOrOutsideStartAndGoal) {
+  const auto g = test::u_trap();
+  const Shape s = Shape::grid2d(g.w, g.h);
+  try {
+    plan(s, g.blocked, {8, 12, 0}, {1, 1, 0}, PlanOptions{});
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_STREQ(e.what(), "start (8,12) is blocked");
+  }
+  try {
+    plan(s, g.blocked, {1, 1, 0}, {30, 1, 0}, PlanOptions{});
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_STREQ(e.what(), "goal (30,1) is outside the 30x30 lattice");
+  }
+  PlanOptions bad;
+  bad.tolerance = 0;
+  EXPECT_THROW(plan(s, g.blocked, {1, 1, 0}, {2, 2, 0}, bad), ParameterError);
+}
+
+TEST(Planner, PrecisionNamesRoundTrip) {
+  for (Precision p : {Precision::Float, Precision::Double}) EXPECT_EQ(precision_from_string(to_string(p)), p);
+  EXPECT_THROW(precision_from_string("half"), ParameterError);
+}
+
+}  // namespace
+}  // namespace binn::lattice

@@ -1,0 +1,57 @@
+#include "binn/lattice/shape.hpp"
+
+#include <gtest/gtest.h>
+
+#include "binn/lattice/error.hpp"
+
+namespace binn::lattice {
+namespace {
+
+TEST(Shape, IndexerOrderIsXFastestThenYThenTheta) {
+  const Shape s({Axis{4, 1.0, false}, Axis{3, 1.0, false}, Axis{5, 0.26, true}});
+  const Indexer ix(s);
+  EXPECT_EQ(ix.index({0, 0, 0}), 0);
+  EXPECT_EQ(ix.index({1, 0, 0}), 1);
+  EXPECT_EQ(ix.index({0, 1, 0}), 4);
+  EXPECT_EQ(ix.index({0, 0, 1}), 12);
+  EXPECT_EQ(ix.total(), 60u);
+  for (int i = 0; i < 60; ++i) EXPECT_EQ(ix.index(ix.cell(i)), i);
+}
+
+TEST(Shape, PaddedIndexerRoundTripsInteriorCells) {
+  const Shape s({Axis{6, 1.0, false}, Axis{5, 1.0, false}});
+  const Indexer ix(s, {1, 2, 7});
+  EXPECT_EQ(ix.extent(0), 8);
+  EXPECT_EQ(ix.extent(1), 9);
+  EXPECT_EQ(ix.extent(2), 1);  // unused axis gets no padding
+  EXPECT_EQ(ix.index({0, 0, 0}), 1 + 8 * 2);
+  const Cell c{5, 4, 0};
+  EXPECT_EQ(ix.cell(ix.index(c)), c);
+}
+
+TEST(Shape, PeriodicAxesWrapOthersDoNot) {
+  const Shape s({Axis{10, 1.0, false}, Axis{10, 1.0, false}, Axis{24, 0.2618, true}});
+  EXPECT_EQ(s.wrap({-1, 3, -1}), (Cell{-1, 3, 23}));
+  EXPECT_EQ(s.wrap({2, 3, 24}), (Cell{2, 3, 0}));
+  EXPECT_FALSE(s.contains({-1, 3, 0}));
+  EXPECT_TRUE(s.contains({9, 9, 23}));
+}
+
+TEST(Shape, ValidationNamesTheField) {
+  EXPECT_THROW(
+      {
+        try {
+          Shape({Axis{0, 1.0, false}, Axis{3, 1.0, false}});
+        } catch (const ParameterError& e) {
+          EXPECT_STREQ(e.what(), "lattice.axis[0].size = 0: must be in [1, 1048576]");
+          throw;
+        }
+      },
+      ParameterError);
+  EXPECT_THROW(Shape({Axis{3, 1.0, false}}), ParameterError);
+  EXPECT_THROW(Shape({Axis{3, -1.0, false}, Axis{3, 1.0, false}}), ParameterError);
+  EXPECT_THROW(Shape({Axis{3, 1.0, false}, Axis{2, 1.0, true}}), ParameterError);
+}
+
+}  // namespace
+}  // namespace binn::lattice
