@@ -73,7 +73,7 @@ int run_single(const PlanArgs& a) {
   if (a.json_out) {
     json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
-           {"settled", r.settled}, {"outcome", r.outcome}};
+           {"settled", r.settled}, {"start_activity", r.start_activity}, {"outcome", r.outcome}};
     if (best.found) j["optimal"] = best.length;
     std::cout << j.dump() << "\n";
   } else {
@@ -86,8 +86,9 @@ int run_single(const PlanArgs& a) {
       std::printf(" (no path exists)");
     std::printf("\n");
     if (!r.reached) std::printf("  outcome    %s\n", r.outcome.c_str());
-    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s)\n", r.settled ? "settled" : "NOT settled",
-                r.iterations, r.settle_ms, a.precision.c_str(), model_text(a.opt).c_str());
+    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s), activity at start %.3g\n",
+                r.settled ? "settled" : "NOT settled", r.iterations, r.settle_ms, a.precision.c_str(),
+                model_text(a.opt).c_str(), r.start_activity);
     std::printf("  total      %.1f ms\n", r.plan_ms);
     if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
   }

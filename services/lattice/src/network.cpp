@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "binn/lattice/error.hpp"
 
@@ -28,6 +29,19 @@ Network<T>::Network(const Shape& shape, const ShuntingParams& params, const Neig
   blocked_.assign(n, 1);  // ghosts of non-periodic axes count as blocked
   for (std::size_t i = 0; i < dix_.total(); ++i) blocked_[padded(i)] = 0;
   refresh_ghosts(pos_);
+  const auto reach = nb_.reach();
+  const int F = shape_.axes();
+  box_ = (F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
+         (F == 3 && nb_.size() == 26 && reach[0] == 1 && reach[1] == 1 && reach[2] == 1);
+  if (box_) {
+    auto w = [&](int bx, int by, int bz) {
+      for (std::size_t k = 0; k < nb_.size(); ++k)
+        if (nb_.offsets()[k].delta == Cell{bx, by, bz}) return w_[k];
+      return T(0);
+    };
+    wx_ = w(1, 0, 0); wy_ = w(0, 1, 0); wxy_ = w(1, 1, 0);
+    wz_ = w(0, 0, 1); wxz_ = w(1, 0, 1); wyz_ = w(0, 1, 1); wxyz_ = w(1, 1, 1);
+  }
   row_irr_.assign(static_cast<std::size_t>(shape_.size(1)) * shape_.size(2) + 1, 0);
 }
 
@@ -135,14 +149,14 @@ void Network<T>::rebuild_irregular() {
 namespace {
 
 // One row of eq. (2.7) with the linearly-implicit update. Steady: h = ∞.
-template <class T, bool Steady, bool Count>
-std::size_t update_row(int n0, const T* __restrict acc, const T* __restrict in, T* __restrict xi,
+template <class T, bool Steady, bool Count, class Lateral>
+std::size_t update_row(int n0, Lateral&& lateral, const T* __restrict in, T* __restrict xi,
                        T* __restrict pos, T A, T B, T D, T h, T tol) {
   std::size_t changed = 0;
 #pragma omp simd reduction(+ : changed)
   for (int x = 0; x < n0; ++x) {
     const T I = in[x];
-    const T sp = std::max(I, T(0)) + acc[x];  // [I]^+ + Σ w [ξ_j]^+
+    const T sp = std::max(I, T(0)) + lateral(x);  // [I]^+ + Σ w [ξ_j]^+
     const T sm = std::max(-I, T(0));          // [I]^-
     T v;
     if constexpr (Steady) {
@@ -151,6 +165,9 @@ std::size_t update_row(int n0, const T* __restrict acc, const T* __restrict in, 
       // ξ' = (ξ + h(B S+ − D S−)) / (1 + h(A + S+ + S−)): backward Euler in ξ_i, eq. (2.7)
       v = (xi[x] + h * (B * sp - D * sm)) / (T(1) + h * (A + sp + sm));
     }
+    // Subnormals are flushed to zero here, explicitly: they are ~100x slower to compute with
+    // and carry no usable gradient (docs/numerics.md). Reach ends at the smallest normal.
+    v = std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
     if constexpr (Count) changed += std::abs(v - xi[x]) > tol * std::abs(v) ? 1u : 0u;
     xi[x] = v;
     pos[x] = std::max(v, T(0));
@@ -161,16 +178,38 @@ std::size_t update_row(int n0, const T* __restrict acc, const T* __restrict in, 
 }  // namespace
 
 template <class T>
-std::size_t Network<T>::step(double h, double rel_tol) {
-  if (!(h > 0.0)) throw ParameterError("step h = " + std::to_string(h) + ": must be > 0");
-  if (irregular_dirty_) rebuild_irregular();
+template <class Lateral>
+std::size_t Network<T>::update(bool steady, bool count, std::int64_t base, Lateral&& lat, T h, T tol) {
+  const int n0 = shape_.size(0);
+  const T A = T(params_.A), B = T(params_.B), D = T(params_.D);
+  const T* in = input_.data() + base;
+  T* xi = xi_.data() + base;
+  T* pn = pos_next_.data() + base;
+  if (steady)
+    return count ? update_row<T, true, true>(n0, lat, in, xi, pn, A, B, D, h, tol)
+                 : update_row<T, true, false>(n0, lat, in, xi, pn, A, B, D, h, tol);
+  return count ? update_row<T, false, true>(n0, lat, in, xi, pn, A, B, D, h, tol)
+               : update_row<T, false, false>(n0, lat, in, xi, pn, A, B, D, h, tol);
+}
+
+template <class T>
+std::size_t Network<T>::patch_and_update(bool steady, bool count, std::int64_t r, std::int64_t base, T* a,
+                                         T h, T tol) {
+  for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) {  // cells with illegal diagonals
+    const std::int64_t c = irr_cell_[e];
+    T s = 0;
+    for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]];
+    a[c - base] = s;
+  }
+  return update(steady, count, base, [a](int x) { return a[x]; }, h, tol);
+}
+
+// Any neighbourhood: Σ_k w_k P[i + off_k], offset by offset over a row.
+template <class T>
+template <bool Steady, bool Count>
+std::size_t Network<T>::step_generic(T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1);
   const std::int64_t rows = static_cast<std::int64_t>(n1) * shape_.size(2);
-  const T A = T(params_.A), B = T(params_.B), D = T(params_.D);
-  const bool steady = std::isinf(h);
-  const T hh = steady ? T(0) : T(h);
-  const T tol = T(std::max(rel_tol, 0.0));
-  const bool count = rel_tol >= 0.0;
   const std::size_t K = off_.size();
   std::size_t changed = 0;
 #pragma omp parallel num_threads(threads_) reduction(+ : changed)
@@ -188,23 +227,139 @@ std::size_t Network<T>::step(double h, double rel_tol) {
 #pragma omp simd
         for (int x = 0; x < n0; ++x) a[x] += w * src[x];
       }
-      for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) {  // cells with illegal diagonals
-        const std::int64_t c = irr_cell_[e];
-        T s = 0;
-        for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]];
-        a[c - base] = s;
-      }
-      const T* in = input_.data() + base;
-      T* xi = xi_.data() + base;
-      T* pn = pos_next_.data() + base;
-      if (steady)
-        changed += count ? update_row<T, true, true>(n0, a, in, xi, pn, A, B, D, hh, tol)
-                         : update_row<T, true, false>(n0, a, in, xi, pn, A, B, D, hh, tol);
-      else
-        changed += count ? update_row<T, false, true>(n0, a, in, xi, pn, A, B, D, hh, tol)
-                         : update_row<T, false, false>(n0, a, in, xi, pn, A, B, D, hh, tol);
+      changed += patch_and_update(Steady, Count, r, base, a, h, tol);
     }
   }
+  return changed;
+}
+
+// Box neighbourhood (r0 = 2 in cells): the lateral sum of eq. (2.7) is separable by which
+// axes an offset moves. With R1 = P[x−1] + P[x+1] along x,
+//   Uy = w_y P + w_xy R1,  Uz = w_z P + w_xz R1,  Uyz = w_yz P + w_xyz R1   (per plane)
+//   V(y) = Uz(y) + Uyz(y−1) + Uyz(y+1)
+//   Σ_j w_ij [ξ_j]^+ = w_x R1 + Uy(y−1) + Uy(y+1) + V(z−1) + V(z+1),
+// 14 operations a neuron instead of 26, on three rolling planes that stay in cache.
+template <class T>
+template <bool Steady, bool Count>
+std::size_t Network<T>::step_box(T h, T tol) {
+  const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+  const bool has_z = shape_.axes() == 3;
+  const std::int64_t s1 = pix_.stride(1), s2 = pix_.stride(2);
+  const std::int64_t plane = has_z ? s2 : static_cast<std::int64_t>(pix_.total());
+  const int e1 = pix_.extent(1);
+  const int pz = has_z ? 1 : 0;
+  std::size_t changed = 0;
+  // 3-D: each thread takes a block of θ-planes; 2-D: a block of rows of the one plane.
+  const int units = has_z ? n2 : n1;
+  const int threads = std::max(1, std::min(threads_, units));
+#pragma omp parallel num_threads(threads) reduction(+ : changed)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int ua = static_cast<int>(static_cast<std::int64_t>(units) * t / nt);
+    const int ub = static_cast<int>(static_cast<std::int64_t>(units) * (t + 1) / nt);
+    const int za = has_z ? ua : 0, zb = has_z ? ub : 1;
+    const int ya = has_z ? 0 : ua, yb = has_z ? n1 : ub;
+    std::vector<T> uy(3 * plane), v(has_z ? 3 * plane : 0), uz(has_z ? plane : 0), uyz(has_z ? plane : 0);
+    std::vector<T> acc(static_cast<std::size_t>(n0));
+    const T wx = wx_, wy = wy_, wz = wz_, wxy = wxy_, wxz = wxz_, wyz = wyz_, wxyz = wxyz_;
+    // Fills the Uy and V slots of padded plane zp for the padded rows this thread needs.
+    auto compute_plane = [&](int zp) {
+      const int slot = zp % 3;
+      const T* P = pos_.data() + static_cast<std::int64_t>(zp) * (has_z ? s2 : 0);
+      T* __restrict UY = uy.data() + slot * plane;
+      for (int yp = ya; yp < yb + 2; ++yp) {
+        const std::int64_t o = yp * s1 + 1;  // first interior x
+        const T* __restrict p = P + o;
+        T* __restrict u = UY + o;
+        if (has_z) {
+          T* __restrict a = uz.data() + o;
+          T* __restrict b = uyz.data() + o;
+#pragma omp simd
+          for (int x = 0; x < n0; ++x) {
+            const T r1 = p[x - 1] + p[x + 1];
+            u[x] = wy * p[x] + wxy * r1;
+            a[x] = wz * p[x] + wxz * r1;
+            b[x] = wyz * p[x] + wxyz * r1;
+          }
+        } else {
+#pragma omp simd
+          for (int x = 0; x < n0; ++x) u[x] = wy * p[x] + wxy * (p[x - 1] + p[x + 1]);
+        }
+      }
+      if (!has_z) return;
+      T* __restrict V = v.data() + slot * plane;
+      for (int yp = 1; yp + 1 < e1; ++yp) {
+        const std::int64_t o = yp * s1 + 1;
+        const T* __restrict a = uz.data() + o;
+        const T* __restrict b = uyz.data() + o;
+        T* __restrict out = V + o;
+#pragma omp simd
+        for (int x = 0; x < n0; ++x) out[x] = a[x] + b[x - s1] + b[x + s1];
+      }
+    };
+    if (za < zb && ya < yb) {
+      if (has_z) compute_plane(za);  // padded plane of interior z = za − 1
+      compute_plane(za + pz);
+      for (int z = za; z < zb; ++z) {
+        const int zp = z + pz;
+        if (has_z) compute_plane(zp + 1);
+        const T* UY = uy.data() + (zp % 3) * plane;
+        const T* VM = has_z ? v.data() + ((zp + 2) % 3) * plane : nullptr;
+        const T* VP = has_z ? v.data() + ((zp + 1) % 3) * plane : nullptr;
+        for (int y = ya; y < yb; ++y) {
+          const std::int64_t o = (y + 1) * s1 + 1;
+          const std::int64_t base = o + static_cast<std::int64_t>(zp) * (has_z ? s2 : 0);
+          const T* __restrict p = pos_.data() + base;
+          const T* __restrict u = UY + o;
+          T* __restrict a = acc.data();
+          const std::int64_t r = static_cast<std::int64_t>(z) * n1 + y;
+          if (row_irr_[r] == row_irr_[r + 1]) {  // no masked connection in this row: fused
+            if (has_z) {
+              const T* __restrict vm = VM + o;
+              const T* __restrict vp = VP + o;
+              changed += update(Steady, Count, base, [=](int x) {
+                return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x];
+              }, h, tol);
+            } else {
+              changed += update(Steady, Count, base, [=](int x) {
+                return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1];
+              }, h, tol);
+            }
+            continue;
+          }
+          if (has_z) {
+            const T* __restrict vm = VM + o;
+            const T* __restrict vp = VP + o;
+#pragma omp simd
+            for (int x = 0; x < n0; ++x)
+              a[x] = wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x];
+          } else {
+#pragma omp simd
+            for (int x = 0; x < n0; ++x) a[x] = wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1];
+          }
+          changed += patch_and_update(Steady, Count, r, base, a, h, tol);
+        }
+      }
+    }
+  }
+  return changed;
+}
+
+template <class T>
+std::size_t Network<T>::step(double h, double rel_tol) {
+  if (!(h > 0.0)) throw ParameterError("step h = " + std::to_string(h) + ": must be > 0");
+  if (irregular_dirty_) rebuild_irregular();
+  const bool steady = std::isinf(h);
+  const T hh = steady ? T(0) : T(h);
+  const T tol = T(std::max(rel_tol, 0.0));
+  const bool count = rel_tol >= 0.0;
+  std::size_t changed = 0;
+  if (box_)
+    changed = steady ? (count ? step_box<true, true>(hh, tol) : step_box<true, false>(hh, tol))
+                     : (count ? step_box<false, true>(hh, tol) : step_box<false, false>(hh, tol));
+  else
+    changed = steady ? (count ? step_generic<true, true>(hh, tol) : step_generic<true, false>(hh, tol))
+                     : (count ? step_generic<false, true>(hh, tol) : step_generic<false, false>(hh, tol));
   refresh_ghosts(pos_next_);
   pos_.swap(pos_next_);
   return changed;

@@ -50,6 +50,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     }
   }
   r.settle_ms = ms_since(t0);
+  r.start_activity = static_cast<double>(net.activity(start));
   Cell at = start;
   r.path.push_back(at);
   const std::size_t max_steps = shape.cells();

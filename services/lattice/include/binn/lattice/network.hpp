@@ -80,6 +80,13 @@ class Network {
 
  private:
   void rebuild_irregular();
+  template <bool Steady, bool Count>
+  std::size_t step_generic(T h, T tol);
+  template <bool Steady, bool Count>
+  std::size_t step_box(T h, T tol);
+  std::size_t patch_and_update(bool steady, bool count, std::int64_t row, std::int64_t base, T* acc, T h, T tol);
+  template <class Lateral>
+  std::size_t update(bool steady, bool count, std::int64_t base, Lateral&& lateral, T h, T tol);
   void refresh_ghosts(std::vector<T>& buf) const;
   std::int64_t padded(std::size_t dense) const;
   bool connection_legal(std::int64_t pi, std::size_t k) const;
@@ -103,6 +110,9 @@ class Network {
   std::vector<std::uint16_t> irr_k_;
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
   int threads_{1};
+  // Box neighbourhood (all 3^F − 1 offsets, |d_a| <= 1): the separable kernel applies.
+  bool box_{false};
+  T wx_{0}, wy_{0}, wz_{0}, wxy_{0}, wxz_{0}, wyz_{0}, wxyz_{0};  // μ/d per set of moved axes
 };
 
 extern template class Network<float>;
