@@ -206,8 +206,7 @@ std::size_t Network<T>::patch_and_update(bool steady, bool count, std::int64_t r
 
 // Any neighbourhood: Σ_k w_k P[i + off_k], offset by offset over a row.
 template <class T>
-template <bool Steady, bool Count>
-std::size_t Network<T>::step_generic(T h, T tol) {
+std::size_t Network<T>::step_generic(bool steady, bool count, T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1);
   const std::int64_t rows = static_cast<std::int64_t>(n1) * shape_.size(2);
   const std::size_t K = off_.size();
@@ -227,7 +226,7 @@ std::size_t Network<T>::step_generic(T h, T tol) {
 #pragma omp simd
         for (int x = 0; x < n0; ++x) a[x] += w * src[x];
       }
-      changed += patch_and_update(Steady, Count, r, base, a, h, tol);
+      changed += patch_and_update(steady, count, r, base, a, h, tol);
     }
   }
   return changed;
@@ -240,8 +239,7 @@ std::size_t Network<T>::step_generic(T h, T tol) {
 //   Σ_j w_ij [ξ_j]^+ = w_x R1 + Uy(y−1) + Uy(y+1) + V(z−1) + V(z+1),
 // 14 operations a neuron instead of 26, on three rolling planes that stay in cache.
 template <class T>
-template <bool Steady, bool Count>
-std::size_t Network<T>::step_box(T h, T tol) {
+std::size_t Network<T>::step_box(bool steady, bool count, T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
   const bool has_z = shape_.axes() == 3;
   const std::int64_t s1 = pix_.stride(1), s2 = pix_.stride(2);
@@ -313,31 +311,21 @@ std::size_t Network<T>::step_box(T h, T tol) {
           const T* __restrict u = UY + o;
           T* __restrict a = acc.data();
           const std::int64_t r = static_cast<std::int64_t>(z) * n1 + y;
-          if (row_irr_[r] == row_irr_[r + 1]) {  // no masked connection in this row: fused
-            if (has_z) {
-              const T* __restrict vm = VM + o;
-              const T* __restrict vp = VP + o;
-              changed += update(Steady, Count, base, [=](int x) {
-                return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x];
-              }, h, tol);
-            } else {
-              changed += update(Steady, Count, base, [=](int x) {
-                return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1];
-              }, h, tol);
-            }
-            continue;
-          }
+          // Rows without a masked (corner-cut) connection fuse the sum into the update;
+          // the others go through the row buffer so their irregular cells can be patched.
+          auto run = [&](auto lateral) {
+            if (row_irr_[r] == row_irr_[r + 1]) return update(steady, count, base, lateral, h, tol);
+#pragma omp simd
+            for (int x = 0; x < n0; ++x) a[x] = lateral(x);
+            return patch_and_update(steady, count, r, base, a, h, tol);
+          };
           if (has_z) {
             const T* __restrict vm = VM + o;
             const T* __restrict vp = VP + o;
-#pragma omp simd
-            for (int x = 0; x < n0; ++x)
-              a[x] = wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x];
+            changed += run([=](int x) { return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x]; });
           } else {
-#pragma omp simd
-            for (int x = 0; x < n0; ++x) a[x] = wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1];
+            changed += run([=](int x) { return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1]; });
           }
-          changed += patch_and_update(Steady, Count, r, base, a, h, tol);
         }
       }
     }
@@ -353,13 +341,7 @@ std::size_t Network<T>::step(double h, double rel_tol) {
   const T hh = steady ? T(0) : T(h);
   const T tol = T(std::max(rel_tol, 0.0));
   const bool count = rel_tol >= 0.0;
-  std::size_t changed = 0;
-  if (box_)
-    changed = steady ? (count ? step_box<true, true>(hh, tol) : step_box<true, false>(hh, tol))
-                     : (count ? step_box<false, true>(hh, tol) : step_box<false, false>(hh, tol));
-  else
-    changed = steady ? (count ? step_generic<true, true>(hh, tol) : step_generic<true, false>(hh, tol))
-                     : (count ? step_generic<false, true>(hh, tol) : step_generic<false, false>(hh, tol));
+  const std::size_t changed = box_ ? step_box(steady, count, hh, tol) : step_generic(steady, count, hh, tol);
   refresh_ghosts(pos_next_);
   pos_.swap(pos_next_);
   return changed;

@@ -80,10 +80,8 @@ class Network {
 
  private:
   void rebuild_irregular();
-  template <bool Steady, bool Count>
-  std::size_t step_generic(T h, T tol);
-  template <bool Steady, bool Count>
-  std::size_t step_box(T h, T tol);
+  std::size_t step_generic(bool steady, bool count, T h, T tol);
+  std::size_t step_box(bool steady, bool count, T h, T tol);
   std::size_t patch_and_update(bool steady, bool count, std::int64_t row, std::int64_t base, T* acc, T h, T tol);
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, Lateral&& lateral, T h, T tol);
