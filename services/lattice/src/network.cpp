@@ -148,29 +148,38 @@ void Network<T>::rebuild_irregular() {
 
 namespace {
 
-// One row of eq. (2.7) with the linearly-implicit update. Steady: h = ∞.
+// One neuron of eq. (2.7) with the linearly-implicit update; Steady: h = ∞. Shared by the
+// vector loops and the scalar patch of masked cells so both compute the same expression.
+template <class T, bool Steady>
+inline T neuron(T I, T lateral, T xi, T A, T B, T D, T h) {
+  const T sp = std::max(I, T(0)) + lateral;  // [I]^+ + Σ w [ξ_j]^+
+  const T sm = std::max(-I, T(0));           // [I]^-
+  T v;
+  if constexpr (Steady) {
+    v = (B * sp - D * sm) / (A + sp + sm);  // equilibrium of eq. (2.7) for frozen inputs
+  } else {
+    // ξ' = (ξ + h(B S+ − D S−)) / (1 + h(A + S+ + S−)): backward Euler in ξ_i, eq. (2.7)
+    v = (xi + h * (B * sp - D * sm)) / (T(1) + h * (A + sp + sm));
+  }
+  // Subnormals are flushed to zero here, explicitly: they are ~100x slower to compute with
+  // and carry no usable gradient (docs/numerics.md). Reach ends at the smallest normal.
+  return std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
+}
+
+template <class T>
+inline bool changed_by(T v, T old, T tol) { return std::abs(v - old) > tol * std::abs(v); }
+
+// A run of n neurons: lateral(i) gives Σ w [ξ_j]^+ for the i-th.
 template <class T, bool Steady, bool Count, class Lateral>
-std::size_t update_row(int n0, Lateral&& lateral, const T* __restrict in, T* __restrict xi,
+std::size_t update_run(std::int64_t n, Lateral&& lateral, const T* __restrict in, T* __restrict xi,
                        T* __restrict pos, T A, T B, T D, T h, T tol) {
   std::size_t changed = 0;
 #pragma omp simd reduction(+ : changed)
-  for (int x = 0; x < n0; ++x) {
-    const T I = in[x];
-    const T sp = std::max(I, T(0)) + lateral(x);  // [I]^+ + Σ w [ξ_j]^+
-    const T sm = std::max(-I, T(0));          // [I]^-
-    T v;
-    if constexpr (Steady) {
-      v = (B * sp - D * sm) / (A + sp + sm);  // equilibrium of eq. (2.7) for frozen inputs
-    } else {
-      // ξ' = (ξ + h(B S+ − D S−)) / (1 + h(A + S+ + S−)): backward Euler in ξ_i, eq. (2.7)
-      v = (xi[x] + h * (B * sp - D * sm)) / (T(1) + h * (A + sp + sm));
-    }
-    // Subnormals are flushed to zero here, explicitly: they are ~100x slower to compute with
-    // and carry no usable gradient (docs/numerics.md). Reach ends at the smallest normal.
-    v = std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
-    if constexpr (Count) changed += std::abs(v - xi[x]) > tol * std::abs(v) ? 1u : 0u;
-    xi[x] = v;
-    pos[x] = std::max(v, T(0));
+  for (std::int64_t i = 0; i < n; ++i) {
+    const T v = neuron<T, Steady>(in[i], lateral(i), xi[i], A, B, D, h);
+    if constexpr (Count) changed += changed_by(v, xi[i], tol) ? 1u : 0u;
+    xi[i] = v;
+    pos[i] = std::max(v, T(0));
   }
   return changed;
 }
@@ -179,29 +188,25 @@ std::size_t update_row(int n0, Lateral&& lateral, const T* __restrict in, T* __r
 
 template <class T>
 template <class Lateral>
-std::size_t Network<T>::update(bool steady, bool count, std::int64_t base, Lateral&& lat, T h, T tol) {
-  const int n0 = shape_.size(0);
+std::size_t Network<T>::update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lat, T h,
+                               T tol) {
   const T A = T(params_.A), B = T(params_.B), D = T(params_.D);
   const T* in = input_.data() + base;
   T* xi = xi_.data() + base;
   T* pn = pos_next_.data() + base;
   if (steady)
-    return count ? update_row<T, true, true>(n0, lat, in, xi, pn, A, B, D, h, tol)
-                 : update_row<T, true, false>(n0, lat, in, xi, pn, A, B, D, h, tol);
-  return count ? update_row<T, false, true>(n0, lat, in, xi, pn, A, B, D, h, tol)
-               : update_row<T, false, false>(n0, lat, in, xi, pn, A, B, D, h, tol);
+    return count ? update_run<T, true, true>(n, lat, in, xi, pn, A, B, D, h, tol)
+                 : update_run<T, true, false>(n, lat, in, xi, pn, A, B, D, h, tol);
+  return count ? update_run<T, false, true>(n, lat, in, xi, pn, A, B, D, h, tol)
+               : update_run<T, false, false>(n, lat, in, xi, pn, A, B, D, h, tol);
 }
 
 template <class T>
-std::size_t Network<T>::patch_and_update(bool steady, bool count, std::int64_t r, std::int64_t base, T* a,
-                                         T h, T tol) {
-  for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) {  // cells with illegal diagonals
-    const std::int64_t c = irr_cell_[e];
-    T s = 0;
-    for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]];
-    a[c - base] = s;
-  }
-  return update(steady, count, base, [a](int x) { return a[x]; }, h, tol);
+T Network<T>::masked_lateral(std::uint32_t e) const {
+  const std::int64_t c = irr_cell_[e];
+  T s = 0;
+  for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]];
+  return s;
 }
 
 // Any neighbourhood: Σ_k w_k P[i + off_k], offset by offset over a row.
@@ -226,111 +231,133 @@ std::size_t Network<T>::step_generic(bool steady, bool count, T h, T tol) {
 #pragma omp simd
         for (int x = 0; x < n0; ++x) a[x] += w * src[x];
       }
-      changed += patch_and_update(steady, count, r, base, a, h, tol);
+      for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
+      changed += update(steady, count, base, n0, [a](std::int64_t x) { return a[x]; }, h, tol);
     }
   }
   return changed;
 }
 
-// Box neighbourhood (r0 = 2 in cells): the lateral sum of eq. (2.7) is separable by which
-// axes an offset moves. With R1 = P[x−1] + P[x+1] along x,
-//   Uy = w_y P + w_xy R1,  Uz = w_z P + w_xz R1,  Uyz = w_yz P + w_xyz R1   (per plane)
-//   V(y) = Uz(y) + Uyz(y−1) + Uyz(y+1)
-//   Σ_j w_ij [ξ_j]^+ = w_x R1 + Uy(y−1) + Uy(y+1) + V(z−1) + V(z+1),
-// 14 operations a neuron instead of 26, on three rolling planes that stay in cache.
+// Box neighbourhood (r0 = 2 in cells). The lateral sum of eq. (2.7) splits by θ-plane into
+// two 9-point plane stencils of [ξ]^+,
+//   S_c(P)(i) = c0 P + c1 (P[x±1]) + c2 (P[y±1]) + c3 (P[x±1, y±1])   (sums over the ±),
+//   Σ_j w_ij [ξ_j]^+ = S_(0,wx,wy,wxy)(P_z) + V_(z−1) + V_(z+1),  V_z = S_(wz,wxz,wyz,wxyz)(P_z),
+// so each plane's V is computed once and used by both neighbours (three rolling planes per
+// thread). Loops run flat over whole padded rows, ghost columns included (no per-row
+// remainder): ghost results are reset afterwards, and the cells with masked (corner-cut)
+// connections are recomputed exactly from the connection lists.
 template <class T>
 std::size_t Network<T>::step_box(bool steady, bool count, T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
   const bool has_z = shape_.axes() == 3;
-  const std::int64_t s1 = pix_.stride(1), s2 = pix_.stride(2);
+  const std::int64_t s1 = pix_.stride(1), s2 = has_z ? pix_.stride(2) : 0;
   const std::int64_t plane = has_z ? s2 : static_cast<std::int64_t>(pix_.total());
-  const int e1 = pix_.extent(1);
-  const int pz = has_z ? 1 : 0;
-  std::size_t changed = 0;
-  // 3-D: each thread takes a block of θ-planes; 2-D: a block of rows of the one plane.
-  const int units = has_z ? n2 : n1;
+  const bool wrap_x = shape_.axis(0).periodic;
+  std::size_t changed_total = 0;
+  const int units = has_z ? n2 : n1;  // 3-D: blocks of θ-planes per thread; 2-D: blocks of rows
   const int threads = std::max(1, std::min(threads_, units));
-#pragma omp parallel num_threads(threads) reduction(+ : changed)
+  if (scratch_.size() < static_cast<std::size_t>(threads)) scratch_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) reduction(+ : changed_total)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const int ua = static_cast<int>(static_cast<std::int64_t>(units) * t / nt);
     const int ub = static_cast<int>(static_cast<std::int64_t>(units) * (t + 1) / nt);
     const int za = has_z ? ua : 0, zb = has_z ? ub : 1;
     const int ya = has_z ? 0 : ua, yb = has_z ? n1 : ub;
-    std::vector<T> uy(3 * plane), v(has_z ? 3 * plane : 0), uz(has_z ? plane : 0), uyz(has_z ? plane : 0);
-    std::vector<T> acc(static_cast<std::size_t>(n0));
+    // Flat range of a plane's rows [ya, yb): from (x=0, y=ya) to (x=n0−1, y=yb−1), padded.
+    const std::int64_t f0 = (ya + 1) * s1 + 1, fn = (yb - ya - 1) * s1 + n0;
+    // 3-D: V in three rolling slots, the in-plane part L in two; kept between steps (a
+    // fresh allocation per step costs page faults that were a third of the step time).
+    Scratch& sc = scratch_[static_cast<std::size_t>(t)];
+    if (has_z && sc.v.size() != 3 * static_cast<std::size_t>(plane)) {
+      sc.v.assign(3 * static_cast<std::size_t>(plane), T(0));
+      sc.l.assign(2 * static_cast<std::size_t>(plane), T(0));
+    }
+    std::vector<T>& vbuf = sc.v;
+    std::vector<T>& lbuf = sc.l;
+    // Rows per chunk: about 4096 neurons, at least one row.
+    const int chunk_rows = std::max(1, static_cast<int>(4096 / s1));
+    if (sc.acc.size() < static_cast<std::size_t>(chunk_rows * s1)) sc.acc.assign(static_cast<std::size_t>(chunk_rows * s1), T(0));
+    std::vector<T>& acc = sc.acc;
     const T wx = wx_, wy = wy_, wz = wz_, wxy = wxy_, wxz = wxz_, wyz = wyz_, wxyz = wxyz_;
-    // Fills the Uy and V slots of padded plane zp for the padded rows this thread needs.
-    auto compute_plane = [&](int zp) {
-      const int slot = zp % 3;
-      const T* P = pos_.data() + static_cast<std::int64_t>(zp) * (has_z ? s2 : 0);
-      T* __restrict UY = uy.data() + slot * plane;
-      for (int yp = ya; yp < yb + 2; ++yp) {
-        const std::int64_t o = yp * s1 + 1;  // first interior x
-        const T* __restrict p = P + o;
-        T* __restrict u = UY + o;
-        if (has_z) {
-          T* __restrict a = uz.data() + o;
-          T* __restrict b = uyz.data() + o;
+    std::int64_t changed = 0;
+    // Both plane stencils of padded plane zp from one read of its 3×3 windows: V into slot
+    // zp % 3 and, when the plane is one this thread updates, L into slot zp % 2.
+    auto stencils = [&](int zp, bool with_l) {
+      const T* __restrict p = pos_.data() + zp * s2 + f0;
+      T* __restrict ov = vbuf.data() + (zp % 3) * plane + f0;
+      if (!with_l) {
 #pragma omp simd
-          for (int x = 0; x < n0; ++x) {
-            const T r1 = p[x - 1] + p[x + 1];
-            u[x] = wy * p[x] + wxy * r1;
-            a[x] = wz * p[x] + wxz * r1;
-            b[x] = wyz * p[x] + wxyz * r1;
-          }
-        } else {
-#pragma omp simd
-          for (int x = 0; x < n0; ++x) u[x] = wy * p[x] + wxy * (p[x - 1] + p[x + 1]);
-        }
+        for (std::int64_t i = 0; i < fn; ++i)
+          ov[i] = wz * p[i] + wxz * (p[i - 1] + p[i + 1]) + wyz * (p[i - s1] + p[i + s1]) +
+                  wxyz * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
+        return;
       }
-      if (!has_z) return;
-      T* __restrict V = v.data() + slot * plane;
-      for (int yp = 1; yp + 1 < e1; ++yp) {
-        const std::int64_t o = yp * s1 + 1;
-        const T* __restrict a = uz.data() + o;
-        const T* __restrict b = uyz.data() + o;
-        T* __restrict out = V + o;
+      T* __restrict ol = lbuf.data() + (zp % 2) * plane + f0;
 #pragma omp simd
-        for (int x = 0; x < n0; ++x) out[x] = a[x] + b[x - s1] + b[x + s1];
+      for (std::int64_t i = 0; i < fn; ++i) {
+        const T ax = p[i - 1] + p[i + 1], ay = p[i - s1] + p[i + s1];
+        const T axy = (p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]);
+        ov[i] = wz * p[i] + wxz * ax + wyz * ay + wxyz * axy;
+        ol[i] = wx * ax + wy * ay + wxy * axy;
       }
     };
     if (za < zb && ya < yb) {
-      if (has_z) compute_plane(za);  // padded plane of interior z = za − 1
-      compute_plane(za + pz);
+      if (has_z) {
+        stencils(za, false);  // padded plane of interior z = za − 1 (a neighbour's plane)
+        stencils(za + 1, true);
+      }
       for (int z = za; z < zb; ++z) {
-        const int zp = z + pz;
-        if (has_z) compute_plane(zp + 1);
-        const T* UY = uy.data() + (zp % 3) * plane;
-        const T* VM = has_z ? v.data() + ((zp + 2) % 3) * plane : nullptr;
-        const T* VP = has_z ? v.data() + ((zp + 1) % 3) * plane : nullptr;
-        for (int y = ya; y < yb; ++y) {
-          const std::int64_t o = (y + 1) * s1 + 1;
-          const std::int64_t base = o + static_cast<std::int64_t>(zp) * (has_z ? s2 : 0);
-          const T* __restrict p = pos_.data() + base;
-          const T* __restrict u = UY + o;
-          T* __restrict a = acc.data();
-          const std::int64_t r = static_cast<std::int64_t>(z) * n1 + y;
-          // Rows without a masked (corner-cut) connection fuse the sum into the update;
-          // the others go through the row buffer so their irregular cells can be patched.
+        const int zp = z + (has_z ? 1 : 0);
+        if (has_z) stencils(zp + 1, z + 1 < zb);
+        const T* __restrict pz = pos_.data() + zp * s2;  // plane starts
+        const T* __restrict lz = has_z ? lbuf.data() + (zp % 2) * plane : nullptr;
+        const T* __restrict vmz = has_z ? vbuf.data() + ((zp + 2) % 3) * plane : nullptr;
+        const T* __restrict vpz = has_z ? vbuf.data() + ((zp + 1) % 3) * plane : nullptr;
+        // Chunks of rows: a chunk without masked connections fuses the lateral sum into the
+        // update; the others write it to a buffer, patch the masked cells, then update.
+        for (int cy = ya; cy < yb; cy += chunk_rows) {
+          const int cyb = std::min(yb, cy + chunk_rows);
+          const std::int64_t fs = (cy + 1) * s1 + 1, fl = (cyb - cy - 1) * s1 + n0;
+          const std::int64_t base = zp * s2 + fs;
+          const std::uint32_t e0 = row_irr_[static_cast<std::int64_t>(z) * n1 + cy];
+          const std::uint32_t e1 = row_irr_[static_cast<std::int64_t>(z) * n1 + cyb];
           auto run = [&](auto lateral) {
-            if (row_irr_[r] == row_irr_[r + 1]) return update(steady, count, base, lateral, h, tol);
+            if (e0 == e1) return update(steady, count, base, fl, lateral, h, tol);
+            T* __restrict a = acc.data();
 #pragma omp simd
-            for (int x = 0; x < n0; ++x) a[x] = lateral(x);
-            return patch_and_update(steady, count, r, base, a, h, tol);
+            for (std::int64_t i = 0; i < fl; ++i) a[i] = lateral(i);
+            for (auto e = e0; e < e1; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
+            return update(steady, count, base, fl, [a](std::int64_t i) { return a[i]; }, h, tol);
           };
           if (has_z) {
-            const T* __restrict vm = VM + o;
-            const T* __restrict vp = VP + o;
-            changed += run([=](int x) { return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1] + vm[x] + vp[x]; });
+            const T* __restrict l = lz + fs;
+            const T* __restrict vm = vmz + fs;
+            const T* __restrict vp = vpz + fs;
+            changed += static_cast<std::int64_t>(run([=](std::int64_t i) { return l[i] + (vm[i] + vp[i]); }));
           } else {
-            changed += run([=](int x) { return wx * (p[x - 1] + p[x + 1]) + u[x - s1] + u[x + s1]; });
+            const T* __restrict p = pz + fs;
+            changed += static_cast<std::int64_t>(run([=](std::int64_t i) {
+              return wx * (p[i - 1] + p[i + 1]) + wy * (p[i - s1] + p[i + s1]) +
+                     wxy * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
+            }));
+          }
+        }
+        // Ghost columns between the rows were computed too: their activity is kept at 0
+        // (periodic x ghosts are refreshed after the step), so they never count as changed.
+        for (int y = ya; y + 1 < yb; ++y) {
+          for (const std::int64_t g : {(y + 1) * s1 + n0 + 1, (y + 2) * s1}) {
+            const std::int64_t gi = zp * s2 + g;
+            if (count && changed_by(xi_[gi], T(0), tol)) --changed;
+            xi_[gi] = 0;
+            if (!wrap_x) pos_next_[gi] = 0;
           }
         }
       }
     }
+    changed_total += static_cast<std::size_t>(changed);
   }
-  return changed;
+  return changed_total;
 }
 
 template <class T>

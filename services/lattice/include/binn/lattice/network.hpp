@@ -82,9 +82,9 @@ class Network {
   void rebuild_irregular();
   std::size_t step_generic(bool steady, bool count, T h, T tol);
   std::size_t step_box(bool steady, bool count, T h, T tol);
-  std::size_t patch_and_update(bool steady, bool count, std::int64_t row, std::int64_t base, T* acc, T h, T tol);
+  T masked_lateral(std::uint32_t e) const;
   template <class Lateral>
-  std::size_t update(bool steady, bool count, std::int64_t base, Lateral&& lateral, T h, T tol);
+  std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
   void refresh_ghosts(std::vector<T>& buf) const;
   std::int64_t padded(std::size_t dense) const;
   bool connection_legal(std::int64_t pi, std::size_t k) const;
@@ -108,6 +108,10 @@ class Network {
   std::vector<std::uint16_t> irr_k_;
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
   int threads_{1};
+  struct Scratch {
+    std::vector<T> v, l, acc;
+  };
+  std::vector<Scratch> scratch_;  // per-thread planes of step_box
   // Box neighbourhood (all 3^F − 1 offsets, |d_a| <= 1): the separable kernel applies.
   bool box_{false};
   T wx_{0}, wy_{0}, wz_{0}, wxy_{0}, wxz_{0}, wyz_{0}, wxyz_{0};  // μ/d per set of moved axes
