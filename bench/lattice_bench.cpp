@@ -26,7 +26,7 @@ Shape shape_of(int kind) {
 template <class T>
 void BM_NeuronUpdates(benchmark::State& state) {
   const Shape s = shape_of(static_cast<int>(state.range(0)));
-  ShuntingParams p;
+  ModelParams p;
   if (s.axes() == 3) p.A = 50;  // sub-critical with 26 neighbours
   Network<T> net(s, p);
   net.set_threads(static_cast<int>(state.range(1)));

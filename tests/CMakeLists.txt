@@ -5,7 +5,7 @@ set(BINN_DATA_DIR ${PROJECT_SOURCE_DIR}/bench/data/movingai)
 add_executable(binn_unit_tests
   unit/shape_test.cpp
   unit/neighbourhood_test.cpp
-  unit/shunting_test.cpp
+  unit/model_test.cpp
   unit/network_test.cpp
   unit/planner_test.cpp
   unit/movingai_test.cpp
@@ -32,3 +32,9 @@ foreach(scen ${BINN_SCEN_FILES})
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/reach_check.cmake)
   set_tests_properties(reach.${name} PROPERTIES LABELS "unit;reach" TIMEOUT 1200)
 endforeach()
+
+# The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
+add_executable(binn_claims_tests claims/claims_test.cpp)
+target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
+binn_set_warnings(binn_claims_tests)
+gtest_discover_tests(binn_claims_tests PROPERTIES LABELS "unit;claims" DISCOVERY_TIMEOUT 60)

@@ -2,11 +2,12 @@
 add_library(binn_lattice
   src/shape.cpp
   src/neighbourhood.cpp
-  src/shunting.cpp
+  src/model.cpp
   src/network.cpp
   src/rkf45.cpp
   src/planner.cpp
   src/dijkstra.cpp
+  src/scene.cpp
 )
 add_library(binn::lattice ALIAS binn_lattice)
 target_include_directories(binn_lattice PUBLIC

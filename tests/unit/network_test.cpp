@@ -15,8 +15,8 @@ namespace {
 
 const Shape kCube({Axis{9, 1.0, false}, Axis{7, 1.0, false}, Axis{8, 0.785, true}});
 
-ShuntingParams cube_params() {
-  ShuntingParams p;
+ModelParams cube_params() {
+  ModelParams p;
   p.A = 50;  // sub-critical with 26 neighbours
   return p;
 }
@@ -29,7 +29,7 @@ std::vector<std::uint8_t> random_occupancy(const Shape& s, double density, unsig
   return occ;
 }
 
-std::vector<double> random_activity(const Shape& s, const ShuntingParams& p, unsigned seed) {
+std::vector<double> random_activity(const Shape& s, const ModelParams& p, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-p.D, p.B);
   std::vector<double> xi(s.cells());
@@ -64,7 +64,7 @@ TEST(Network, FastKernelMatchesNaiveEquationIn2DWithCornerMasks) {
   for (bool cut : {false, true}) {
     NeighbourhoodSpec spec;
     spec.corner_cutting = cut;
-    Network<double> net(s, ShuntingParams{}, spec);
+    Network<double> net(s, ModelParams{}, spec);
     net.set_obstacles(random_occupancy(s, 0.3, 11));
     net.set_obstacle({3, 3, 0}, false);
     net.set_target({3, 3, 0}, true);
@@ -74,7 +74,7 @@ TEST(Network, FastKernelMatchesNaiveEquationIn2DWithCornerMasks) {
 
 TEST(Network, SmallStepFollowsTheNaiveDerivative) {
   const Shape s = Shape::grid2d(12, 9);
-  Network<double> net(s, ShuntingParams{});
+  Network<double> net(s, ModelParams{});
   net.set_obstacles(random_occupancy(s, 0.2, 3));
   net.set_target({5, 5, 0}, true);
   const auto xi0 = random_activity(s, net.params(), 5);
@@ -115,7 +115,7 @@ TEST(Network, ActivityStaysInBoundsForAnyStep) {
 TEST(Network, DefaultIntegratorAgreesWithRkf45) {
   const auto g = test::u_trap();
   const Shape s = Shape::grid2d(g.w, g.h);
-  ShuntingParams p;  // A = 10, B = D = 1, μ = 1, E = 100 (fig. 2.1)
+  ModelParams p;  // A = 10, B = D = 1, μ = 1, E = 100 (fig. 2.1)
   double previous = 1.0;
   for (double h : {4e-3, 1e-3, 2.5e-4}) {
     Network<double> net(s, p);
@@ -137,7 +137,7 @@ TEST(Network, DefaultIntegratorAgreesWithRkf45) {
 
 TEST(Network, NextMoveTakesHighestLegalNeighbourAndBreaksTiesInOrder) {
   const Shape s = Shape::grid2d(5, 5);
-  Network<double> net(s, ShuntingParams{});
+  Network<double> net(s, ModelParams{});
   std::vector<double> xi(25, 0.5);
   xi[2 * 5 + 2] = 0.1;  // centre lower than every neighbour, all neighbours tie
   net.set_activity(xi);
@@ -164,8 +164,8 @@ TEST(Network, NextMoveWrapsAroundThePeriodicAxis) {
 TEST(Network, FloatAndDoubleAgreeNearTheTarget) {
   const auto g = test::u_trap();
   const Shape s = Shape::grid2d(g.w, g.h);
-  Network<float> nf(s, ShuntingParams{});
-  Network<double> nd(s, ShuntingParams{});
+  Network<float> nf(s, ModelParams{});
+  Network<double> nd(s, ModelParams{});
   nf.set_obstacles(g.blocked);
   nd.set_obstacles(g.blocked);
   nf.set_target({15, 27, 0}, true);
@@ -189,7 +189,7 @@ TEST(Network, ThreadsGiveBitIdenticalLandscapes) {
 }
 
 TEST(Network, RejectsBadArguments) {
-  Network<double> net(Shape::grid2d(4, 4), ShuntingParams{});
+  Network<double> net(Shape::grid2d(4, 4), ModelParams{});
   EXPECT_THROW(net.step(0.0), ParameterError);
   EXPECT_THROW(net.step(-1.0), ParameterError);
   EXPECT_THROW(net.set_threads(0), ParameterError);

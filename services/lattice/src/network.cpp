@@ -11,28 +11,40 @@
 namespace binn::lattice {
 
 template <class T>
-Network<T>::Network(const Shape& shape, const ShuntingParams& params, const NeighbourhoodSpec& spec)
+Network<T>::Network(const Shape& shape, const ModelParams& params, const NeighbourhoodSpec& spec)
     : shape_(shape), params_(params), nb_(shape, spec) {
-  params_.validate_gain(nb_.inverse_distance_sum(), nb_.size());
+  double d_min = std::numeric_limits<double>::infinity();
+  for (const auto& o : nb_.offsets()) d_min = std::min(d_min, o.distance);
+  params_.validate_gain(nb_.inverse_distance_sum(), nb_.size(), d_min);
   pix_ = Indexer(shape_, nb_.reach());
   dix_ = Indexer(shape_);
   for (const auto& o : nb_.offsets()) {
     off_.push_back(pix_.offset(o.delta));
-    w_.push_back(static_cast<T>(params_.mu / o.distance));  // eq. (2.6): w = μ/d
+    w_.push_back(static_cast<T>(connection_weight(params_, o.distance)));
   }
+  const Model m = params_.model;
+  has_neg_ = m == Model::ShuntingInhibitory || m == Model::AdditiveInhibitory || m == Model::Safety ||
+             m == Model::SafetyAdditive;
+  has_pos_ = m != Model::ShuntingInhibitory && m != Model::AdditiveInhibitory;
+  neg_threshold_ = (m == Model::Safety || m == Model::SafetyAdditive) ? T(params_.sigma) : T(0);
   const std::size_t n = pix_.total();
   xi_.assign(n, T(0));
   pos_.assign(n, T(0));
   pos_next_.assign(n, T(0));
+  if (has_neg_) {
+    neg_.assign(n, T(0));
+    neg_next_.assign(n, T(0));
+  }
   input_.assign(n, T(0));
   target_.assign(n, 0);
   blocked_.assign(n, 1);  // ghosts of non-periodic axes count as blocked
   for (std::size_t i = 0; i < dix_.total(); ++i) blocked_[padded(i)] = 0;
   refresh_ghosts(pos_);
+  if (has_neg_) init_neg();
   const auto reach = nb_.reach();
   const int F = shape_.axes();
-  box_ = (F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
-         (F == 3 && nb_.size() == 26 && reach[0] == 1 && reach[1] == 1 && reach[2] == 1);
+  box_ = m == Model::Shunting && ((F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
+         (F == 3 && nb_.size() == 26 && reach[0] == 1 && reach[1] == 1 && reach[2] == 1));
   if (box_) {
     auto w = [&](int bx, int by, int bz) {
       for (std::size_t k = 0; k < nb_.size(); ++k)
@@ -127,11 +139,25 @@ void Network<T>::rebuild_irregular() {
   irr_begin_.assign(1, 0);
   irr_k_.clear();
   const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+  // Only a cell with a blocked cell within one offset can have a masked connection (the cells
+  // between a cell and its neighbour lie inside the neighbourhood): mark those candidates first.
+  std::vector<std::uint8_t> cand(dix_.total(), 0);
+  if (!nb_.spec().corner_cutting) {
+    for (std::size_t i = 0; i < dix_.total(); ++i) {
+      if (!blocked_[padded(i)]) continue;
+      const Cell b = dix_.cell(static_cast<std::int64_t>(i));
+      for (const auto& o : nb_.offsets()) {
+        const Cell c = shifted(shape_, b, o.delta);
+        if (shape_.contains(c)) cand[dix_.index(c)] = 1;
+      }
+    }
+  }
   std::vector<std::uint16_t> legal;
   for (int z = 0; z < n2; ++z)
     for (int y = 0; y < n1; ++y) {
       row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(irr_cell_.size());
       for (int x = 0; x < n0; ++x) {
+        if (!cand[dix_.index({x, y, z})]) continue;
         const auto pi = pix_.index({x, y, z});
         legal.clear();
         for (std::size_t k = 0; k < nb_.size(); ++k)
@@ -148,22 +174,64 @@ void Network<T>::rebuild_irregular() {
 
 namespace {
 
-// One neuron of eq. (2.7) with the linearly-implicit update; Steady: h = ∞. Shared by the
-// vector loops and the scalar patch of masked cells so both compute the same expression.
-template <class T, bool Steady>
-inline T neuron(T I, T lateral, T xi, T A, T B, T D, T h) {
-  const T sp = std::max(I, T(0)) + lateral;  // [I]^+ + Σ w [ξ_j]^+
-  const T sm = std::max(-I, T(0));           // [I]^-
-  T v;
-  if constexpr (Steady) {
-    v = (B * sp - D * sm) / (A + sp + sm);  // equilibrium of eq. (2.7) for frozen inputs
-  } else {
-    // ξ' = (ξ + h(B S+ − D S−)) / (1 + h(A + S+ + S−)): backward Euler in ξ_i, eq. (2.7)
-    v = (xi + h * (B * sp - D * sm)) / (T(1) + h * (A + sp + sm));
+// The models' coefficients: dξ_i/dt = −a ξ_i + b for frozen neighbour signals, where
+// Ep = Σ w [ξ_j]^+ (max-lateral: max_j w [ξ_j]^+) and Nn = Σ w [ξ_j − σ]^− (σ = 0 for the
+// inhibitory variants, whose input is J = −I).
+template <class T>
+struct Coef {
+  T A, B, D, beta, gamma;
+};
+
+template <Model M, class T>
+inline void coefficients(T I, T Ep, T Nn, const Coef<T>& k, T& a, T& b) {
+  const T ip = std::max(I, T(0)), im = std::max(-I, T(0));  // [I]^+, [I]^−
+  if constexpr (M == Model::Shunting) {  // eq. (2.7)
+    const T sp = ip + Ep, sm = im;
+    a = k.A + sp + sm;
+    b = k.B * sp - k.D * sm;
+  } else if constexpr (M == Model::ShuntingInhibitory) {  // eq. (2.17): [J]^+ = [I]^−, [J]^− = [I]^+
+    const T sp = im, sm = ip + Nn;
+    a = k.A + sp + sm;
+    b = k.B * sp - k.D * sm;
+  } else if constexpr (M == Model::Additive) {  // eq. (2.23)
+    a = k.A;
+    b = I + Ep;
+  } else if constexpr (M == Model::AdditiveInhibitory) {  // eq. (2.28), J = −I, lateral −Σ w [ξ_j]^−
+    a = k.A;
+    b = -I - Nn;
+  } else if constexpr (M == Model::Safety) {  // eq. (3.4), v = β w (3.3)
+    const T sp = ip + Ep, sm = im + k.beta * Nn;
+    a = k.A + sp + sm;
+    b = k.B * sp - k.D * sm;
+  } else if constexpr (M == Model::SafetyAdditive) {  // eq. (3.11)
+    a = k.A;
+    b = I + Ep - k.beta * Nn;
+  } else if constexpr (M == Model::Glasius) {  // eq. (2.33): dz/dt = −z + g(I + Σ w z_j), g of (2.35)
+    const T u = I + Ep;
+    a = T(1);
+    b = u < T(0) ? T(0) : (u <= T(1) ? k.gamma * u : T(1));
+  } else {  // max-lateral: shunting external input, additive lateral max (docs/models.md)
+    a = k.A + ip + im;
+    b = k.B * ip - k.D * im + k.A * Ep;
   }
+}
+
+// The linearly-implicit (backward-Euler in ξ_i) update of dξ/dt = −aξ + b: a convex
+// combination of ξ_i and its equilibrium b/a, stable for every h > 0. Steady: h = ∞.
+template <class T, bool Steady>
+inline T advance(T a, T b, T xi, T h) {
+  const T v = Steady ? b / a : (xi + h * b) / (T(1) + h * a);
   // Subnormals are flushed to zero here, explicitly: they are ~100x slower to compute with
   // and carry no usable gradient (docs/numerics.md). Reach ends at the smallest normal.
   return std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
+}
+
+// One neuron of eq. (2.7), the default model (the fast box kernel's update).
+template <class T, bool Steady>
+inline T neuron(T I, T lateral, T xi, T A, T B, T D, T h) {
+  T a, b;
+  coefficients<Model::Shunting>(I, lateral, T(0), Coef<T>{A, B, D, T(0), T(0)}, a, b);
+  return advance<T, Steady>(a, b, xi, h);
 }
 
 template <class T>
@@ -209,30 +277,120 @@ T Network<T>::masked_lateral(std::uint32_t e) const {
   return s;
 }
 
-// Any neighbourhood: Σ_k w_k P[i + off_k], offset by offset over a row.
 template <class T>
-std::size_t Network<T>::step_generic(bool steady, bool count, T h, T tol) {
+T Network<T>::masked_max(std::uint32_t e) const {
+  const std::int64_t c = irr_cell_[e];
+  T s = 0;
+  for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s = std::max(s, w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]]);
+  return s;
+}
+
+template <class T>
+T Network<T>::masked_neg(std::uint32_t e) const {
+  const std::int64_t c = irr_cell_[e];
+  T s = 0;
+  for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * neg_[c + off_[irr_k_[q]]];
+  return s;
+}
+
+namespace {
+
+template <Model M, bool Steady, bool Count, class T>
+std::size_t update_row_model(int n0, const T* __restrict in, const T* __restrict ep, const T* __restrict nn,
+                             T* __restrict xi, T* __restrict pos, T* __restrict neg, const Coef<T>& k, T sigma,
+                             T h, T tol) {
+  std::size_t changed = 0;
+  for (int x = 0; x < n0; ++x) {
+    T a, b;
+    coefficients<M>(in[x], ep ? ep[x] : T(0), nn ? nn[x] : T(0), k, a, b);
+    const T v = advance<T, Steady>(a, b, xi[x], h);
+    if constexpr (Count) changed += changed_by(v, xi[x], tol) ? 1u : 0u;
+    xi[x] = v;
+    pos[x] = std::max(v, T(0));
+    if (neg) neg[x] = std::max(sigma - v, T(0));  // [ξ − σ]^−
+  }
+  return changed;
+}
+
+template <Model M, class T>
+std::size_t update_row_dispatch(bool steady, bool count, int n0, const T* in, const T* ep, const T* nn, T* xi,
+                                T* pos, T* neg, const Coef<T>& k, T sigma, T h, T tol) {
+  if (steady)
+    return count ? update_row_model<M, true, true>(n0, in, ep, nn, xi, pos, neg, k, sigma, h, tol)
+                 : update_row_model<M, true, false>(n0, in, ep, nn, xi, pos, neg, k, sigma, h, tol);
+  return count ? update_row_model<M, false, true>(n0, in, ep, nn, xi, pos, neg, k, sigma, h, tol)
+               : update_row_model<M, false, false>(n0, in, ep, nn, xi, pos, neg, k, sigma, h, tol);
+}
+
+}  // namespace
+
+// Every model but the default on any neighbourhood: the lateral signals of a row into row
+// buffers (sum, or max for max-lateral), masked cells patched, then the model's update.
+template <class T>
+std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1);
   const std::int64_t rows = static_cast<std::int64_t>(n1) * shape_.size(2);
   const std::size_t K = off_.size();
+  const Model model = params_.model;
+  const bool use_max = model == Model::MaxLateral;
+  const Coef<T> k{T(params_.A), T(params_.B), T(params_.D), T(params_.beta), T(params_.gamma)};
+  const T sigma = neg_threshold_;
   std::size_t changed = 0;
 #pragma omp parallel num_threads(threads_) reduction(+ : changed)
   {
-    std::vector<T> acc(static_cast<std::size_t>(n0));
+    std::vector<T> accp(has_pos_ ? static_cast<std::size_t>(n0) : 0), accn(has_neg_ ? static_cast<std::size_t>(n0) : 0);
 #pragma omp for schedule(static)
     for (std::int64_t r = 0; r < rows; ++r) {
       const int y = static_cast<int>(r % n1), z = static_cast<int>(r / n1);
       const std::int64_t base = pix_.index({0, y, z});
-      T* __restrict a = acc.data();
-      std::fill(a, a + n0, T(0));
-      for (std::size_t k = 0; k < K; ++k) {  // lateral sum Σ_j w_ij [ξ_j]^+ of eq. (2.7)
-        const T w = w_[k];
-        const T* __restrict src = pos_.data() + base + off_[k];
+      T* ep = has_pos_ ? accp.data() : nullptr;
+      T* nn = has_neg_ ? accn.data() : nullptr;
+      if (ep) {
+        std::fill(ep, ep + n0, T(0));
+        for (std::size_t q = 0; q < K; ++q) {
+          const T w = w_[q];
+          const T* __restrict src = pos_.data() + base + off_[q];
+          T* __restrict a = ep;
+          if (use_max) {
 #pragma omp simd
-        for (int x = 0; x < n0; ++x) a[x] += w * src[x];
+            for (int x = 0; x < n0; ++x) a[x] = std::max(a[x], w * src[x]);
+          } else {
+#pragma omp simd
+            for (int x = 0; x < n0; ++x) a[x] += w * src[x];
+          }
+        }
       }
-      for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
-      changed += update(steady, count, base, n0, [a](std::int64_t x) { return a[x]; }, h, tol);
+      if (nn) {
+        std::fill(nn, nn + n0, T(0));
+        for (std::size_t q = 0; q < K; ++q) {
+          const T w = w_[q];
+          const T* __restrict src = neg_.data() + base + off_[q];
+          T* __restrict a = nn;
+#pragma omp simd
+          for (int x = 0; x < n0; ++x) a[x] += w * src[x];
+        }
+      }
+      for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) {
+        const std::int64_t x = irr_cell_[e] - base;
+        if (ep) ep[x] = use_max ? masked_max(e) : masked_lateral(e);
+        if (nn) nn[x] = masked_neg(e);
+      }
+      const T* in = input_.data() + base;
+      T* xi = xi_.data() + base;
+      T* pn = pos_next_.data() + base;
+      T* ng = has_neg_ ? neg_next_.data() + base : nullptr;
+      std::size_t c = 0;
+      switch (model) {
+        case Model::Shunting: c = update_row_dispatch<Model::Shunting>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::ShuntingInhibitory: c = update_row_dispatch<Model::ShuntingInhibitory>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::Additive: c = update_row_dispatch<Model::Additive>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::AdditiveInhibitory: c = update_row_dispatch<Model::AdditiveInhibitory>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::Safety: c = update_row_dispatch<Model::Safety>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::SafetyAdditive: c = update_row_dispatch<Model::SafetyAdditive>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::Glasius: c = update_row_dispatch<Model::Glasius>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::MaxLateral: c = update_row_dispatch<Model::MaxLateral>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+      }
+      changed += c;
     }
   }
   return changed;
@@ -368,29 +526,79 @@ std::size_t Network<T>::step(double h, double rel_tol) {
   const T hh = steady ? T(0) : T(h);
   const T tol = T(std::max(rel_tol, 0.0));
   const bool count = rel_tol >= 0.0;
-  const std::size_t changed = box_ ? step_box(steady, count, hh, tol) : step_generic(steady, count, hh, tol);
+  const std::size_t changed = box_ ? step_box(steady, count, hh, tol) : step_models(steady, count, hh, tol);
   refresh_ghosts(pos_next_);
   pos_.swap(pos_next_);
+  if (has_neg_) {
+    refresh_ghosts(neg_next_);
+    neg_.swap(neg_next_);
+  }
   return changed;
 }
 
 template <class T>
+double Network<T>::gain() const {
+  double d_min = std::numeric_limits<double>::infinity();
+  for (const auto& o : nb_.offsets()) d_min = std::min(d_min, o.distance);
+  return params_.gain(nb_.inverse_distance_sum(), nb_.size(), d_min);
+}
+
+template <class T>
+void Network<T>::init_neg() {
+  for (std::size_t i = 0; i < dix_.total(); ++i) {
+    const auto p = padded(i);
+    neg_[p] = std::max(neg_threshold_ - xi_[p], T(0));
+  }
+  refresh_ghosts(neg_);
+}
+
+// The equations as printed, cell by cell with explicit coordinates: the naive reference for
+// the kernels (which use the a, b form) and RKF45's right-hand side.
+template <class T>
 void Network<T>::derivative(std::span<const double> xi, std::span<double> dxi) const {
   BINN_ASSERT(xi.size() == dix_.total() && dxi.size() == dix_.total());
-  const double A = params_.A, B = params_.B, D = params_.D;
+  const ModelParams& P = params_;
+  const double A = P.A, B = P.B, D = P.D;
+  const double sigma = static_cast<double>(neg_threshold_);
+  auto plus = [](double a) { return std::max(a, 0.0); };
+  auto minus = [](double a) { return std::max(-a, 0.0); };
   for (std::size_t i = 0; i < dix_.total(); ++i) {
     const Cell c = dix_.cell(static_cast<std::int64_t>(i));
     const auto pi = pix_.index(c);
     const double I = static_cast<double>(input_[pi]);
-    double lateral = 0.0;
+    double ep = 0.0, en = 0.0, emax = 0.0;  // Σ w [ξ_j]^+, Σ w [ξ_j − σ]^−, max w [ξ_j]^+
     for (std::size_t k = 0; k < nb_.size(); ++k) {
       const Cell j = shifted(shape_, c, nb_.offsets()[k].delta);
       if (!shape_.contains(j) || !connection_legal(pi, k)) continue;
-      lateral += params_.mu / nb_.offsets()[k].distance * std::max(xi[dix_.index(j)], 0.0);
+      const double w = connection_weight(P, nb_.offsets()[k].distance);
+      const double x = xi[dix_.index(j)];
+      ep += w * plus(x);
+      en += w * minus(x - sigma);
+      emax = std::max(emax, w * plus(x));
     }
     const double x = xi[i];
-    // eq. (2.7)
-    dxi[i] = -A * x + (B - x) * (std::max(I, 0.0) + lateral) - (D + x) * std::max(-I, 0.0);
+    double d = 0.0;
+    switch (P.model) {
+      case Model::Shunting: d = -A * x + (B - x) * (plus(I) + ep) - (D + x) * minus(I); break;  // (2.7)
+      case Model::ShuntingInhibitory: {  // (2.17), J = −I
+        const double J = -I;
+        d = -A * x + (B - x) * plus(J) - (D + x) * (minus(J) + en);
+        break;
+      }
+      case Model::Additive: d = -A * x + I + ep; break;           // (2.23)
+      case Model::AdditiveInhibitory: d = -A * x - I - en; break;  // (2.28), lateral sign as in docs/models.md
+      case Model::Safety:                                          // (3.4), v = β w (3.3)
+        d = -A * x + (B - x) * (plus(I) + ep) - (D + x) * (minus(I) + P.beta * en);
+        break;
+      case Model::SafetyAdditive: d = -A * x + I + ep - P.beta * en; break;  // (3.11)
+      case Model::Glasius: {  // (2.33) with g of (2.35)
+        const double u = I + ep;
+        d = -x + (u < 0 ? 0.0 : (u <= 1 ? P.gamma * u : 1.0));
+        break;
+      }
+      case Model::MaxLateral: d = -A * x + (B - x) * plus(I) - (D + x) * minus(I) + A * emax; break;
+    }
+    dxi[i] = d;
   }
 }
 
@@ -404,18 +612,21 @@ std::vector<double> Network<T>::activity() const {
 template <class T>
 void Network<T>::set_activity(std::span<const double> xi) {
   if (xi.size() != dix_.total()) throw ParameterError("activity: wrong number of cells");
+  const bool clamp = bounded(params_.model);
   for (std::size_t i = 0; i < xi.size(); ++i) {
-    const T v = T(std::clamp(xi[i], -params_.D, params_.B));
+    const T v = T(clamp ? std::clamp(xi[i], -params_.D, params_.B) : xi[i]);
     xi_[padded(i)] = v;
     pos_[padded(i)] = std::max(v, T(0));
   }
   refresh_ghosts(pos_);
+  if (has_neg_) init_neg();
 }
 
 template <class T>
 void Network<T>::reset() {
   std::fill(xi_.begin(), xi_.end(), T(0));
   std::fill(pos_.begin(), pos_.end(), T(0));
+  if (has_neg_) init_neg();
 }
 
 template <class T>
@@ -429,18 +640,23 @@ bool Network<T>::legal_move(const Cell& c, std::size_t k) const {
 
 template <class T>
 Move Network<T>::next_move(const Cell& c) const {
+  const bool down = descends(params_.model);                      // eq. (2.18)
+  const bool weighted = params_.model == Model::MaxLateral;       // max_j w_ij ξ_j
   Move best{c, -1};
-  T best_v = T(0);
+  T best_v = T(0), best_score = T(0);
   for (std::size_t k = 0; k < nb_.size(); ++k) {
     if (!legal_move(c, k)) continue;
     const Cell j = shifted(shape_, c, nb_.offsets()[k].delta);
     const T v = xi_[pix_.index(j)];
-    if (best.offset < 0 || v > best_v) {  // strict: ties keep the earlier offset
+    const T score = down ? -v : (weighted ? w_[k] * v : v);
+    if (best.offset < 0 || score > best_score) {  // strict: ties keep the earlier offset
       best = {j, static_cast<int>(k)};
       best_v = v;
+      best_score = score;
     }
   }
-  if (best.offset < 0 || !(best_v > xi_[pix_.index(c)])) return {c, -1};  // eq. (2.8), stay
+  const T here = xi_[pix_.index(c)];
+  if (best.offset < 0 || !(down ? best_v < here : best_v > here)) return {c, -1};  // eq. (2.8), stay
   return best;
 }
 

@@ -7,7 +7,7 @@
 namespace binn::lattice {
 
 /// Thrown when a parameter or an argument is outside its allowed range.
-/// The message names the field and the range, e.g. "shunting.A = -1: must be > 0".
+/// The message names the field and the range, e.g. "model.A = -1: must be in (0, 1e+06]".
 class ParameterError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;

@@ -8,7 +8,7 @@
 
 #include "binn/lattice/neighbourhood.hpp"
 #include "binn/lattice/shape.hpp"
-#include "binn/lattice/shunting.hpp"
+#include "binn/lattice/model.hpp"
 
 namespace binn::lattice {
 
@@ -32,13 +32,13 @@ template <class T>
 class Network {
  public:
   /// @throws ParameterError when parameters are invalid or the gain is super-critical.
-  Network(const Shape& shape, const ShuntingParams& params, const NeighbourhoodSpec& spec = {});
+  Network(const Shape& shape, const ModelParams& params, const NeighbourhoodSpec& spec = {});
 
   const Shape& shape() const { return shape_; }
   const Neighbourhood& neighbourhood() const { return nb_; }
-  const ShuntingParams& params() const { return params_; }
-  /// Gain of the linearised far field, B·μ·Σ(1/d)/A.
-  double gain() const { return params_.gain(nb_.inverse_distance_sum()); }
+  const ModelParams& params() const { return params_; }
+  /// Gain of the linearised far field (ModelParams::gain).
+  double gain() const;
 
   // --- external input, eq. (2.4) --------------------------------------------------
   /// Marks every cell from a dense occupancy array (Indexer order, pad 0; non-zero = obstacle).
@@ -60,7 +60,7 @@ class Network {
   void set_threads(int n);
   int threads() const { return threads_; }
 
-  /// Right-hand side of eq. (2.7) for a dense activity vector, computed cell by cell with
+  /// Right-hand side of the model's equation for a dense activity vector, computed cell by cell with
   /// explicit coordinates (the naive reference for the fast kernel, and RKF45's f).
   void derivative(std::span<const double> xi, std::span<double> dxi) const;
 
@@ -76,11 +76,16 @@ class Network {
   bool legal_move(const Cell& c, std::size_t k) const;
   /// Next-move rule, eq. (2.8): the legal neighbour of highest activity; ties go to the
   /// first in Neighbourhood order; stay when no legal neighbour is higher than c itself.
+  /// Inhibitory variants descend instead, eq. (2.18). Max-lateral takes the neighbour whose
+  /// connection delivers the strongest input, max_j w_ij ξ_j (docs/models.md), if it is higher.
   Move next_move(const Cell& c) const;
 
  private:
   void rebuild_irregular();
-  std::size_t step_generic(bool steady, bool count, T h, T tol);
+  std::size_t step_models(bool steady, bool count, T h, T tol);
+  T masked_max(std::uint32_t e) const;
+  T masked_neg(std::uint32_t e) const;
+  void init_neg();
   std::size_t step_box(bool steady, bool count, T h, T tol);
   T masked_lateral(std::uint32_t e) const;
   template <class Lateral>
@@ -90,7 +95,7 @@ class Network {
   bool connection_legal(std::int64_t pi, std::size_t k) const;
 
   Shape shape_;
-  ShuntingParams params_;
+  ModelParams params_;
   Neighbourhood nb_;
   Indexer pix_;                     // padded indexer
   Indexer dix_;                     // dense indexer
@@ -98,6 +103,9 @@ class Network {
   std::vector<T> w_;                // μ/d per offset, eq. (2.6)
   std::vector<T> xi_;               // activity ξ
   std::vector<T> pos_, pos_next_;   // [ξ]^+ (read by the lateral sum), double-buffered
+  std::vector<T> neg_, neg_next_;   // [ξ − σ]^− (inhibitory channel), double-buffered; empty if unused
+  bool has_pos_{true}, has_neg_{false};
+  T neg_threshold_{0};              // σ of eq. (3.4); 0 for the inhibitory variants
   std::vector<T> input_;            // I of eq. (2.4)
   std::vector<std::uint8_t> blocked_, target_;  // padded; non-periodic ghosts are blocked
   // Cells whose connections are not all legal (corner cutting): CSR of legal offsets,

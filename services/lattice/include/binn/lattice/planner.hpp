@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "binn/lattice/neighbourhood.hpp"
-#include "binn/lattice/shunting.hpp"
+#include "binn/lattice/model.hpp"
 
 namespace binn::lattice {
 
@@ -19,7 +19,7 @@ const char* to_string(Precision p);
 Precision precision_from_string(const std::string& s);
 
 struct PlanOptions {
-  ShuntingParams model{};
+  ModelParams model{};
   NeighbourhoodSpec neighbourhood{};
   Precision precision{Precision::Double};  ///< docs/numerics.md: float underflows past ~60 cells
   /// The landscape is settled when no neuron changes by more than tolerance·|ξ| in one

@@ -1,4 +1,4 @@
-#include "binn/lattice/shunting.hpp"
+#include "binn/lattice/model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +13,12 @@ namespace {
 const Shape kCube({Axis{10, 1.0, false}, Axis{10, 1.0, false}, Axis{24, 0.2618, true}});
 
 TEST(Shunting, ThesisChapter2ParametersAreSubcriticalIn2D) {
-  const Network<double> net(Shape::grid2d(10, 10), ShuntingParams{});
+  const Network<double> net(Shape::grid2d(10, 10), ModelParams{});
   EXPECT_NEAR(net.gain(), 0.6828, 1e-4);
 }
 
 TEST(Shunting, ThesisChapter4ParametersAreRefusedAsSupercritical) {
-  ShuntingParams p;  // A = 10, μ = 1 with 26 neighbours: g ≈ 1.91
+  ModelParams p;  // A = 10, μ = 1 with 26 neighbours: g ≈ 1.91
   try {
     Network<double> net(kCube, p);
     FAIL() << "super-critical gain accepted";
@@ -36,16 +36,16 @@ TEST(Shunting, ThesisChapter4ParametersAreRefusedAsSupercritical) {
 }
 
 TEST(Shunting, GainExactlyOneIsRefused) {
-  ShuntingParams p;
+  ModelParams p;
   p.A = 4.0 + 4.0 / std::sqrt(2.0);
   EXPECT_THROW(Network<double>(Shape::grid2d(5, 5), p), ParameterError);
 }
 
 TEST(Shunting, ValidationNamesEachField) {
-  const char* names[] = {"shunting.A = -1", "shunting.B = 0", "shunting.D = nan", "shunting.E = -5",
-                         "shunting.mu = 0"};
+  const char* names[] = {"model.A = -1", "model.B = 0", "model.D = nan", "model.E = -5",
+                         "model.mu = 0"};
   for (int i = 0; i < 5; ++i) {
-    ShuntingParams p;
+    ModelParams p;
     if (i == 0) p.A = -1;
     if (i == 1) p.B = 0;
     if (i == 2) p.D = std::nan("");

@@ -1,0 +1,133 @@
+#pragma once
+/// Dynamic planning: the loop a robot runs (integrate the lattice continuously, move one cell
+/// per 1/v time units), and a scripted-scene driver that moves targets and obstacles along
+/// routes for it. binn-robot calls DynamicPlanner with inputs from DDS; tests and `binn`
+/// call run_scene() with a Scene. No DDS, no physics.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "binn/lattice/model.hpp"
+#include "binn/lattice/network.hpp"
+#include "binn/lattice/neighbourhood.hpp"
+#include "binn/lattice/shape.hpp"
+
+namespace binn::lattice {
+
+/// The planning loop of one robot over a lattice whose inputs change while it runs.
+class DynamicPlanner {
+ public:
+  /// @throws ParameterError for invalid parameters (including a super-critical gain).
+  DynamicPlanner(const Shape& shape, const ModelParams& model, const NeighbourhoodSpec& nb = {}, int threads = 1);
+
+  /// Replaces the obstacle set (dense occupancy, Indexer order; non-zero = blocked). Only the
+  /// cells that changed touch the network.
+  void set_blocked(std::span<const std::uint8_t> blocked);
+  /// Replaces the target set.
+  void set_targets(std::span<const Cell> targets);
+  /// Integrates the network for `duration` time units in steps of at most max_step.
+  void integrate(double duration, double max_step);
+  /// The next cell for a robot at `at`: eq. (2.8) (or the model's variant).
+  Move next_move(const Cell& at) const { return net_.next_move(at); }
+
+  const Network<double>& network() const { return net_; }
+  Network<double>& network() { return net_; }
+  const std::vector<std::uint8_t>& blocked() const { return blocked_; }
+
+ private:
+  Network<double> net_;
+  std::vector<std::uint8_t> blocked_;
+  std::vector<Cell> targets_;
+};
+
+/// A piecewise-linear route through waypoints (lattice coordinates, cells) at a speed in
+/// cells per time unit, starting after a delay.
+struct Route {
+  enum class Mode { Once, Loop, BackAndForth };
+  std::vector<std::array<double, 3>> points;  ///< at least one; one point = standing still
+  double speed{0.0};                          ///< cells per time unit, >= 0
+  double delay{0.0};                          ///< time spent at the first point before moving
+  Mode mode{Mode::Once};                      ///< Once: stop at the end
+
+  /// Position at time t (continuous).
+  std::array<double, 3> at(double t) const;
+  /// The cell at time t: the position rounded to the nearest cell.
+  Cell cell_at(double t) const;
+  /// Time at which a Once route arrives at its last point.
+  double end_time() const;
+};
+
+/// A rigid set of cells moved along a route: cells are offsets from the route's position.
+struct MovingObstacle {
+  std::vector<Cell> cells;
+  Route route;
+};
+
+struct SceneTarget {
+  std::string id;
+  Route route;
+  double vanish_at{std::numeric_limits<double>::infinity()};  ///< leaves the scene at this time
+  bool vanish_when_caught{true};
+};
+
+struct SceneRobot {
+  Cell start{};
+  double speed{10.0};  ///< cells (moves) per time unit
+};
+
+struct Scene {
+  Shape shape{Shape::grid2d(30, 30)};
+  std::vector<Cell> static_obstacles;
+  std::vector<MovingObstacle> moving_obstacles;
+  std::vector<SceneTarget> targets;
+  SceneRobot robot;
+  ModelParams model{};
+  NeighbourhoodSpec neighbourhood{};
+  double dt{1e-3};       ///< integration step (time units)
+  double duration{10.0}; ///< the run ends here at the latest
+  bool stop_when_all_caught{true};
+  /// A target is caught when it is within this distance (cells, Euclidean) of the robot. 1 =
+  /// the same or an edge-adjacent cell, so a robot and a target that meet head-on cannot jump
+  /// past each other between two moves; 0 = the same cell only.
+  double catch_distance{1.0};
+
+  /// @throws ParameterError naming what is wrong (robot outside the lattice, bad speed...).
+  void validate() const;
+};
+
+struct TimedCell {
+  double t{0.0};
+  Cell cell{};
+  double clearance{0.0};  ///< robot points: distance to the nearest obstacle cell at that time
+};
+
+struct SceneResult {
+  std::vector<TimedCell> robot;                 ///< start, then every executed move
+  std::vector<std::vector<TimedCell>> targets;  ///< per target: every cell change while present
+  int steps{0};                                 ///< moves executed
+  double length{0.0};                           ///< Σ metric length of the moves
+  std::vector<int> caught;                      ///< per target: -1, or the index into robot of the catch
+  std::vector<double> catch_time;               ///< per target: time of the catch (inf if not caught)
+  int collisions{0};                            ///< times the robot's cell became an obstacle
+  double end_time{0.0};
+  double min_clearance{std::numeric_limits<double>::infinity()};  ///< min distance robot → obstacle cell
+  bool all_caught() const;
+  /// Mean clearance over the robot's points (the start and every move).
+  double mean_clearance() const;
+};
+
+/// Runs a scene: at each dt the targets and obstacles take their scripted positions, the
+/// network integrates, and every 1/v the robot takes the next move. A target is caught when
+/// it is within Scene::catch_distance of the robot.
+/// @throws ParameterError from Scene::validate().
+SceneResult run_scene(const Scene& scene);
+
+/// Distance (lattice metric) from c to the nearest blocked cell in a dense occupancy array;
+/// infinity when there is none.
+double clearance(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& c);
+
+}  // namespace binn::lattice

@@ -1,0 +1,278 @@
+#include "binn/lattice/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "binn/lattice/error.hpp"
+
+namespace binn::lattice {
+
+// --- DynamicPlanner -------------------------------------------------------------------------
+
+DynamicPlanner::DynamicPlanner(const Shape& shape, const ModelParams& model, const NeighbourhoodSpec& nb, int threads)
+    : net_(shape, model, nb), blocked_(shape.cells(), 0) {
+  net_.set_threads(threads);
+}
+
+void DynamicPlanner::set_blocked(std::span<const std::uint8_t> blocked) {
+  if (blocked.size() != blocked_.size())
+    throw ParameterError("obstacles: " + std::to_string(blocked.size()) + " cells given, lattice has " +
+                         std::to_string(blocked_.size()));
+  const Indexer ix(net_.shape());
+  for (std::size_t i = 0; i < blocked.size(); ++i) {
+    const std::uint8_t b = blocked[i] ? 1 : 0;
+    if (b == blocked_[i]) continue;
+    blocked_[i] = b;
+    net_.set_obstacle(ix.cell(static_cast<std::int64_t>(i)), b != 0);
+  }
+}
+
+void DynamicPlanner::set_targets(std::span<const Cell> targets) {
+  for (const auto& c : targets_)
+    if (std::find(targets.begin(), targets.end(), c) == targets.end()) net_.set_target(c, false);
+  for (const auto& c : targets)
+    if (std::find(targets_.begin(), targets_.end(), c) == targets_.end()) net_.set_target(c, true);
+  targets_.assign(targets.begin(), targets.end());
+}
+
+void DynamicPlanner::integrate(double duration, double max_step) {
+  if (!(max_step > 0.0)) throw ParameterError("integration step must be > 0");
+  while (duration > 1e-12) {
+    const double h = std::min(duration, max_step);
+    net_.step(h);
+    duration -= h;
+  }
+}
+
+// --- Route ---------------------------------------------------------------------------------
+
+namespace {
+
+double seg_len(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+}
+
+double route_length(const Route& r) {
+  double L = 0;
+  for (std::size_t i = 1; i < r.points.size(); ++i) L += seg_len(r.points[i - 1], r.points[i]);
+  return L;
+}
+
+// Position at arc length s along the open polyline (clamped to [0, L]).
+std::array<double, 3> along(const Route& r, double s) {
+  for (std::size_t i = 1; i < r.points.size(); ++i) {
+    const double l = seg_len(r.points[i - 1], r.points[i]);
+    if (s <= l && l > 0) {
+      const double f = s / l;
+      std::array<double, 3> p{};
+      for (int a = 0; a < 3; ++a) p[a] = r.points[i - 1][a] + f * (r.points[i][a] - r.points[i - 1][a]);
+      return p;
+    }
+    s -= l;
+  }
+  return r.points.back();
+}
+
+}  // namespace
+
+std::array<double, 3> Route::at(double t) const {
+  BINN_ASSERT(!points.empty());
+  const double L = route_length(*this);
+  if (points.size() == 1 || L <= 0 || speed <= 0 || t <= delay) return points.front();
+  double s = (t - delay) * speed;
+  switch (mode) {
+    case Mode::Once: s = std::min(s, L); break;
+    case Mode::Loop: {
+      // A loop closes back to the first point.
+      const double closing = seg_len(points.back(), points.front());
+      const double P = L + closing;
+      s = std::fmod(s, P);
+      if (s > L) {
+        const double f = closing > 0 ? (s - L) / closing : 0.0;
+        std::array<double, 3> p{};
+        for (int a = 0; a < 3; ++a) p[a] = points.back()[a] + f * (points.front()[a] - points.back()[a]);
+        return p;
+      }
+      break;
+    }
+    case Mode::BackAndForth: {
+      s = std::fmod(s, 2 * L);
+      if (s > L) s = 2 * L - s;
+      break;
+    }
+  }
+  return along(*this, s);
+}
+
+Cell Route::cell_at(double t) const {
+  const auto p = at(t);
+  return {static_cast<int>(std::lround(p[0])), static_cast<int>(std::lround(p[1])), static_cast<int>(std::lround(p[2]))};
+}
+
+double Route::end_time() const {
+  if (points.size() < 2 || speed <= 0) return delay;
+  return delay + route_length(*this) / speed;
+}
+
+// --- Scene ---------------------------------------------------------------------------------
+
+namespace {
+
+std::string cell_text(const Cell& c, int axes) {
+  std::ostringstream s;
+  s << '(';
+  for (int a = 0; a < axes; ++a) s << (a ? "," : "") << c[a];
+  s << ')';
+  return s.str();
+}
+
+void check_route(const Route& r, const std::string& what) {
+  if (r.points.empty()) throw ParameterError(what + ": route has no points");
+  if (!(std::isfinite(r.speed) && r.speed >= 0)) throw ParameterError(what + ": speed must be >= 0");
+  if (!(std::isfinite(r.delay) && r.delay >= 0)) throw ParameterError(what + ": delay must be >= 0");
+}
+
+}  // namespace
+
+void Scene::validate() const {
+  model.validate();
+  const int F = shape.axes();
+  if (!shape.contains(robot.start))
+    throw ParameterError("robot start " + cell_text(robot.start, F) + " is outside the " + shape.describe() + " lattice");
+  if (!(std::isfinite(robot.speed) && robot.speed > 0)) throw ParameterError("robot speed must be > 0");
+  if (!(dt > 0 && dt <= 1.0)) throw ParameterError("dt must be in (0, 1]");
+  if (!(duration > 0 && std::isfinite(duration))) throw ParameterError("duration must be > 0");
+  if (!(catch_distance >= 0 && std::isfinite(catch_distance))) throw ParameterError("catch distance must be >= 0");
+  for (const auto& c : static_obstacles)
+    if (!shape.contains(c)) throw ParameterError("static obstacle " + cell_text(c, F) + " is outside the lattice");
+  for (std::size_t i = 0; i < moving_obstacles.size(); ++i)
+    check_route(moving_obstacles[i].route, "moving obstacle " + std::to_string(i));
+  for (std::size_t i = 0; i < targets.size(); ++i) check_route(targets[i].route, "target " + std::to_string(i));
+  if (targets.empty()) throw ParameterError("scene has no target");
+  if (std::find(static_obstacles.begin(), static_obstacles.end(), robot.start) != static_obstacles.end())
+    throw ParameterError("robot start " + cell_text(robot.start, F) + " is inside an obstacle");
+}
+
+double SceneResult::mean_clearance() const {
+  double s = 0;
+  for (const auto& p : robot) s += p.clearance;
+  return robot.empty() ? 0.0 : s / static_cast<double>(robot.size());
+}
+
+bool SceneResult::all_caught() const {
+  return std::all_of(caught.begin(), caught.end(), [](int c) { return c >= 0; });
+}
+
+double clearance(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& c) {
+  const Indexer ix(shape);
+  const int F = shape.axes();
+  double best = std::numeric_limits<double>::infinity();
+  int maxr = 0;
+  for (int a = 0; a < F; ++a) maxr = std::max(maxr, shape.size(a));
+  for (int r = 0; r <= maxr; ++r) {
+    if (best <= r * 1.0) break;  // every cell of a larger ring is at least r away (unit cells)
+    // Cells of the box ring at Chebyshev radius r.
+    const int zr = F > 2 ? r : 0;
+    for (int dz = -zr; dz <= zr; ++dz)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
+          const Cell q = shape.wrap({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (!shape.contains(q) || !blocked[ix.index(q)]) continue;
+          double d2 = 0;
+          const int dd[3] = {dx, dy, dz};
+          for (int a = 0; a < F; ++a) d2 += dd[a] * dd[a];
+          best = std::min(best, std::sqrt(d2));
+        }
+  }
+  return best;
+}
+
+SceneResult run_scene(const Scene& sc) {
+  sc.validate();
+  const Shape& shape = sc.shape;
+  const Indexer ix(shape);
+  DynamicPlanner planner(shape, sc.model, sc.neighbourhood);
+  std::vector<std::uint8_t> fixed(shape.cells(), 0), now(shape.cells(), 0);
+  for (const auto& c : sc.static_obstacles) fixed[ix.index(c)] = 1;
+
+  SceneResult res;
+  const std::size_t nt = sc.targets.size();
+  res.targets.resize(nt);
+  res.caught.assign(nt, -1);
+  res.catch_time.assign(nt, std::numeric_limits<double>::infinity());
+  std::vector<bool> present(nt, true);
+
+  Cell robot = sc.robot.start;
+  // Static ∪ moving obstacles at time t.
+  auto occupancy_at = [&](double t, std::vector<std::uint8_t>& out) {
+    out = fixed;
+    for (const auto& mo : sc.moving_obstacles) {
+      const Cell o = mo.route.cell_at(t);
+      for (const auto& d : mo.cells) {
+        const Cell c = shape.wrap({o[0] + d[0], o[1] + d[1], o[2] + d[2]});
+        if (shape.contains(c)) out[ix.index(c)] = 1;
+      }
+    }
+  };
+  occupancy_at(0.0, now);
+  if (now[ix.index(robot)]) throw ParameterError("robot start is inside an obstacle at t = 0");
+  res.robot.push_back({0.0, robot, clearance(shape, now, robot)});
+  const double move_period = 1.0 / sc.robot.speed;
+  double next_move = move_period;
+  bool in_obstacle = false;
+  const long total_steps = std::lround(sc.duration / sc.dt);
+
+  for (long k = 0; k <= total_steps; ++k) {
+    const double t = static_cast<double>(k) * sc.dt;
+    // The scene at time t: obstacles, present targets.
+    occupancy_at(t, now);
+    std::vector<Cell> tcells;
+    for (std::size_t i = 0; i < nt; ++i) {
+      if (present[i] && t >= sc.targets[i].vanish_at) present[i] = false;
+      if (!present[i]) continue;
+      const Cell c = shape.wrap(sc.targets[i].route.cell_at(t));
+      if (!shape.contains(c)) continue;
+      if (res.targets[i].empty() || res.targets[i].back().cell != c) res.targets[i].push_back({t, c});
+      tcells.push_back(c);
+    }
+    planner.set_blocked(now);
+    planner.set_targets(tcells);
+
+    // The robot moves every 1/v.
+    if (t + 1e-9 >= next_move) {
+      next_move += move_period;
+      const Move m = planner.next_move(robot);
+      if (!m.stay()) {
+        robot = m.to;
+        ++res.steps;
+        res.length += planner.network().neighbourhood().offsets()[m.offset].distance;
+        res.robot.push_back({t, robot, clearance(shape, now, robot)});
+      }
+    }
+    // Collisions: the robot's cell became (or was moved into) an obstacle.
+    const bool hit = now[ix.index(robot)] != 0;
+    if (hit && !in_obstacle) ++res.collisions;
+    in_obstacle = hit;
+    if (!res.robot.empty()) res.min_clearance = std::min(res.min_clearance, res.robot.back().clearance);
+    // Catches.
+    for (std::size_t i = 0; i < nt; ++i) {
+      if (!present[i] || res.caught[i] >= 0) continue;
+      const Cell tc = shape.wrap(sc.targets[i].route.cell_at(t));
+      double d2 = 0;
+      for (int a = 0; a < shape.axes(); ++a) d2 += double(tc[a] - robot[a]) * double(tc[a] - robot[a]);
+      if (d2 <= sc.catch_distance * sc.catch_distance + 1e-9) {
+        res.caught[i] = static_cast<int>(res.robot.size()) - 1;
+        res.catch_time[i] = t;
+        if (sc.targets[i].vanish_when_caught) present[i] = false;
+      }
+    }
+    res.end_time = t;
+    if (sc.stop_when_all_caught && res.all_caught()) break;
+    planner.integrate(sc.dt, sc.dt);
+  }
+  return res;
+}
+
+}  // namespace binn::lattice
