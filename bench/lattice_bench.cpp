@@ -42,6 +42,20 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"lattice", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// Every model on 2-D 256x256, h = 0.01 (shunting: the box kernel; the others: the row kernel).
+void BM_ModelUpdates(benchmark::State& state) {
+  const Shape s = Shape::grid2d(256, 256);
+  ModelParams p;
+  p.model = models()[static_cast<std::size_t>(state.range(0))].model;
+  Network<double> net(s, p);
+  net.set_target({128, 128, 0}, true);
+  for (int i = 0; i < 5; ++i) net.step(0.01);
+  for (auto _ : state) net.step(0.01);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
+  state.SetLabel(std::string(to_string(p.model)) + ", 256x256, 8 neighbours, double");
+}
+BENCHMARK(BM_ModelUpdates)->DenseRange(0, 7)->ArgName("model")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 const binn::tools::GridMap& boston() {
   static const auto m = binn::tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
   return m;

@@ -24,7 +24,7 @@ namespace lat = binn::lattice;
 using nlohmann::json;
 
 struct PlanArgs {
-  std::string map, scen, start, goal, png, precision{"double"};
+  std::string map, scen, start, goal, png, precision{"double"}, model{"shunting"};
   bool json_out{false}, quiet{false};
   int max_rows{0};
   lat::PlanOptions opt;
@@ -57,10 +57,19 @@ double percentile(std::vector<double> v, double q) {
 }
 
 std::string model_text(const lat::PlanOptions& o) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "A=%g B=%g D=%g E=%g mu=%g r0=%g", o.model.A, o.model.B, o.model.D,
-                o.model.E, o.model.mu, o.neighbourhood.r0);
-  return buf;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s A=%g B=%g D=%g E=%g mu=%g r0=%g", lat::to_string(o.model.model), o.model.A,
+                o.model.B, o.model.D, o.model.E, o.model.mu, o.neighbourhood.r0);
+  std::string t = buf;
+  char extra[96] = "";
+  switch (o.model.model) {
+    case lat::Model::Safety:
+    case lat::Model::SafetyAdditive: std::snprintf(extra, sizeof extra, " beta=%g sigma=%g", o.model.beta, o.model.sigma); break;
+    case lat::Model::Glasius: std::snprintf(extra, sizeof extra, " gamma=%g", o.model.gamma); break;
+    case lat::Model::MaxLateral: std::snprintf(extra, sizeof extra, " lambda=%g", o.model.lambda); break;
+    default: break;
+  }
+  return t + extra;
 }
 
 int run_single(const PlanArgs& a) {
@@ -73,7 +82,9 @@ int run_single(const PlanArgs& a) {
   if (a.json_out) {
     json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
-           {"settled", r.settled}, {"start_activity", r.start_activity}, {"outcome", r.outcome}};
+           {"settled", r.settled}, {"start_activity", r.start_activity}, {"outcome", r.outcome},
+           {"min_clearance", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json(nullptr)},
+           {"model", lat::to_string(a.opt.model.model)}};
     if (best.found) j["optimal"] = best.length;
     std::cout << j.dump() << "\n";
   } else {
@@ -86,6 +97,10 @@ int run_single(const PlanArgs& a) {
       std::printf(" (no path exists)");
     std::printf("\n");
     if (!r.reached) std::printf("  outcome    %s\n", r.outcome.c_str());
+    if (std::isfinite(r.min_clearance))
+      std::printf("  clearance  %.3f cells (nearest obstacle cell along the path)\n", r.min_clearance);
+    else
+      std::printf("  clearance  no obstacle on the map\n");
     std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s), activity at start %.3g\n",
                 r.settled ? "settled" : "NOT settled", r.iterations, r.settle_ms, a.precision.c_str(),
                 model_text(a.opt).c_str(), r.start_activity);
@@ -144,7 +159,8 @@ int run_scen(const PlanArgs& a) {
       ratios.push_back(ratio);
     }
     json j{{"row", i + 1}, {"line", row.line}, {"reached", r.reached}, {"length", r.length},
-           {"optimal", row.optimal}, {"ratio", r.reached ? json(ratio) : json(nullptr)}};
+           {"optimal", row.optimal}, {"ratio", r.reached ? json(ratio) : json(nullptr)},
+           {"min_clearance", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json(nullptr)}};
     if (!r.reached) j["outcome"] = r.outcome;
     results.push_back(j);
     if (!a.json_out)
@@ -183,7 +199,7 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
       "plan",
-      "Plan on a MovingAI .map with the shunting neural lattice (no DDS): one query (--start/--goal) "
+      "Plan on a MovingAI .map with a neural lattice (no DDS): one query (--start/--goal) "
       "or every row of a MovingAI .scen file (--scen).\n"
       "Exit codes: 0 reached (every row with --scen), 1 not reached, 2 bad input or usage.");
   auto& pa = *args;
@@ -197,16 +213,26 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_flag("--json", pa.json_out, "machine-readable JSON on stdout");
   cmd->add_option("--png", pa.png, "write a picture of the path to this PNG file (single query)");
   cmd->add_flag("--quiet", pa.quiet, "no progress lines on stderr");
+  std::string model_help = "neural model (docs/models.md):";
+  for (const auto& m : lat::models()) model_help += std::string("\n  ") + m.name + " " + m.equation + ": " + m.summary;
+  cmd->add_option("--model", pa.model, model_help)->capture_default_str();
   cmd->add_option("-A,--A", o.model.A, "passive decay rate A, eq. (2.7)")->capture_default_str();
   cmd->add_option("-B,--B", o.model.B, "upper activity bound B")->capture_default_str();
   cmd->add_option("-D,--D", o.model.D, "lower activity bound -D")->capture_default_str();
   cmd->add_option("-E,--E", o.model.E, "external input E of targets (+E) and obstacles (-E), eq. (2.4)")->capture_default_str();
   cmd->add_option("--mu", o.model.mu, "lateral weight scale mu, w = mu/d, eq. (2.6)")->capture_default_str();
+  cmd->add_option("--beta", o.model.beta, "safety models: inhibitory weight ratio beta in [0,1], v = beta*w, eq. (3.3)")
+      ->capture_default_str();
+  cmd->add_option("--sigma", o.model.sigma, "safety models: inhibitory threshold sigma in [-10,0], eq. (3.4)")
+      ->capture_default_str();
+  cmd->add_option("--gamma", o.model.gamma, "glasius: slope gamma in (0,1] of g, eq. (2.35)")->capture_default_str();
+  cmd->add_option("--lambda", o.model.lambda, "max-lateral: decay per unit path length, w = exp(-lambda*d)")
+      ->capture_default_str();
   cmd->add_option("--r0", o.neighbourhood.r0, "receptive-field radius r0 in cells, eq. (2.6)")->capture_default_str();
   cmd->add_flag("--corner-cutting", o.neighbourhood.corner_cutting,
                 "allow diagonal moves (and connections) past a blocked side cell");
   cmd->add_flag("--allow-supercritical", o.model.allow_supercritical,
-                "accept gain B*mu*sum(1/d)/A >= 1 (activity saturates; for reproducing the thesis' failures)");
+                "accept a gain >= 1 (e.g. B*mu*sum(1/d)/A; activity saturates; for reproducing the thesis' failures)");
   cmd->add_option("--precision", pa.precision, "activity number type: double or float (see docs/numerics.md)")
       ->capture_default_str();
   cmd->add_option("--tolerance", o.tolerance, "settled when no neuron changes by more than this fraction")
@@ -225,6 +251,7 @@ void add_plan_command(CLI::App& app, int* exit_code) {
     if (!a.png.empty() && !single) throw CLI::ValidationError("plan", "--png needs a single query (--start/--goal)");
     try {
       a.opt.precision = lat::precision_from_string(a.precision);
+      a.opt.model.model = lat::model_from_string(a.model);
       *exit_code = single ? run_single(a) : run_scen(a);
     } catch (const lat::ParameterError& e) {
       spdlog::error("plan: {}", e.what());

@@ -40,6 +40,34 @@ TEST(Cli, SingleQueryJsonHasTheDocumentedFields) {
   EXPECT_GE(j.at("plan_ms").get<double>(), j.at("settle_ms").get<double>());
 }
 
+// --model selects the model: the safety model reaches the goal on a longer path that keeps
+// at least the shunting model's clearance; max-lateral's path is as short as Dijkstra's where
+// the thesis model's is not.
+TEST(Cli, ModelSelectionAndClearance) {
+  const std::string arena = "plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json";
+  const auto base = nlohmann::json::parse(run(arena).out);
+  const Result safe = run(arena + " --model safety --beta 1 --sigma -0.7");
+  ASSERT_EQ(safe.code, 0) << safe.out;
+  const auto s = nlohmann::json::parse(safe.out);
+  EXPECT_EQ(s.at("model"), "safety");
+  EXPECT_GE(s.at("min_clearance").get<double>(), base.at("min_clearance").get<double>());
+  EXPECT_GT(s.at("length").get<double>(), base.at("length").get<double>());
+  const std::string room = "plan " + kData + "/room-32-32-4.map --start 1,1 --goal 30,30 --json";
+  const auto thesis = nlohmann::json::parse(run(room).out);
+  const auto exact = nlohmann::json::parse(run(room + " --model max-lateral").out);
+  EXPECT_NEAR(exact.at("length").get<double>(), exact.at("optimal").get<double>(), 1e-9);
+  EXPECT_GT(thesis.at("length").get<double>(), exact.at("length").get<double>() + 0.5);
+}
+
+TEST(Cli, UnknownModelOrBadModelParameterIsAUsageError) {
+  Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --model hopfield");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("model 'hopfield': unknown; expected one of shunting,"), std::string::npos) << r.out;
+  r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --model safety --beta 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("model.beta = 2: must be in [0, 1]"), std::string::npos) << r.out;
+}
+
 TEST(Cli, HumanSummaryAndPicture) {
   const auto png = (std::filesystem::temp_directory_path() / "binn_cli_plan.png").string();
   std::filesystem::remove(png);

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/network.hpp"
+#include "binn/lattice/dijkstra.hpp"
+#include "binn/lattice/planner.hpp"
 
 namespace binn::lattice {
 namespace {
@@ -58,6 +62,174 @@ TEST(Shunting, ValidationNamesEachField) {
       EXPECT_EQ(std::string(e.what()).rfind(names[i], 0), 0u) << e.what();
     }
   }
+}
+
+}  // namespace
+}  // namespace binn::lattice
+
+namespace binn::lattice {
+namespace {
+
+std::vector<std::uint8_t> occupancy(const Shape& s, double density, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution b(density);
+  std::vector<std::uint8_t> occ(s.cells());
+  for (auto& c : occ) c = b(rng) ? 1 : 0;
+  return occ;
+}
+
+ModelParams params_of(Model m) {
+  ModelParams p;
+  p.model = m;
+  if (m == Model::Glasius) p.gamma = 0.1;
+  return p;
+}
+
+Network<double> settled(const Shape& s, const ModelParams& p, unsigned seed, const Cell& goal) {
+  Network<double> net(s, p);
+  auto occ = occupancy(s, 0.25, seed);
+  occ[Indexer(s).index(goal)] = 0;
+  net.set_obstacles(occ);
+  net.set_target(goal, true);
+  for (int i = 0; i < 2000; ++i) net.step(kSteadyStep);
+  return net;
+}
+
+// Every model's kernel (the a, b form) against the equation as printed (Network::derivative):
+// at the kernel's fixed point the printed right-hand side vanishes, and a tiny finite step
+// moves ξ by h·f from any state.
+TEST(Models, EveryKernelMatchesItsPrintedEquation) {
+  const Shape s = Shape::grid2d(19, 13);
+  for (const auto& info : models()) {
+    ModelParams p = params_of(info.model);
+    Network<double> net = settled(s, p, 5, {4, 6, 0});
+    auto xi = net.activity();
+    std::vector<double> f(xi.size());
+    net.derivative(xi, f);
+    double worst = 0;
+    for (double v : f) worst = std::max(worst, std::abs(v));
+    EXPECT_LT(worst, 1e-9) << info.name;
+    // Away from the fixed point.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.9, 0.9);
+    for (auto& v : xi) v = u(rng);
+    net.set_activity(xi);
+    net.derivative(xi, f);
+    const double h = 1e-7;
+    net.step(h);
+    const auto next = net.activity();
+    double err = 0, scale = 0;
+    for (std::size_t i = 0; i < xi.size(); ++i) {
+      err = std::max(err, std::abs((next[i] - xi[i]) / h - f[i]));
+      scale = std::max(scale, std::abs(f[i]));
+    }
+    EXPECT_LT(err, 1e-3 * scale) << info.name;
+  }
+}
+
+TEST(Models, InhibitoryVariantsAreTheMirrorImageOfTheExcitatoryOnes) {
+  const Shape s = Shape::grid2d(17, 11);
+  for (auto [exc, inh] : {std::pair{Model::Shunting, Model::ShuntingInhibitory},
+                          std::pair{Model::Additive, Model::AdditiveInhibitory}}) {
+    const auto a = settled(s, params_of(exc), 9, {2, 2, 0}).activity();
+    const auto b = settled(s, params_of(inh), 9, {2, 2, 0}).activity();
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], -b[i], 1e-12) << to_string(inh) << " cell " << i;
+  }
+  EXPECT_TRUE(descends(Model::ShuntingInhibitory));
+  EXPECT_TRUE(descends(Model::AdditiveInhibitory));
+  EXPECT_FALSE(descends(Model::Shunting));
+}
+
+TEST(Models, BoundedModelsStayInRangeAndAdditiveOnesDoNot) {
+  const Shape s = Shape::grid2d(12, 12);
+  for (const auto& info : models()) {
+    ModelParams p = params_of(info.model);
+    Network<double> net(s, p);
+    net.set_obstacles(occupancy(s, 0.2, 2));
+    net.set_obstacle({6, 6, 0}, false);
+    net.set_target({6, 6, 0}, true);
+    for (double h : {1e-3, 0.5, 1e3}) net.step(h);
+    const auto xi = net.activity();
+    const auto [lo, hi] = std::minmax_element(xi.begin(), xi.end());
+    if (bounded(info.model)) {
+      EXPECT_GE(*lo, -p.D) << info.name;
+      EXPECT_LE(*hi, p.B) << info.name;
+    }
+  }
+  Network<double> add(s, params_of(Model::Additive));
+  add.set_target({6, 6, 0}, true);
+  add.step(kSteadyStep);
+  EXPECT_NEAR(add.activity({6, 6, 0}), 100.0 / 10.0, 1e-12) << "eq. (2.23): I/A = E/A at the target";
+}
+
+TEST(Models, SelectedByNameWithAClearErrorForUnknownNames) {
+  for (const auto& info : models()) EXPECT_EQ(model_from_string(info.name), info.model);
+  try {
+    model_from_string("hopfield");
+    FAIL();
+  } catch (const ParameterError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'hopfield'"), std::string::npos) << m;
+    EXPECT_NE(m.find("shunting, shunting-inhibitory, additive"), std::string::npos) << m;
+  }
+}
+
+TEST(Models, ValidationNamesTheModelParameters) {
+  auto message = [](ModelParams p) {
+    try {
+      p.validate();
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  ModelParams p = params_of(Model::Safety);
+  p.beta = 1.5;
+  EXPECT_EQ(message(p).rfind("model.beta = 1.5: must be in [0, 1]", 0), 0u) << message(p);
+  p.beta = 0.5;
+  p.sigma = 0.2;
+  EXPECT_EQ(message(p).rfind("model.sigma = 0.2: must be in [-10, 0]", 0), 0u) << message(p);
+  p = params_of(Model::Glasius);
+  p.gamma = 0;
+  EXPECT_EQ(message(p).rfind("model.gamma = 0: must be in (0, 1]", 0), 0u) << message(p);
+  p = params_of(Model::MaxLateral);
+  p.lambda = -1;
+  EXPECT_EQ(message(p).rfind("model.lambda = -1", 0), 0u) << message(p);
+  p.lambda = 0.1;
+  p.E = 5;  // A·B = 10 >= D·E = 5: an obstacle could turn positive
+  EXPECT_NE(message(p).find("A*B < D*E"), std::string::npos) << message(p);
+  // Parameters a model does not read are not checked for it.
+  p = ModelParams{};
+  p.beta = 7;
+  EXPECT_EQ(message(p), "accepted");
+  // Glasius' gain is γ·μ·k: γ = 0.2 with 8 unit weights is super-critical.
+  p = params_of(Model::Glasius);
+  p.gamma = 0.2;
+  EXPECT_THROW(Network<double>(Shape::grid2d(5, 5), p), ParameterError);
+}
+
+// binn's exact option: static paths of max-lateral are shortest paths of the move graph.
+TEST(Models, MaxLateralStaticPathsAreShortestOnTheMoveGraph) {
+  const Shape s = Shape::grid2d(40, 40);
+  PlanOptions o;
+  o.model.model = Model::MaxLateral;
+  int compared = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    auto occ = occupancy(s, 0.25, seed);
+    const Cell a{1, 1, 0}, b{38, 37, 0};
+    const Indexer ix(s);
+    occ[ix.index(a)] = occ[ix.index(b)] = 0;
+    const ShortestPath best = dijkstra(s, occ, a, b, o.neighbourhood);
+    const PlanResult r = plan(s, occ, a, b, o);
+    if (!best.found) {
+      EXPECT_FALSE(r.reached);
+      continue;
+    }
+    ASSERT_TRUE(r.reached) << "seed " << seed;
+    EXPECT_NEAR(r.length, best.length, 1e-9) << "seed " << seed;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
 }
 
 }  // namespace

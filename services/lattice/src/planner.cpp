@@ -1,11 +1,14 @@
 #include "binn/lattice/planner.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/network.hpp"
+#include "binn/lattice/scene.hpp"
 
 namespace binn::lattice {
 namespace {
@@ -69,8 +72,10 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     r.outcome = "step limit at " + cell_text(shape, at);
   else
     r.outcome = "stalled at " + cell_text(shape, at) +
-                (net.activity(at) > T(0) ? " (no higher legal neighbour)" : " (activity is zero: landscape did not reach it)");
+                (net.activity(at) != T(0) ? " (no better legal neighbour)" : " (activity is zero: landscape did not reach it)");
   r.plan_ms = ms_since(t0);
+  r.min_clearance = std::numeric_limits<double>::infinity();
+  for (const auto& c : r.path) r.min_clearance = std::min(r.min_clearance, clearance(shape, blocked, c));
   return r;
 }
 
