@@ -3,8 +3,10 @@
 // Run: build/bench/binn_bench   (figures recorded in docs/performance.md)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 
+#include "binn/lattice/cspace.hpp"
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
@@ -84,6 +86,34 @@ void BM_BostonDijkstra(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BostonDijkstra)->Unit(benchmark::kMillisecond);
+
+// C-space update (issue 4 target: <= 1 ms on one core): 90x90x24 lattice, a 3 x 1.5
+// rectangular footprint, 10 moving 2 x 1 rectangles and 3 peers (footprints at their poses),
+// every one of the 13 moved a little each update; plus the report of the changed cells.
+void BM_CSpaceUpdate(benchmark::State& state) {
+  const Shape s({Axis{90, 1.0, false}, Axis{90, 1.0, false}, Axis{24, 0.2618, true}});
+  const Polygon body = rectangle(-1.5, -0.75, 1.5, 0.75);
+  CSpace cs(s, body);
+  for (int i = 0; i < 20; ++i) cs.add(rectangle(4.0 * i, 0, 4.0 * i + 1, 30));  // static walls
+  std::vector<int> ids;
+  auto moving = [](int i, double t) {
+    const double x = 10 + 7 * i + 5 * std::sin(t + i), y = 45 + 30 * std::cos(0.7 * t + i);
+    return rectangle(x, y, x + 2, y + 1);
+  };
+  auto peer = [&](int i, double t) { return placed(body, 20 + 20 * i + 3 * std::cos(t), 70 + 3 * std::sin(t), t + i); };
+  for (int i = 0; i < 10; ++i) ids.push_back(cs.add(moving(i, 0)));
+  for (int i = 0; i < 3; ++i) ids.push_back(cs.add(peer(i, 0)));
+  double t = 0;
+  std::size_t changed = 0;
+  for (auto _ : state) {
+    t += 0.05;
+    for (int i = 0; i < 10; ++i) cs.move(ids[i], moving(i, t));
+    for (int i = 0; i < 3; ++i) cs.move(ids[10 + i], peer(i, t));
+    changed += cs.take_changes().size();
+  }
+  state.counters["changed_per_update"] = static_cast<double>(changed) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_CSpaceUpdate)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -8,6 +8,7 @@ add_library(binn_lattice
   src/planner.cpp
   src/dijkstra.cpp
   src/scene.cpp
+  src/cspace.cpp
 )
 add_library(binn::lattice ALIAS binn_lattice)
 target_include_directories(binn_lattice PUBLIC
