@@ -9,6 +9,7 @@ add_library(binn_lattice
   src/dijkstra.cpp
   src/scene.cpp
   src/cspace.cpp
+  src/arm.cpp
 )
 add_library(binn::lattice ALIAS binn_lattice)
 target_include_directories(binn_lattice PUBLIC

@@ -149,6 +149,14 @@ void Scene::validate() const {
   for (std::size_t i = 0; i < moving_obstacles.size(); ++i)
     check_route(moving_obstacles[i].route, "moving obstacle " + std::to_string(i));
   for (std::size_t i = 0; i < targets.size(); ++i) check_route(targets[i].route, "target " + std::to_string(i));
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const auto& e = events[i];
+    if (!e.on_enter && !(e.at >= 0)) throw ParameterError("event " + std::to_string(i) + ": needs a time >= 0 or a region");
+    for (const auto* list : {&e.add_obstacles, &e.remove_obstacles})
+      for (const auto& c : *list)
+        if (!shape.contains(c))
+          throw ParameterError("event " + std::to_string(i) + ": obstacle " + cell_text(c, F) + " is outside the lattice");
+  }
   if (targets.empty()) throw ParameterError("scene has no target");
   if (std::find(static_obstacles.begin(), static_obstacles.end(), robot.start) != static_obstacles.end())
     throw ParameterError("robot start " + cell_text(robot.start, F) + " is inside an obstacle");
@@ -158,6 +166,10 @@ double SceneResult::mean_clearance() const {
   double s = 0;
   for (const auto& p : robot) s += p.clearance;
   return robot.empty() ? 0.0 : s / static_cast<double>(robot.size());
+}
+
+bool SceneResult::any_caught() const {
+  return std::any_of(caught.begin(), caught.end(), [](int c) { return c >= 0; });
 }
 
 bool SceneResult::all_caught() const {
@@ -204,6 +216,7 @@ SceneResult run_scene(const Scene& sc) {
   res.catch_time.assign(nt, std::numeric_limits<double>::infinity());
   std::vector<bool> present(nt, true);
 
+  res.event_time.assign(sc.events.size(), std::numeric_limits<double>::infinity());
   Cell robot = sc.robot.start;
   // Static ∪ moving obstacles at time t.
   auto occupancy_at = [&](double t, std::vector<std::uint8_t>& out) {
@@ -226,7 +239,21 @@ SceneResult run_scene(const Scene& sc) {
 
   for (long k = 0; k <= total_steps; ++k) {
     const double t = static_cast<double>(k) * sc.dt;
-    // The scene at time t: obstacles, present targets.
+    // Events, then the scene at time t: obstacles, present targets.
+    for (std::size_t e = 0; e < sc.events.size(); ++e) {
+      const SceneEvent& ev = sc.events[e];
+      if (std::isfinite(res.event_time[e])) continue;
+      bool fire = t >= ev.at;
+      if (ev.on_enter) {
+        bool inside = true;
+        for (int a = 0; a < shape.axes(); ++a) inside = inside && robot[a] >= ev.region_lo[a] && robot[a] <= ev.region_hi[a];
+        fire = fire || inside;
+      }
+      if (!fire) continue;
+      res.event_time[e] = t;
+      for (const auto& c : ev.add_obstacles) fixed[ix.index(c)] = 1;
+      for (const auto& c : ev.remove_obstacles) fixed[ix.index(c)] = 0;
+    }
     occupancy_at(t, now);
     std::vector<Cell> tcells;
     for (std::size_t i = 0; i < nt; ++i) {
@@ -261,7 +288,11 @@ SceneResult run_scene(const Scene& sc) {
       if (!present[i] || res.caught[i] >= 0) continue;
       const Cell tc = shape.wrap(sc.targets[i].route.cell_at(t));
       double d2 = 0;
-      for (int a = 0; a < shape.axes(); ++a) d2 += double(tc[a] - robot[a]) * double(tc[a] - robot[a]);
+      for (int a = 0; a < shape.axes(); ++a) {
+        int d = std::abs(tc[a] - robot[a]);
+        if (shape.axis(a).periodic) d = std::min(d, shape.size(a) - d);
+        d2 += double(d) * double(d);
+      }
       if (d2 <= sc.catch_distance * sc.catch_distance + 1e-9) {
         res.caught[i] = static_cast<int>(res.robot.size()) - 1;
         res.catch_time[i] = t;
@@ -269,7 +300,8 @@ SceneResult run_scene(const Scene& sc) {
       }
     }
     res.end_time = t;
-    if (sc.stop_when_all_caught && res.all_caught()) break;
+    const bool done = sc.goal == Scene::Goal::All ? res.all_caught() : res.any_caught();
+    if (sc.stop_when_done && done) break;
     planner.integrate(sc.dt, sc.dt);
   }
   return res;

@@ -74,6 +74,15 @@ struct SceneTarget {
   bool vanish_when_caught{true};
 };
 
+/// A sudden change: obstacles added or removed at a time, or when the robot first enters a
+/// box of cells (inclusive corners, every axis).
+struct SceneEvent {
+  double at{std::numeric_limits<double>::infinity()};
+  bool on_enter{false};
+  Cell region_lo{}, region_hi{};
+  std::vector<Cell> add_obstacles, remove_obstacles;
+};
+
 struct SceneRobot {
   Cell start{};
   double speed{10.0};  ///< cells (moves) per time unit
@@ -83,13 +92,18 @@ struct Scene {
   Shape shape{Shape::grid2d(30, 30)};
   std::vector<Cell> static_obstacles;
   std::vector<MovingObstacle> moving_obstacles;
+  std::vector<SceneEvent> events;
   std::vector<SceneTarget> targets;
   SceneRobot robot;
   ModelParams model{};
   NeighbourhoodSpec neighbourhood{};
   double dt{1e-3};       ///< integration step (time units)
   double duration{10.0}; ///< the run ends here at the latest
-  bool stop_when_all_caught{true};
+  /// All: every target must be caught; Closest: the run's goal is any one target (the
+  /// thesis' "catch the closest target") and it ends at the first catch.
+  enum class Goal { All, Closest };
+  Goal goal{Goal::All};
+  bool stop_when_done{true};  ///< end the run as soon as the goal is met
   /// A target is caught when it is within this distance (cells, Euclidean) of the robot. 1 =
   /// the same or an edge-adjacent cell, so a robot and a target that meet head-on cannot jump
   /// past each other between two moves; 0 = the same cell only.
@@ -115,7 +129,9 @@ struct SceneResult {
   int collisions{0};                            ///< times the robot's cell became an obstacle
   double end_time{0.0};
   double min_clearance{std::numeric_limits<double>::infinity()};  ///< min distance robot → obstacle cell
+  std::vector<double> event_time;               ///< per event: when it fired (inf if never)
   bool all_caught() const;
+  bool any_caught() const;
   /// Mean clearance over the robot's points (the start and every move).
   double mean_clearance() const;
 };
