@@ -11,6 +11,7 @@ add_executable(binn_unit_tests
   unit/movingai_test.cpp
   unit/cspace_test.cpp
   unit/holonomic_test.cpp
+  unit/car_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::tools_core GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}")

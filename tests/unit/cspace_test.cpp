@@ -7,27 +7,15 @@
 #include <random>
 
 #include "binn/lattice/error.hpp"
+#include "geometry_check.hpp"
 
 namespace binn::lattice {
 namespace {
 
+using test::overlap;
+
 const double kPi = std::numbers::pi;
 const Shape kCube({Axis{20, 1.0, false}, Axis{20, 1.0, false}, Axis{24, 2 * kPi / 24, true}});
-
-// Independent overlap test: separating axis theorem for two convex polygons (touching = overlap).
-bool overlap(const Polygon& a, const Polygon& b) {
-  for (const Polygon* p : {&a, &b})
-    for (std::size_t i = 0; i < p->v.size(); ++i) {
-      const Vec2 e0 = p->v[i], e1 = p->v[(i + 1) % p->v.size()];
-      const double nx = -(e1.y - e0.y), ny = e1.x - e0.x;
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& q : a.v) amin = std::min(amin, nx * q.x + ny * q.y), amax = std::max(amax, nx * q.x + ny * q.y);
-      for (const auto& q : b.v) bmin = std::min(bmin, nx * q.x + ny * q.y), bmax = std::max(bmax, nx * q.x + ny * q.y);
-      const double tol = 1e-12 * std::hypot(nx, ny);
-      if (amax < bmin - tol || bmax < amin - tol) return false;
-    }
-  return true;
-}
 
 // Fig. 4.1B: obstacle cell (0,0), base point at (1,0): exactly the headings that swing the
 // body over the obstacle are forbidden, an arc around 180° (symmetric), 0° and ±90° free.

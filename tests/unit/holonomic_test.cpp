@@ -7,6 +7,7 @@
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
+#include "geometry_check.hpp"
 
 namespace binn::lattice {
 namespace {
@@ -32,23 +33,10 @@ CSpace rasterise(const Shape& s, const World& w) {
 }
 
 // Independent check of the executed path: at every pose the body overlaps no wall (SAT).
-bool overlaps(const Polygon& a, const Polygon& b) {
-  for (const Polygon* p : {&a, &b})
-    for (std::size_t i = 0; i < p->v.size(); ++i) {
-      const Vec2 e0 = p->v[i], e1 = p->v[(i + 1) % p->v.size()];
-      const double nx = -(e1.y - e0.y), ny = e1.x - e0.x;
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& q : a.v) amin = std::min(amin, nx * q.x + ny * q.y), amax = std::max(amax, nx * q.x + ny * q.y);
-      for (const auto& q : b.v) bmin = std::min(bmin, nx * q.x + ny * q.y), bmax = std::max(bmax, nx * q.x + ny * q.y);
-      if (amax < bmin || bmax < amin) return false;
-    }
-  return true;
-}
-
 void expect_collision_free(const Shape& s, const World& w, const std::vector<Cell>& path) {
   for (const auto& c : path) {
     const Polygon at = placed(kBody, c[0], c[1], 2 * kPi * c[2] / s.size(2));
-    for (const auto& wall : w.walls) ASSERT_FALSE(overlaps(at, wall)) << c[0] << "," << c[1] << "," << c[2];
+    for (const auto& wall : w.walls) ASSERT_FALSE(test::overlap(at, wall)) << c[0] << "," << c[1] << "," << c[2];
   }
 }
 

@@ -10,7 +10,12 @@ namespace binn::lattice {
 
 ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                       const Cell& goal, const NeighbourhoodSpec& spec) {
-  const Neighbourhood nb(shape, spec);
+  return dijkstra(shape, blocked, start, goal, Neighbourhood(shape, spec));
+}
+
+ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                      const Cell& goal, const Neighbourhood& nb) {
+  const NeighbourhoodSpec& spec = nb.spec();
   const Indexer ix(shape);
   if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
   auto is_blocked = [&](const Cell& c) { return blocked[ix.index(c)] != 0; };
@@ -29,7 +34,7 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
     if (d > dist[i]) continue;
     if (i == gi) break;
     const Cell c = ix.cell(i);
-    for (const auto& o : nb.offsets()) {
+    for (const auto& o : nb.offsets(c[2])) {
       const Cell j = shifted(shape, c, o.delta);
       if (!shape.contains(j) || is_blocked(j) || !between_clear(shape, c, o, spec.corner_cutting, is_blocked))
         continue;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "binn/lattice/error.hpp"
@@ -56,6 +57,86 @@ Neighbourhood::Neighbourhood(const Shape& shape, const NeighbourhoodSpec& spec) 
   });
   if (offsets_.empty()) throw ParameterError("neighbourhood: r0 and metric connect no cells");
   for (const auto& o : offsets_) inv_sum_ += 1.0 / o.distance;
+}
+
+void CarSpec::validate() const {
+  if (!(std::isfinite(turning_radius) && turning_radius >= 1.0 && turning_radius <= 1000.0))
+    throw ParameterError("car.turning_radius = " + std::to_string(turning_radius) + ": must be in [1, 1000] cells");
+  if (!(std::isfinite(heading_metric) && heading_metric > 0.0))
+    throw ParameterError("car.heading_metric = " + std::to_string(heading_metric) + ": must be > 0");
+}
+
+namespace {
+
+// The cell offset nearest to the ideal end point (ex, ey) of a primitive. Turning primitives
+// keep a chord at least as long as the ideal one, so the snapped step's curvature
+// 2·sin(Δθ/2)/chord never exceeds Kmax.
+Cell snap(double ex, double ey, double min_chord) {
+  Cell best{static_cast<int>(std::lround(ex)), static_cast<int>(std::lround(ey)), 0};
+  double best_err = 1e300;
+  for (int ix : {static_cast<int>(std::floor(ex)), static_cast<int>(std::ceil(ex))})
+    for (int iy : {static_cast<int>(std::floor(ey)), static_cast<int>(std::ceil(ey))}) {
+      if (std::hypot(ix, iy) < min_chord - 1e-9) continue;
+      const double err = std::hypot(ix - ex, iy - ey);
+      if (err < best_err) best_err = err, best = {ix, iy, 0};
+    }
+  return best;
+}
+
+}  // namespace
+
+Neighbourhood Neighbourhood::car(const Shape& shape, const CarSpec& spec) {
+  spec.validate();
+  if (shape.axes() != 3 || !shape.axis(2).periodic)
+    throw ParameterError("car: the lattice must be x, y, heading with a periodic heading axis");
+  const int n = shape.size(2);
+  if (n < 4) throw ParameterError("car: at least 4 heading bins");
+  const double R = spec.turning_radius, dth = 2 * std::numbers::pi / n, v0 = R * dth;
+  const double chord = 2 * R * std::sin(dth / 2);
+  // Forward primitives from bin k: straight, left (K = +1/R), right (K = −1/R), eq. (5.5)
+  // with θ from the +x axis: x' = x + (sin θ' − sin θ)/K, y' = y − (cos θ' − cos θ)/K.
+  auto forward = [&](int k, int turn) {
+    const double th = k * dth;
+    if (turn == 0) return snap(v0 * std::cos(th), v0 * std::sin(th), 0.0);
+    const double K = turn / R, th2 = th + turn * dth;
+    return snap((std::sin(th2) - std::sin(th)) / K, -(std::cos(th2) - std::cos(th)) / K, chord);
+  };
+  Neighbourhood nb;
+  nb.car_ = spec;
+  nb.spec_.corner_cutting = false;
+  nb.planes_.resize(static_cast<std::size_t>(n));
+  auto make = [&](Cell d, int dk, int dir, double K) {
+    d[2] = dk;
+    Offset o{d, std::hypot(std::hypot(d[0], d[1]), spec.heading_metric * dk), {}, dir, K};
+    // The move also needs the arc's midpoint free: its nearest cell at both end headings.
+    const Cell mid{static_cast<int>(std::lround(d[0] / 2.0)), static_cast<int>(std::lround(d[1] / 2.0)), 0};
+    for (int m : {0, dk})
+      if (Cell{mid[0], mid[1], m} != Cell{0, 0, 0} && Cell{mid[0], mid[1], m} != d) o.between.push_back({mid[0], mid[1], m});
+    return o;
+  };
+  for (int k = 0; k < n; ++k) {
+    auto& P = nb.planes_[static_cast<std::size_t>(k)];
+    P.push_back(make(forward(k, 0), 0, +1, 0.0));
+    P.push_back(make(forward(k, +1), +1, +1, 1 / R));
+    P.push_back(make(forward(k, -1), -1, +1, -1 / R));
+    // Backward: the inverses of the forward primitives that end in bin k (symmetric, eq. 5.7).
+    auto neg = [](Cell c) { return Cell{-c[0], -c[1], 0}; };
+    P.push_back(make(neg(forward(k, 0)), 0, -1, 0.0));
+    P.push_back(make(neg(forward((k + n - 1) % n, +1)), -1, -1, 1 / R));
+    P.push_back(make(neg(forward((k + 1) % n, -1)), +1, -1, -1 / R));
+    double inv = 0;
+    for (const auto& o : P) {
+      if (o.delta[0] == 0 && o.delta[1] == 0)
+        throw ParameterError("car.turning_radius = " + std::to_string(R) + ": a step of " + std::to_string(v0) +
+                             " cells rounds to no move; use a larger radius or fewer heading bins");
+      for (int a = 0; a < 3; ++a) nb.reach_[a] = std::max(nb.reach_[a], std::abs(o.delta[a]));
+      for (const auto& b : o.between)
+        for (int a = 0; a < 3; ++a) nb.reach_[a] = std::max(nb.reach_[a], std::abs(b[a]));
+      inv += 1.0 / o.distance;
+    }
+    nb.inv_sum_ = std::max(nb.inv_sum_, inv);
+  }
+  return nb;
 }
 
 }  // namespace binn::lattice

@@ -13,15 +13,28 @@ namespace binn::lattice {
 template <class T>
 Network<T>::Network(const Shape& shape, const ModelParams& params, const NeighbourhoodSpec& spec)
     : shape_(shape), params_(params), nb_(shape, spec) {
-  double d_min = std::numeric_limits<double>::infinity();
-  for (const auto& o : nb_.offsets()) d_min = std::min(d_min, o.distance);
+  init();
+}
+
+template <class T>
+Network<T>::Network(const Shape& shape, const ModelParams& params, Neighbourhood nb)
+    : shape_(shape), params_(params), nb_(std::move(nb)) {
+  if (nb_.is_car() && (shape_.axes() != 3 || shape_.size(2) != nb_.planes()))
+    throw ParameterError("car neighbourhood built for another lattice");
+  init();
+}
+
+template <class T>
+void Network<T>::init() {
+  const double d_min = gain_min_distance();
   params_.validate_gain(nb_.inverse_distance_sum(), nb_.size(), d_min);
   pix_ = Indexer(shape_, nb_.reach());
   dix_ = Indexer(shape_);
-  for (const auto& o : nb_.offsets()) {
-    off_.push_back(pix_.offset(o.delta));
-    w_.push_back(static_cast<T>(connection_weight(params_, o.distance)));
-  }
+  for (int z = 0; z < nb_.planes(); ++z)
+    for (const auto& o : nb_.offsets(z)) {
+      off_.push_back(pix_.offset(o.delta));
+      w_.push_back(static_cast<T>(connection_weight(params_, o.distance)));
+    }
   const Model m = params_.model;
   has_neg_ = m == Model::ShuntingInhibitory || m == Model::AdditiveInhibitory || m == Model::Safety ||
              m == Model::SafetyAdditive;
@@ -43,7 +56,7 @@ Network<T>::Network(const Shape& shape, const ModelParams& params, const Neighbo
   if (has_neg_) init_neg();
   const auto reach = nb_.reach();
   const int F = shape_.axes();
-  box_ = m == Model::Shunting && ((F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
+  box_ = m == Model::Shunting && !nb_.is_car() && ((F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
          (F == 3 && nb_.size() == 26 && reach[0] == 1 && reach[1] == 1 && reach[2] == 1));
   if (box_) {
     auto w = [&](int bx, int by, int bz) {
@@ -127,7 +140,7 @@ void Network<T>::refresh_ghosts(std::vector<T>& buf) const {
 template <class T>
 bool Network<T>::connection_legal(std::int64_t pi, std::size_t k) const {
   const Cell c = pix_.cell(pi);
-  const auto& o = nb_.offsets()[k];
+  const auto& o = nb_.offsets(c[2])[k];
   if (!shape_.contains(shifted(shape_, c, o.delta))) return true;  // a zero ghost: adds nothing
   return between_clear(shape_, c, o, nb_.spec().corner_cutting,
                        [&](const Cell& m) { return blocked_[pix_.index(m)] != 0; });
@@ -146,13 +159,17 @@ void Network<T>::rebuild_irregular() {
     for (std::size_t i = 0; i < dix_.total(); ++i) {
       if (!blocked_[padded(i)]) continue;
       const Cell b = dix_.cell(static_cast<std::int64_t>(i));
-      for (const auto& o : nb_.offsets()) {
-        const Cell c = shifted(shape_, b, o.delta);
-        if (shape_.contains(c)) cand[dix_.index(c)] = 1;
-      }
+      // A cell c has a masked connection if some offset of c's plane has a blocked cell
+      // between: c = b − between. Cover every plane's offsets (a car's differ per plane).
+      for (int z = 0; z < nb_.planes(); ++z)
+        for (const auto& o : nb_.offsets(z))
+          for (const auto& m : o.between) {
+            const Cell c = shifted(shape_, b, {-m[0], -m[1], -m[2]});
+            if (shape_.contains(c)) cand[dix_.index(c)] = 1;
+          }
     }
   }
-  std::vector<std::uint16_t> legal;
+  std::vector<std::uint32_t> legal;
   for (int z = 0; z < n2; ++z)
     for (int y = 0; y < n1; ++y) {
       row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(irr_cell_.size());
@@ -160,8 +177,9 @@ void Network<T>::rebuild_irregular() {
         if (!cand[dix_.index({x, y, z})]) continue;
         const auto pi = pix_.index({x, y, z});
         legal.clear();
+        const std::size_t pb = plane_base(z);
         for (std::size_t k = 0; k < nb_.size(); ++k)
-          if (connection_legal(pi, k)) legal.push_back(static_cast<std::uint16_t>(k));
+          if (connection_legal(pi, k)) legal.push_back(static_cast<std::uint32_t>(pb + k));
         if (legal.size() == nb_.size()) continue;
         irr_cell_.push_back(pi);
         irr_k_.insert(irr_k_.end(), legal.begin(), legal.end());
@@ -330,7 +348,7 @@ template <class T>
 std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
   const int n0 = shape_.size(0), n1 = shape_.size(1);
   const std::int64_t rows = static_cast<std::int64_t>(n1) * shape_.size(2);
-  const std::size_t K = off_.size();
+  const std::size_t K = nb_.size();
   const Model model = params_.model;
   const bool use_max = model == Model::MaxLateral;
   const Coef<T> k{T(params_.A), T(params_.B), T(params_.D), T(params_.beta), T(params_.gamma)};
@@ -343,13 +361,14 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
     for (std::int64_t r = 0; r < rows; ++r) {
       const int y = static_cast<int>(r % n1), z = static_cast<int>(r / n1);
       const std::int64_t base = pix_.index({0, y, z});
+      const std::size_t pb = plane_base(z);
       T* ep = has_pos_ ? accp.data() : nullptr;
       T* nn = has_neg_ ? accn.data() : nullptr;
       if (ep) {
         std::fill(ep, ep + n0, T(0));
         for (std::size_t q = 0; q < K; ++q) {
-          const T w = w_[q];
-          const T* __restrict src = pos_.data() + base + off_[q];
+          const T w = w_[pb + q];
+          const T* __restrict src = pos_.data() + base + off_[pb + q];
           T* __restrict a = ep;
           if (use_max) {
 #pragma omp simd
@@ -363,8 +382,8 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
       if (nn) {
         std::fill(nn, nn + n0, T(0));
         for (std::size_t q = 0; q < K; ++q) {
-          const T w = w_[q];
-          const T* __restrict src = neg_.data() + base + off_[q];
+          const T w = w_[pb + q];
+          const T* __restrict src = neg_.data() + base + off_[pb + q];
           T* __restrict a = nn;
 #pragma omp simd
           for (int x = 0; x < n0; ++x) a[x] += w * src[x];
@@ -537,10 +556,16 @@ std::size_t Network<T>::step(double h, double rel_tol) {
 }
 
 template <class T>
-double Network<T>::gain() const {
+double Network<T>::gain_min_distance() const {
   double d_min = std::numeric_limits<double>::infinity();
-  for (const auto& o : nb_.offsets()) d_min = std::min(d_min, o.distance);
-  return params_.gain(nb_.inverse_distance_sum(), nb_.size(), d_min);
+  for (int z = 0; z < nb_.planes(); ++z)
+    for (const auto& o : nb_.offsets(z)) d_min = std::min(d_min, o.distance);
+  return d_min;
+}
+
+template <class T>
+double Network<T>::gain() const {
+  return params_.gain(nb_.inverse_distance_sum(), nb_.size(), gain_min_distance());
 }
 
 template <class T>
@@ -568,9 +593,10 @@ void Network<T>::derivative(std::span<const double> xi, std::span<double> dxi) c
     const double I = static_cast<double>(input_[pi]);
     double ep = 0.0, en = 0.0, emax = 0.0;  // Σ w [ξ_j]^+, Σ w [ξ_j − σ]^−, max w [ξ_j]^+
     for (std::size_t k = 0; k < nb_.size(); ++k) {
-      const Cell j = shifted(shape_, c, nb_.offsets()[k].delta);
+      const Offset& o = nb_.offsets(c[2])[k];
+      const Cell j = shifted(shape_, c, o.delta);
       if (!shape_.contains(j) || !connection_legal(pi, k)) continue;
-      const double w = connection_weight(P, nb_.offsets()[k].distance);
+      const double w = connection_weight(P, o.distance);
       const double x = xi[dix_.index(j)];
       ep += w * plus(x);
       en += w * minus(x - sigma);
@@ -631,7 +657,7 @@ void Network<T>::reset() {
 
 template <class T>
 bool Network<T>::legal_move(const Cell& c, std::size_t k) const {
-  const auto& o = nb_.offsets()[k];
+  const auto& o = nb_.offsets(c[2])[k];
   const Cell j = shifted(shape_, c, o.delta);
   if (!shape_.contains(j) || blocked_[pix_.index(j)]) return false;
   return between_clear(shape_, c, o, nb_.spec().corner_cutting,
@@ -646,9 +672,9 @@ Move Network<T>::next_move(const Cell& c) const {
   T best_v = T(0), best_score = T(0);
   for (std::size_t k = 0; k < nb_.size(); ++k) {
     if (!legal_move(c, k)) continue;
-    const Cell j = shifted(shape_, c, nb_.offsets()[k].delta);
+    const Cell j = shifted(shape_, c, nb_.offsets(c[2])[k].delta);
     const T v = xi_[pix_.index(j)];
-    const T score = down ? -v : (weighted ? w_[k] * v : v);
+    const T score = down ? -v : (weighted ? w_[plane_base(c[2]) + k] * v : v);
     if (best.offset < 0 || score > best_score) {  // strict: ties keep the earlier offset
       best = {j, static_cast<int>(k)};
       best_v = v;

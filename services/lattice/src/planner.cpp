@@ -35,7 +35,8 @@ template <class T>
 PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                      const Cell& goal, const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  Network<T> net(shape, opt.model, opt.neighbourhood);
+  Network<T> net = opt.car ? Network<T>(shape, opt.model, Neighbourhood::car(shape, *opt.car))
+                          : Network<T>(shape, opt.model, opt.neighbourhood);
   net.set_threads(opt.threads);
   net.set_obstacles(blocked);
   net.set_target(goal, true);
@@ -60,7 +61,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   while (at != goal && r.path.size() <= max_steps) {
     const Move m = net.next_move(at);  // eq. (2.8)
     if (m.stay()) break;
-    r.length += net.neighbourhood().offsets()[m.offset].distance;
+    r.length += net.neighbourhood().offsets(at[2])[m.offset].distance;
     at = m.to;
     r.path.push_back(at);
   }

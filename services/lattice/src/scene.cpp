@@ -15,6 +15,11 @@ DynamicPlanner::DynamicPlanner(const Shape& shape, const ModelParams& model, con
   net_.set_threads(threads);
 }
 
+DynamicPlanner::DynamicPlanner(const Shape& shape, const ModelParams& model, Neighbourhood nb, int threads)
+    : net_(shape, model, std::move(nb)), blocked_(shape.cells(), 0) {
+  net_.set_threads(threads);
+}
+
 void DynamicPlanner::set_blocked(std::span<const std::uint8_t> blocked) {
   if (blocked.size() != blocked_.size())
     throw ParameterError("obstacles: " + std::to_string(blocked.size()) + " cells given, lattice has " +
@@ -205,7 +210,8 @@ SceneResult run_scene(const Scene& sc) {
   sc.validate();
   const Shape& shape = sc.shape;
   const Indexer ix(shape);
-  DynamicPlanner planner(shape, sc.model, sc.neighbourhood);
+  DynamicPlanner planner = sc.car ? DynamicPlanner(shape, sc.model, Neighbourhood::car(shape, *sc.car))
+                                  : DynamicPlanner(shape, sc.model, sc.neighbourhood);
   std::vector<std::uint8_t> fixed(shape.cells(), 0), now(shape.cells(), 0);
   for (const auto& c : sc.static_obstacles) fixed[ix.index(c)] = 1;
 
@@ -272,9 +278,9 @@ SceneResult run_scene(const Scene& sc) {
       next_move += move_period;
       const Move m = planner.next_move(robot);
       if (!m.stay()) {
+        res.length += planner.network().neighbourhood().offsets(robot[2])[m.offset].distance;
         robot = m.to;
         ++res.steps;
-        res.length += planner.network().neighbourhood().offsets()[m.offset].distance;
         res.robot.push_back({t, robot, clearance(shape, now, robot)});
       }
     }

@@ -20,5 +20,8 @@ struct ShortestPath {
 /// edge cost = the offset's metric distance. `blocked` is dense (Indexer order), non-zero = blocked.
 ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                       const Cell& goal, const NeighbourhoodSpec& spec = {});
+/// The same over a prepared neighbourhood (e.g. a car's primitives).
+ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                      const Cell& goal, const Neighbourhood& nb);
 
 }  // namespace binn::lattice

@@ -1,5 +1,6 @@
 #pragma once
-/// Isotropic neighbourhoods: the lateral connections of a neuron, eq. (2.5)-(2.6).
+/// Neighbourhoods: the lateral connections of a neuron. Isotropic, eq. (2.5)-(2.6), or the
+/// nonholonomic car's six motion primitives per heading bin, eq. (5.4)-(5.7).
 
 #include <array>
 #include <vector>
@@ -23,31 +24,64 @@ struct NeighbourhoodSpec {
   void validate() const;
 };
 
+/// The car of thesis ch. 5 on an x, y, θ lattice (θ periodic, n bins): per heading bin the six
+/// primitives {−v0, v0} × {−Kmax, 0, Kmax} of eq. (5.4), integrated over one step, eq. (5.5),
+/// and snapped to lattice cells (docs/cspace.md).
+struct CarSpec {
+  /// Minimum turning radius R = 1/Kmax in cells. A turning step changes the heading by exactly
+  /// one bin, so its arc length is v0 = R·2π/n; a straight step has the same length. The
+  /// default, 7.6 with 24 bins, makes a step 1.99 cells: primitives land within half a cell of
+  /// their ideal end points (docs/cspace.md).
+  double turning_radius{7.6};
+  /// Length of one heading bin when measuring the connection distance d (eq. 5.7).
+  double heading_metric{1.0};
+
+  /// @throws ParameterError naming the field and its allowed range.
+  void validate() const;
+};
+
 /// One connection offset of the neighbourhood.
 struct Offset {
   Cell delta{};                 ///< coordinate offset (axes beyond the lattice's are 0)
   double distance{0.0};         ///< d of eq. (2.5), in metric units
   std::vector<Cell> between;    ///< cells (as offsets) that must be free for the move, unless corner cutting
+  // Car primitives only: the motion this offset stands for.
+  int direction{0};             ///< +1 forward, −1 backward, 0 not a car primitive
+  double curvature{0.0};        ///< signed K of the primitive (1/cells)
 };
 
-/// The offsets of an isotropic neighbourhood, ordered by distance, then by
-/// (θ, y, x) offset ascending. That order is the tie-break of the next-move rule.
+/// The offsets of a neighbourhood. Isotropic: one list for every cell, ordered by distance,
+/// then by (θ, y, x) offset ascending. Car: one list of six per heading bin (axis 2), in the
+/// order forward straight, left, right, backward straight, left, right. That order is the
+/// tie-break of the next-move rule.
 class Neighbourhood {
  public:
   /// @throws ParameterError if the spec is invalid or a periodic axis is too short for r0.
   Neighbourhood(const Shape& shape, const NeighbourhoodSpec& spec);
+  /// The car's primitives. @throws ParameterError for a lattice without a periodic axis 2 or
+  /// a turning radius whose straight step rounds to no move.
+  static Neighbourhood car(const Shape& shape, const CarSpec& spec);
 
-  const std::vector<Offset>& offsets() const { return offsets_; }
-  std::size_t size() const { return offsets_.size(); }
+  /// The offsets of cells in heading plane `plane` (every plane's for isotropic ones).
+  const std::vector<Offset>& offsets(int plane = 0) const { return planes_.empty() ? offsets_ : planes_[plane]; }
+  /// Number of offset lists: 1 (isotropic) or the heading bins (car).
+  int planes() const { return planes_.empty() ? 1 : static_cast<int>(planes_.size()); }
+  bool is_car() const { return !planes_.empty(); }
+  const CarSpec& car_spec() const { return car_; }
+  std::size_t size() const { return offsets(0).size(); }
   const NeighbourhoodSpec& spec() const { return spec_; }
   /// Largest |offset| along each axis: the ghost padding a buffer needs.
   std::array<int, kMaxAxes> reach() const { return reach_; }
-  /// Σ_j f(d_ij)/μ over the full neighbourhood, i.e. Σ 1/d (eq. 2.6 with μ = 1).
+  /// Σ_j f(d_ij)/μ over the full neighbourhood, i.e. Σ 1/d (eq. 2.6 with μ = 1); the
+  /// largest over the planes for a car.
   double inverse_distance_sum() const { return inv_sum_; }
 
  private:
+  Neighbourhood() = default;
   NeighbourhoodSpec spec_;
+  CarSpec car_;
   std::vector<Offset> offsets_;
+  std::vector<std::vector<Offset>> planes_;
   std::array<int, kMaxAxes> reach_{0, 0, 0};
   double inv_sum_{0.0};
 };

@@ -33,6 +33,8 @@ class Network {
  public:
   /// @throws ParameterError when parameters are invalid or the gain is super-critical.
   Network(const Shape& shape, const ModelParams& params, const NeighbourhoodSpec& spec = {});
+  /// With a prepared neighbourhood (e.g. Neighbourhood::car()).
+  Network(const Shape& shape, const ModelParams& params, Neighbourhood nb);
 
   const Shape& shape() const { return shape_; }
   const Neighbourhood& neighbourhood() const { return nb_; }
@@ -99,7 +101,12 @@ class Network {
   Neighbourhood nb_;
   Indexer pix_;                     // padded indexer
   Indexer dix_;                     // dense indexer
-  std::vector<std::int64_t> off_;   // flat offsets of the neighbourhood (padded buffer)
+  void init();
+  double gain_min_distance() const;
+  std::size_t plane_base(int z) const { return nb_.is_car() ? static_cast<std::size_t>(z) * nb_.size() : 0; }
+  // Flat offsets (padded buffer) and weights of the neighbourhood, plane by plane for a car:
+  // entry plane_base(z) + k is offset k of cells in heading plane z.
+  std::vector<std::int64_t> off_;
   std::vector<T> w_;                // μ/d per offset, eq. (2.6)
   std::vector<T> xi_;               // activity ξ
   std::vector<T> pos_, pos_next_;   // [ξ]^+ (read by the lateral sum), double-buffered
@@ -113,7 +120,7 @@ class Network {
   bool irregular_dirty_{true};
   std::vector<std::int64_t> irr_cell_;
   std::vector<std::uint32_t> irr_begin_;
-  std::vector<std::uint16_t> irr_k_;
+  std::vector<std::uint32_t> irr_k_;  // flat indices into off_/w_
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
   int threads_{1};
   struct Scratch {

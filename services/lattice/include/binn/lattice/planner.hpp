@@ -3,6 +3,7 @@
 /// What `binn plan` runs; the dynamic scene driver comes with the model-family work.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ Precision precision_from_string(const std::string& s);
 struct PlanOptions {
   ModelParams model{};
   NeighbourhoodSpec neighbourhood{};
+  std::optional<CarSpec> car;  ///< set: plan with the car's motion primitives (ch. 5) instead
   Precision precision{Precision::Double};  ///< docs/numerics.md: float underflows past ~60 cells
   /// The landscape is settled when no neuron changes by more than tolerance·|ξ| in one
   /// steady-state iteration.

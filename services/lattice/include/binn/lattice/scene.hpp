@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ class DynamicPlanner {
  public:
   /// @throws ParameterError for invalid parameters (including a super-critical gain).
   DynamicPlanner(const Shape& shape, const ModelParams& model, const NeighbourhoodSpec& nb = {}, int threads = 1);
+  DynamicPlanner(const Shape& shape, const ModelParams& model, Neighbourhood nb, int threads = 1);
 
   /// Replaces the obstacle set (dense occupancy, Indexer order; non-zero = blocked). Only the
   /// cells that changed touch the network.
@@ -97,6 +99,7 @@ struct Scene {
   SceneRobot robot;
   ModelParams model{};
   NeighbourhoodSpec neighbourhood{};
+  std::optional<CarSpec> car;  ///< set: the robot is a nonholonomic car (its primitives replace the neighbourhood)
   double dt{1e-3};       ///< integration step (time units)
   double duration{10.0}; ///< the run ends here at the latest
   /// All: every target must be caught; Closest: the run's goal is any one target (the
