@@ -37,7 +37,7 @@ foreach(scen ${BINN_SCEN_FILES})
 endforeach()
 
 # The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
-add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp)
+add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
 target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
 binn_set_warnings(binn_claims_tests)
 gtest_discover_tests(binn_claims_tests PROPERTIES LABELS "unit;claims" DISCOVERY_TIMEOUT 60)
