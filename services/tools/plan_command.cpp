@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "binn/lattice/arm.hpp"
+#include "binn/lattice/cspace.hpp"
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
@@ -25,6 +27,11 @@ using nlohmann::json;
 
 struct PlanArgs {
   std::string map, scen, start, goal, png, precision{"double"}, model{"shunting"};
+  std::string robot{"point"}, footprint, links{"1,1.1"};
+  std::vector<std::string> obstacles;  // arm: x,y,r discs in metres
+  int headings{24}, joint_cells{60};
+  double link_radius{0.05};
+  lat::CarSpec car;
   bool json_out{false}, quiet{false};
   int max_rows{0};
   lat::PlanOptions opt;
@@ -37,6 +44,24 @@ lat::Cell parse_xy(const std::string& text, const char* flag) {
   if (!(ss >> x >> comma >> y) || comma != ',' || (ss >> extra))
     throw lat::ParameterError(std::string(flag) + " '" + text + "': expected x,y (two integers, e.g. 3,7)");
   return {x, y, 0};
+}
+
+std::vector<double> parse_numbers(const std::string& text, const char* flag, std::size_t lo, std::size_t hi,
+                                  const char* what) {
+  std::vector<double> v;
+  std::istringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw lat::ParameterError(std::string(flag) + " '" + text + "': expected " + what);
+    }
+  }
+  if (v.size() < lo || v.size() > hi) throw lat::ParameterError(std::string(flag) + " '" + text + "': expected " + what);
+  return v;
 }
 
 std::string xy(const lat::Cell& c) { return "(" + std::to_string(c[0]) + "," + std::to_string(c[1]) + ")"; }
@@ -105,6 +130,111 @@ int run_single(const PlanArgs& a) {
                 r.settled ? "settled" : "NOT settled", r.iterations, r.settle_ms, a.precision.c_str(),
                 model_text(a.opt).c_str(), r.start_activity);
     std::printf("  total      %.1f ms\n", r.plan_ms);
+    if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
+  }
+  return r.reached ? 0 : 1;
+}
+
+std::string config_text(const lat::Cell& c, int axes) {
+  std::string t = "(" + std::to_string(c[0]) + "," + std::to_string(c[1]);
+  if (axes == 3) t += "," + std::to_string(c[2]);
+  return t + ")";
+}
+
+// Robots with a configuration space: holonomic x,y,θ and the car on a map (its cells are
+// obstacle squares, rasterised for the footprint), the two-link arm in joint space.
+int run_kind(const PlanArgs& a) {
+  lat::PlanOptions opt = a.opt;
+  lat::Shape shape = lat::Shape::grid2d(1, 1);
+  std::vector<std::uint8_t> blocked;
+  lat::Cell s{}, g{};
+  json extra;
+  const GridMap* map_ptr = nullptr;
+  GridMap m;
+  if (a.robot == "arm") {
+    if (!a.map.empty()) throw lat::ParameterError("--robot arm plans in joint space: give --obstacle x,y,r, not a map");
+    const auto l = parse_numbers(a.links, "--links", 2, 2, "l1,l2 (metres)");
+    lat::ArmSpec arm{l[0], l[1], a.link_radius, {0, 0}};
+    shape = lat::arm_lattice(a.joint_cells);
+    std::vector<lat::Circle> obs;
+    for (const auto& o : a.obstacles) {
+      const auto v = parse_numbers(o, "--obstacle", 3, 3, "x,y,r (metres, r >= 0)");
+      if (v[2] < 0) throw lat::ParameterError("--obstacle '" + o + "': radius must be >= 0");
+      obs.push_back({{v[0], v[1]}, v[2]});
+    }
+    blocked = lat::arm_cspace(shape, arm, obs);
+    const double cell_deg = 360.0 / a.joint_cells;
+    auto joint = [&](const std::string& text, const char* flag) {
+      const auto v = parse_numbers(text, flag, 2, 2, "theta1,theta2 in degrees");
+      auto idx = [&](double deg) {
+        const double q = std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0) / cell_deg;
+        return static_cast<int>(std::lround(q)) % a.joint_cells;
+      };
+      return lat::Cell{idx(v[0]), idx(v[1]), 0};
+    };
+    s = joint(a.start, "--start");
+    g = joint(a.goal, "--goal");
+    extra["joint_step_deg"] = cell_deg;
+  } else {
+    m = load_map(a.map);
+    map_ptr = &m;
+    const bool car = a.robot == "car";
+    shape = lat::Shape({lat::Axis{m.width, 1.0, false}, lat::Axis{m.height, 1.0, false},
+                        lat::Axis{a.headings, 2 * 3.14159265358979323846 / a.headings, true}});
+    std::vector<double> fp = car ? std::vector<double>{-0.5, -0.6, 2.5, 0.6} : std::vector<double>{-1.0, -0.4, 1.0, 0.4};
+    if (!a.footprint.empty()) fp = parse_numbers(a.footprint, "--footprint", 4, 4, "x0,y0,x1,y1 (cells, robot frame)");
+    if (!(fp[0] < fp[2] && fp[1] < fp[3]))
+      throw lat::ParameterError("--footprint: need x0 < x1 and y0 < y1 (a rectangle in the robot frame)");
+    lat::CSpace cs(shape, lat::rectangle(fp[0], fp[1], fp[2], fp[3]));
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x)
+        if (m.is_blocked(x, y)) cs.add(lat::cell_square(x, y));
+    blocked.assign(cs.blocked().begin(), cs.blocked().end());
+    auto pose = [&](const std::string& text, const char* flag) {
+      const auto v = parse_numbers(text, flag, 3, 3, "x,y,k (cells and heading bin)");
+      return lat::Cell{static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2])};
+    };
+    s = pose(a.start, "--start");
+    g = pose(a.goal, "--goal");
+    if (car) opt.car = a.car;
+    extra["footprint"] = fp;
+    extra["headings"] = a.headings;
+    if (car) extra["turning_radius"] = a.car.turning_radius;
+  }
+  for (const auto& [name, c] : {std::pair{"start", s}, std::pair{"goal", g}})
+    if (shape.contains(c) && blocked[lat::Indexer(shape).index(c)])
+      throw lat::ParameterError(std::string(name) + " " + config_text(c, shape.axes()) +
+                                " is a forbidden configuration: the robot would overlap an obstacle");
+  const lat::PlanResult r = lat::plan(shape, blocked, s, g, opt);
+  const lat::ShortestPath best = opt.car ? lat::dijkstra(shape, blocked, s, g, lat::Neighbourhood::car(shape, *opt.car))
+                                         : lat::dijkstra(shape, blocked, s, g, opt.neighbourhood);
+  if (!a.png.empty()) {
+    if (!map_ptr) throw lat::ParameterError("--png draws a map: not available for --robot arm");
+    write_plan_png(a.png, *map_ptr, r.path, s, g);
+  }
+  json path = json::array();
+  for (const auto& c : r.path) {
+    if (a.robot == "arm")
+      path.push_back({c[0] * extra["joint_step_deg"].get<double>(), c[1] * extra["joint_step_deg"].get<double>()});
+    else
+      path.push_back({c[0], c[1], c[2]});
+  }
+  if (a.json_out) {
+    json j{{"robot", a.robot}, {"reached", r.reached}, {"path", path}, {"length", r.length}, {"steps", r.steps},
+           {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations}, {"settled", r.settled},
+           {"outcome", r.outcome}, {"model", lat::to_string(opt.model.model)}};
+    j.update(extra);
+    if (best.found) j["optimal"] = best.length;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::printf("binn plan: %s robot, %s lattice, start %s -> goal %s\n", a.robot.c_str(), shape.describe().c_str(),
+                config_text(s, shape.axes()).c_str(), config_text(g, shape.axes()).c_str());
+    std::printf("  result     %s: %d steps, length %.3f", r.reached ? "reached" : "NOT reached", r.steps, r.length);
+    if (best.found && best.length > 0) std::printf(" (shortest %.3f)", best.length);
+    std::printf("\n");
+    if (!r.reached) std::printf("  outcome    %s\n", r.outcome.c_str());
+    std::printf("  landscape  %s in %d iterations, %.1f ms (%s)\n", r.settled ? "settled" : "NOT settled", r.iterations,
+                r.settle_ms, model_text(opt).c_str());
     if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
   }
   return r.reached ? 0 : 1;
@@ -206,8 +336,27 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   auto& o = pa.opt;
   cmd->add_option("map", pa.map, "MovingAI .map file (with --scen: default is the map named in each row, "
                                 "next to the .scen file)");
-  cmd->add_option("--start", pa.start, "start cell x,y (x = column, y = row, 0,0 top-left)");
-  cmd->add_option("--goal", pa.goal, "goal cell x,y");
+  cmd->add_option("--start", pa.start,
+                  "start: x,y (point; x = column, y = row, 0,0 top-left), x,y,k (holonomic, car: heading bin k), "
+                  "theta1,theta2 in degrees (arm)");
+  cmd->add_option("--goal", pa.goal, "goal, as --start");
+  cmd->add_option("--robot", pa.robot,
+                  "robot kind: point (x,y), holonomic (x,y,heading with a footprint, ch. 4), car (nonholonomic, "
+                  "six motion primitives, ch. 5), arm (two-link arm in joint space, ch. 3.3)")
+      ->check(CLI::IsMember({"point", "holonomic", "car", "arm"}))
+      ->capture_default_str();
+  cmd->add_option("--footprint", pa.footprint,
+                  "holonomic/car: rectangle x0,y0,x1,y1 in the robot frame (cells; base point at 0,0, heading +x); "
+                  "default -1,-0.4,1,0.4 (holonomic), -0.5,-0.6,2.5,0.6 (car)");
+  cmd->add_option("--headings", pa.headings, "holonomic/car: heading bins")->check(CLI::Range(4, 360))->capture_default_str();
+  cmd->add_option("--turning-radius", pa.car.turning_radius, "car: minimum turning radius in cells (docs/cspace.md)")
+      ->capture_default_str();
+  cmd->add_option("--links", pa.links, "arm: link lengths l1,l2 (metres)")->capture_default_str();
+  cmd->add_option("--link-radius", pa.link_radius, "arm: half the links' width (metres)")->capture_default_str();
+  cmd->add_option("--obstacle", pa.obstacles, "arm: a disc obstacle x,y,r in metres (repeatable)");
+  cmd->add_option("--joint-cells", pa.joint_cells, "arm: cells per joint axis (360/n degrees each)")
+      ->check(CLI::Range(8, 3600))
+      ->capture_default_str();
   cmd->add_option("--scen", pa.scen, "MovingAI .scen file: plan every row");
   cmd->add_option("--rows", pa.max_rows, "with --scen: only the first N rows (0 = all)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", pa.json_out, "machine-readable JSON on stdout");
@@ -216,7 +365,10 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   std::string model_help = "neural model (docs/models.md):";
   for (const auto& m : lat::models()) model_help += std::string("\n  ") + m.name + " " + m.equation + ": " + m.summary;
   cmd->add_option("--model", pa.model, model_help)->capture_default_str();
-  cmd->add_option("-A,--A", o.model.A, "passive decay rate A, eq. (2.7)")->capture_default_str();
+  CLI::Option* a_opt = cmd->add_option("-A,--A", o.model.A,
+                                       "passive decay rate A, eq. (2.7); holonomic robots default to 50 "
+                                       "(A = 10 saturates with 26 neighbours)")
+                           ->capture_default_str();
   cmd->add_option("-B,--B", o.model.B, "upper activity bound B")->capture_default_str();
   cmd->add_option("-D,--D", o.model.D, "lower activity bound -D")->capture_default_str();
   cmd->add_option("-E,--E", o.model.E, "external input E of targets (+E) and obstacles (-E), eq. (2.4)")->capture_default_str();
@@ -240,19 +392,22 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--max-iterations", o.max_iterations, "cap on settling iterations (0 = 20 x (width+height) + 100)")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "worker threads for the lattice update")->capture_default_str();
-  cmd->callback([args, exit_code]() {
+  cmd->callback([args, exit_code, a_opt]() {
     auto& a = *args;
+    if (a.robot == "holonomic" && a_opt->count() == 0) a.opt.model.A = 50;
     const bool single = !a.start.empty() || !a.goal.empty();
     if (single == !a.scen.empty())
       throw CLI::ValidationError("plan", "give either --start and --goal, or --scen (not both)");
     if (single && (a.start.empty() || a.goal.empty()))
       throw CLI::ValidationError("plan", "--start and --goal go together");
-    if (single && a.map.empty()) throw CLI::ValidationError("plan", "a map file is required with --start/--goal");
+    if (single && a.map.empty() && a.robot != "arm")
+      throw CLI::ValidationError("plan", "a map file is required with --start/--goal");
+    if (!single && a.robot != "point") throw CLI::ValidationError("plan", "--scen plans point robots only");
     if (!a.png.empty() && !single) throw CLI::ValidationError("plan", "--png needs a single query (--start/--goal)");
     try {
       a.opt.precision = lat::precision_from_string(a.precision);
       a.opt.model.model = lat::model_from_string(a.model);
-      *exit_code = single ? run_single(a) : run_scen(a);
+      *exit_code = !single ? run_scen(a) : (a.robot == "point" ? run_single(a) : run_kind(a));
     } catch (const lat::ParameterError& e) {
       spdlog::error("plan: {}", e.what());
       *exit_code = 2;

@@ -59,6 +59,51 @@ TEST(Cli, ModelSelectionAndClearance) {
   EXPECT_GT(thesis.at("length").get<double>(), exact.at("length").get<double>() + 0.5);
 }
 
+// Robot kinds: configurations in the JSON path, each step a legal move of its lattice.
+TEST(Cli, RobotKindsPlanInTheirConfigurationSpaces) {
+  const std::string arena = "plan " + kData + "/arena.map ";
+  Result r = run(arena + "--robot holonomic --start 5,5,0 --goal 40,40,12 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("robot"), "holonomic");
+  EXPECT_EQ(j.at("path").front(), (nlohmann::json{5, 5, 0}));
+  EXPECT_EQ(j.at("path").back(), (nlohmann::json{40, 40, 12}));
+  r = run(arena + "--robot car --start 3,3,0 --goal 40,40,6 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  const auto& path = j.at("path");
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const int dk = ((path[i][2].get<int>() - path[i - 1][2].get<int>()) % 24 + 24) % 24;
+    EXPECT_TRUE(dk == 0 || dk == 1 || dk == 23) << "a car turns at most one heading bin a step";
+    EXPECT_LE(std::abs(path[i][0].get<int>() - path[i - 1][0].get<int>()), 2);
+  }
+  r = run("plan --robot arm --start 30,30 --goal 300,30 --obstacle 0.8,0,0.1 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("path").front(), (nlohmann::json{30.0, 30.0}));
+  EXPECT_EQ(j.at("path").back(), (nlohmann::json{300.0, 30.0}));
+  EXPECT_NEAR(j.at("length").get<double>(), j.at("optimal").get<double>(), 1e-9);
+}
+
+TEST(Cli, RobotKindErrorsAreUsageErrors) {
+  const std::string arena = "plan " + kData + "/arena.map ";
+  Result r = run(arena + "--robot holonomic --start 0,0,0 --goal 40,40,12");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("start (0,0,0) is a forbidden configuration"), std::string::npos) << r.out;
+  r = run(arena + "--robot car --start 3,3 --goal 40,40,6");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--start '3,3': expected x,y,k"), std::string::npos) << r.out;
+  r = run("plan --robot arm --start 30,30 --goal 300,30 --obstacle 0.8,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--obstacle '0.8,0': expected x,y,r"), std::string::npos) << r.out;
+  r = run("plan --scen " + kData + "/arena.map.scen --robot car");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--scen plans point robots only"), std::string::npos) << r.out;
+  r = run(arena + "--robot holonomic --start 5,5,0 --goal 40,40,12 -A 10");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("gain 1.91"), std::string::npos) << r.out;
+}
+
 TEST(Cli, UnknownModelOrBadModelParameterIsAUsageError) {
   Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --model hopfield");
   EXPECT_EQ(r.code, 2);
