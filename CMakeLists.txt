@@ -18,6 +18,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BinnWarnings)
+include(BinnIdl)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(spdlog REQUIRED)
@@ -25,7 +26,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(services)
 
 if(BINN_BUILD_TESTS)

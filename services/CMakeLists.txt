@@ -1,2 +1,3 @@
 add_subdirectory(lattice)
+add_subdirectory(common)
 add_subdirectory(tools)

@@ -41,3 +41,10 @@ add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.c
 target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
 binn_set_warnings(binn_claims_tests)
 gtest_discover_tests(binn_claims_tests PROPERTIES LABELS "unit;claims" DISCOVERY_TIMEOUT 60)
+
+# binn::dds on this host (real Fast DDS participants; each test on its own domain id).
+add_executable(binn_dds_tests dds/dds_test.cpp)
+target_link_libraries(binn_dds_tests PRIVATE binn::dds GTest::gtest_main)
+target_compile_definitions(binn_dds_tests PRIVATE BINN_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
+binn_set_warnings(binn_dds_tests)
+gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 120)

@@ -1,0 +1,161 @@
+#pragma once
+/// binn::dds — Fast DDS participants from XML profiles, and typed RAII writers and readers
+/// whose QoS comes from the topic table (topics.hpp). Every failure throws DdsError naming
+/// the entity, the topic and the domain.
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "binn/dds/error.hpp"
+#include "binn/dds/topics.hpp"
+#include "binn/dds/types.hpp"
+
+namespace binn::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+using Duration = eprosima::fastrtps::Duration_t;
+inline const ReturnCode RETCODE_OK_ = ReturnCode::RETCODE_OK;
+
+/// The default profile file: $BINN_DDS_PROFILE if set, else deploy/dds/binn-local.xml
+/// (confined to this host: shared memory and UDP on 127.0.0.1).
+std::string default_profile_file();
+
+class Participant {
+ public:
+  /// Loads `profile_file` (once per process) and creates a participant on `domain` with the
+  /// participant profile `profile`. @throws DdsError.
+  explicit Participant(int domain, const std::string& profile_file = default_profile_file(),
+                       const std::string& profile = "binn.local");
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant* get() const { return p_; }
+  int domain() const { return domain_; }
+  fdds::Publisher* publisher();
+  fdds::Subscriber* subscriber();
+  /// The topic of `spec`, created (with its type registered) on first use.
+  fdds::Topic* topic(const TopicSpec& spec, fdds::TypeSupport type);
+
+ private:
+  int domain_;
+  fdds::DomainParticipant* p_{nullptr};
+  fdds::Publisher* pub_{nullptr};
+  fdds::Subscriber* sub_{nullptr};
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+fdds::DataWriterQos writer_qos(const TopicSpec& spec);
+fdds::DataReaderQos reader_qos(const TopicSpec& spec);
+
+/// Waits until `ready()` or the timeout; polls every millisecond. Returns ready().
+template <class Ready>
+bool wait_until(Ready&& ready, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() >= end) return ready();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+template <class T>
+class Writer {
+ public:
+  Writer(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
+    check_type<T>(spec_);
+    fdds::Topic* t = p.topic(spec_, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+    w_ = p.publisher()->create_datawriter(t, writer_qos(spec_));
+    if (!w_) throw DdsError(std::string("DataWriter on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
+                            "): creation failed");
+  }
+  ~Writer() { p_.publisher()->delete_datawriter(w_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void write(const T& sample) {
+    if (!w_->write(const_cast<T*>(&sample)))
+      throw DdsError(std::string("write on ") + spec_.name + ": rejected by the DataWriter");
+  }
+  /// Keyed topics: the instance of `key_sample` is gone (e.g. an obstacle removed).
+  void dispose(const T& key_sample) {
+    if (w_->dispose(const_cast<T*>(&key_sample), fdds::HANDLE_NIL) != RETCODE_OK_)
+      throw DdsError(std::string("dispose on ") + spec_.name + ": rejected by the DataWriter");
+  }
+  int matched() const {
+    fdds::PublicationMatchedStatus st;
+    w_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  bool wait_for_readers(int n, std::chrono::milliseconds timeout) const {
+    return wait_until([&] { return matched() >= n; }, timeout);
+  }
+  const TopicSpec& spec() const { return spec_; }
+  fdds::DataWriter* get() const { return w_; }
+
+ private:
+  Participant& p_;
+  const TopicSpec& spec_;
+  fdds::DataWriter* w_{nullptr};
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
+    check_type<T>(spec_);
+    fdds::Topic* t = p.topic(spec_, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+    r_ = p.subscriber()->create_datareader(t, reader_qos(spec_));
+    if (!r_) throw DdsError(std::string("DataReader on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
+                            "): creation failed");
+  }
+  ~Reader() { p_.subscriber()->delete_datareader(r_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Every sample received since the last call (valid data only).
+  std::vector<T> take() {
+    std::vector<T> out;
+    T sample;
+    fdds::SampleInfo info;
+    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
+      if (info.valid_data) out.push_back(sample);
+    return out;
+  }
+  /// Blocks until a sample is available or the timeout. Returns whether one is.
+  bool wait(std::chrono::milliseconds timeout) {
+    return r_->wait_for_unread_message(Duration(static_cast<double>(timeout.count()) / 1000.0));
+  }
+  int matched() const {
+    fdds::SubscriptionMatchedStatus st;
+    r_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+  bool wait_for_writers(int n, std::chrono::milliseconds timeout) const {
+    return wait_until([&] { return matched() >= n; }, timeout);
+  }
+  const TopicSpec& spec() const { return spec_; }
+  fdds::DataReader* get() const { return r_; }
+
+ private:
+  Participant& p_;
+  const TopicSpec& spec_;
+  fdds::DataReader* r_{nullptr};
+};
+
+}  // namespace binn::dds

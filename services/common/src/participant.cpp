@@ -1,0 +1,108 @@
+#include "binn/dds/participant.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <set>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace binn::dds {
+
+std::string default_profile_file() {
+  if (const char* env = std::getenv("BINN_DDS_PROFILE"); env && *env) return env;
+  return BINN_DEFAULT_DDS_PROFILE;
+}
+
+namespace {
+
+void load_profiles(const std::string& file) {
+  static std::mutex m;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(m);
+  if (loaded.count(file)) return;
+  if (!std::filesystem::exists(file)) throw DdsError("DDS profile file " + file + ": not found");
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != RETCODE_OK_)
+    throw DdsError("DDS profile file " + file + ": Fast DDS could not load it (see its log above)");
+  loaded.insert(file);
+}
+
+Duration ms(int v) { return Duration(static_cast<double>(v) / 1000.0); }
+
+template <class Q>
+void apply(const TopicSpec& s, Q& q) {
+  q.reliability().kind = s.reliability == Reliability::Reliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind =
+      s.durability == Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  if (s.depth == 0) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = s.depth;
+  }
+  if (s.deadline_ms > 0) q.deadline().period = ms(s.deadline_ms);
+  if (s.liveliness_lease_ms > 0) {
+    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = ms(s.liveliness_lease_ms);
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(const TopicSpec& spec) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(spec, q);
+  if (spec.liveliness_lease_ms > 0) q.liveliness().announcement_period = ms(spec.liveliness_lease_ms / 4);
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(const TopicSpec& spec) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply(spec, q);
+  return q;
+}
+
+Participant::Participant(int domain, const std::string& profile_file, const std::string& profile) : domain_(domain) {
+  if (domain < 0 || domain > 232) throw DdsError("domain id " + std::to_string(domain) + ": must be in [0, 232]");
+  load_profiles(profile_file);
+  p_ = fdds::DomainParticipantFactory::get_instance()->create_participant_with_profile(
+      static_cast<fdds::DomainId_t>(domain), profile);
+  if (!p_)
+    throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +
+                   profile_file + ": creation failed (unknown profile, or transports unavailable)");
+}
+
+Participant::~Participant() {
+  if (!p_) return;
+  p_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p_);
+}
+
+fdds::Publisher* Participant::publisher() {
+  if (!pub_) {
+    pub_ = p_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (!pub_) throw DdsError("publisher on domain " + std::to_string(domain_) + ": creation failed");
+  }
+  return pub_;
+}
+
+fdds::Subscriber* Participant::subscriber() {
+  if (!sub_) {
+    sub_ = p_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (!sub_) throw DdsError("subscriber on domain " + std::to_string(domain_) + ": creation failed");
+  }
+  return sub_;
+}
+
+fdds::Topic* Participant::topic(const TopicSpec& spec, fdds::TypeSupport type) {
+  if (auto it = topics_.find(spec.name); it != topics_.end()) return it->second;
+  if (type.register_type(p_) != RETCODE_OK_ && !p_->find_type(type.get_type_name()))
+    throw DdsError(std::string("type ") + spec.type + ": registration failed");
+  fdds::Topic* t = p_->create_topic(spec.name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError(std::string("topic ") + spec.name + ": creation failed");
+  topics_[spec.name] = t;
+  return t;
+}
+
+}  // namespace binn::dds

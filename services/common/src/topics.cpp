@@ -1,0 +1,44 @@
+#include "binn/dds/topics.hpp"
+
+#include <array>
+
+#include "binn/dds/error.hpp"
+
+namespace binn::dds {
+namespace {
+
+using R = Reliability;
+using D = Durability;
+
+// The table of ARCHITECTURE.md. Liveliness lease for robot states: 2 s, so a killed robot is
+// noticed within 4 s (2× the lease).
+constexpr std::array<TopicSpec, 10> kTopics{{
+    {"binn/world/map", "binn::msg::WorldMap", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world", "all"},
+    {"binn/world/obstacles", "binn::msg::Obstacle", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robots"},
+    {"binn/world/targets", "binn::msg::Target", R::Reliable, D::TransientLocal, 1, true, 0, 0, "world", "robots"},
+    {"binn/clock", "binn::msg::ClockTick", R::Reliable, D::Volatile, 1, false, 0, 0, "world", "all"},
+    {"binn/world/robot_pose", "binn::msg::RobotPose", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robot"},
+    {"binn/robot/command", "binn::msg::Command", R::Reliable, D::Volatile, 1, true, 1000, 0, "robot", "world"},
+    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::Volatile, 1, true, 0, 2000, "robot", "peers, tools"},
+    {"binn/world/collisions", "binn::msg::CollisionEvent", R::Reliable, D::TransientLocal, 0, false, 0, 0, "world", "all"},
+    {"binn/world/summary", "binn::msg::RunSummary", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world",
+     "launcher, tools"},
+    {"binn/robot/landscape", "binn::msg::LandscapeSlice", R::BestEffort, D::Volatile, 1, true, 0, 0, "robot",
+     "viewers"},
+}};
+
+}  // namespace
+
+std::span<const TopicSpec> topics() { return kTopics; }
+
+const TopicSpec& topic(std::string_view name) {
+  std::string all;
+  for (const auto& t : kTopics) {
+    if (name == t.name) return t;
+    all += all.empty() ? "" : ", ";
+    all += t.name;
+  }
+  throw DdsError("topic '" + std::string(name) + "': unknown; binn's topics are " + all);
+}
+
+}  // namespace binn::dds

@@ -1,0 +1,307 @@
+// binn::dds on this host: the topic table, the confined default profile, and a round trip of
+// every binn type between two participants. Each test has its own domain id (ctest -j2).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include "binn/dds/participant.hpp"
+
+namespace binn::dds {
+namespace {
+
+using namespace std::chrono_literals;
+constexpr auto kMatch = 10s;  // an upper bound: every wait returns as soon as matched
+
+TEST(DdsTopics, TableHasEveryTopicOnceWithItsType) {
+  std::set<std::string> names;
+  for (const auto& t : topics()) EXPECT_TRUE(names.insert(t.name).second) << t.name;
+  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(std::string(topic("binn/world/collisions").type), "binn::msg::CollisionEvent");
+  EXPECT_EQ(topic("binn/world/collisions").depth, 0) << "keep-all: no collision event lost";
+  EXPECT_EQ(topic("binn/robot/landscape").reliability, Reliability::BestEffort);
+  EXPECT_EQ(topic("binn/world/map").durability, Durability::TransientLocal);
+  try {
+    topic("binn/robot/stat");
+    FAIL();
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("'binn/robot/stat': unknown; binn's topics are binn/world/map"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The default profile keeps every packet on this host: no builtin transports, UDP only on
+// the 127.0.0.1 interface, discovery and user traffic by unicast to 127.0.0.1.
+TEST(DdsProfile, DefaultProfileIsConfinedToThisHost) {
+  Participant p(71);
+  fdds::DomainParticipantQos q;
+  ASSERT_EQ(p.get()->get_qos(q), RETCODE_OK_);
+  EXPECT_FALSE(q.transport().use_builtin_transports);
+  int udp = 0;
+  for (const auto& d : q.transport().user_transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d)) {
+      ++udp;
+      ASSERT_EQ(u->interfaceWhiteList.size(), 1u);
+      EXPECT_EQ(u->interfaceWhiteList[0], "127.0.0.1");
+    }
+  }
+  EXPECT_EQ(udp, 1);
+  for (const auto& l : q.wire_protocol().builtin.initialPeersList)
+    EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l), "127.0.0.1");
+  for (const auto& l : q.wire_protocol().builtin.metatrafficUnicastLocatorList)
+    EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l), "127.0.0.1");
+}
+
+TEST(DdsProfile, ClearErrorsForBadProfilesDomainsAndTypes) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const DdsError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([] { Participant p(72, "/nonexistent/binn.xml"); }).find("/nonexistent/binn.xml: not found"),
+            std::string::npos);
+  EXPECT_NE(message([] { Participant p(72, default_profile_file(), "no.such.profile"); }).find("'no.such.profile'"),
+            std::string::npos);
+  EXPECT_NE(message([] { Participant p(400); }).find("domain id 400"), std::string::npos);
+  Participant p(72);
+  EXPECT_NE(message([&] { Writer<binn::msg::ClockTick> w(p, "binn/robot/state"); })
+                .find("binn/robot/state carries binn::msg::RobotState, not binn::msg::ClockTick"),
+            std::string::npos);
+}
+
+template <class T>
+T round_trip(Participant& a, Participant& b, const char* name, const T& sample) {
+  Writer<T> w(a, name);
+  Reader<T> r(b, name);
+  EXPECT_TRUE(w.wait_for_readers(1, kMatch)) << name;
+  EXPECT_TRUE(r.wait_for_writers(1, kMatch)) << name;
+  w.write(sample);
+  EXPECT_TRUE(r.wait(kMatch)) << name;
+  auto got = r.take();
+  EXPECT_EQ(got.size(), 1u) << name;
+  return got.empty() ? T{} : got.front();
+}
+
+TEST(DdsRoundTrip, EveryTypeArrivesIntact) {
+  Participant a(73), b(73);
+  binn::msg::Shape2 square;
+  square.kind(binn::msg::SHAPE_POLYGON);
+  for (auto [x, y] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}) {
+    binn::msg::Vec2 v;
+    v.x(x);
+    v.y(y);
+    square.vertices().push_back(v);
+  }
+  {
+    binn::msg::WorldMap m;
+    m.scenario("fig4_6");
+    m.width(20);
+    m.height(20);
+    m.resolution(1);
+    m.static_obstacles().push_back(square);
+    const auto got = round_trip(a, b, "binn/world/map", m);
+    EXPECT_EQ(got.scenario(), "fig4_6");
+    ASSERT_EQ(got.static_obstacles().size(), 1u);
+    EXPECT_EQ(got.static_obstacles()[0].vertices().size(), 4u);
+    EXPECT_EQ(got.static_obstacles()[0].vertices()[2].x(), 1.0);
+  }
+  {
+    binn::msg::Obstacle o;
+    o.id("box7");
+    o.shape(square);
+    o.velocity().x(0.5);
+    const auto got = round_trip(a, b, "binn/world/obstacles", o);
+    EXPECT_EQ(got.id(), "box7");
+    EXPECT_EQ(got.velocity().x(), 0.5);
+  }
+  {
+    binn::msg::Target t;
+    t.id("t2");
+    t.pose().theta(1.25);
+    t.present(true);
+    const auto got = round_trip(a, b, "binn/world/targets", t);
+    EXPECT_EQ(got.id(), "t2");
+    EXPECT_EQ(got.pose().theta(), 1.25);
+    EXPECT_TRUE(got.present());
+  }
+  {
+    binn::msg::ClockTick c;
+    c.tick(12345678901234ULL);
+    c.dt(0.01);
+    EXPECT_EQ(round_trip(a, b, "binn/clock", c).tick(), 12345678901234ULL);
+  }
+  {
+    binn::msg::RobotPose rp;
+    rp.robot_id("r3");
+    rp.joints({0.5, 1.5});
+    const auto got = round_trip(a, b, "binn/world/robot_pose", rp);
+    EXPECT_EQ(got.robot_id(), "r3");
+    EXPECT_EQ(got.joints(), (std::vector<double>{0.5, 1.5}));
+  }
+  {
+    binn::msg::Command c;
+    c.robot_id("r1");
+    c.tick(9);
+    c.next().x(3.5);
+    c.joint_torques({1.0, -2.0});
+    const auto got = round_trip(a, b, "binn/robot/command", c);
+    EXPECT_EQ(got.next().x(), 3.5);
+    EXPECT_EQ(got.joint_torques().size(), 2u);
+  }
+  {
+    binn::msg::RobotState s;
+    s.robot_id("r2");
+    s.kind("holonomic");
+    s.footprint(square);
+    s.status(binn::msg::ROBOT_REACHED);
+    const auto got = round_trip(a, b, "binn/robot/state", s);
+    EXPECT_EQ(got.kind(), "holonomic");
+    EXPECT_EQ(got.status(), binn::msg::ROBOT_REACHED);
+    EXPECT_EQ(got.footprint().vertices().size(), 4u);
+  }
+  {
+    binn::msg::CollisionEvent e;
+    e.robot_id("r1");
+    e.other_id("static");
+    e.point().y(-2.5);
+    const auto got = round_trip(a, b, "binn/world/collisions", e);
+    EXPECT_EQ(got.other_id(), "static");
+    EXPECT_EQ(got.point().y(), -2.5);
+  }
+  {
+    binn::msg::RunSummary s;
+    s.reached({"r1", "r2"});
+    s.collisions(3);
+    s.success(false);
+    const auto got = round_trip(a, b, "binn/world/summary", s);
+    EXPECT_EQ(got.reached(), (std::vector<std::string>{"r1", "r2"}));
+    EXPECT_EQ(got.collisions(), 3u);
+  }
+  {
+    binn::msg::LandscapeSlice l;
+    l.robot_id("r4");
+    l.width(3);
+    l.height(2);
+    l.activity({0.f, 0.5f, 1.f, -1.f, 0.25f, 0.125f});
+    const auto got = round_trip(a, b, "binn/robot/landscape", l);
+    EXPECT_EQ(got.activity().size(), 6u);
+    EXPECT_EQ(got.activity()[3], -1.f);
+  }
+}
+
+// Transient-local topics reach a late joiner: the map written before the reader existed.
+TEST(DdsRoundTrip, LateJoinerGetsTheMap) {
+  Participant world(74);
+  Writer<binn::msg::WorldMap> w(world, "binn/world/map");
+  binn::msg::WorldMap m;
+  m.scenario("late");
+  w.write(m);
+  Participant robot(74);
+  Reader<binn::msg::WorldMap> r(robot, "binn/world/map");
+  ASSERT_TRUE(r.wait(kMatch));
+  const auto got = r.take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].scenario(), "late");
+}
+
+// The writer half of BetweenProcesses, run as a fresh process (exec of this binary), so no
+// DDS state is inherited through fork. Skipped unless BINN_DDS_CHILD is set.
+TEST(DdsChild, ClockWriter) {
+  if (!std::getenv("BINN_DDS_CHILD")) GTEST_SKIP() << "run by DdsRoundTrip.BetweenProcesses";
+  Participant p(75);
+  Writer<binn::msg::ClockTick> w(p, "binn/clock");
+  ASSERT_TRUE(w.wait_for_readers(1, kMatch));
+  binn::msg::ClockTick t;
+  t.tick(42);
+  w.write(t);
+  ASSERT_EQ(w.get()->wait_for_acknowledgments(Duration(10.0)), RETCODE_OK_);
+}
+
+// Between two processes (shared memory / UDP on 127.0.0.1, not intra-process delivery).
+TEST(DdsRoundTrip, BetweenProcesses) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    setenv("BINN_DDS_CHILD", "1", 1);
+    execl("/proc/self/exe", "binn_dds_tests", "--gtest_filter=DdsChild.ClockWriter", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  Participant p(75);
+  Reader<binn::msg::ClockTick> r(p, "binn/clock");
+  ASSERT_TRUE(r.wait(kMatch));
+  const auto got = r.take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].tick(), 42u);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+}
+
+// The discovery-server profile, on loopback: a `fastdds discovery` server process and two
+// client participants that find each other only through it. The shipped profile is used
+// with its port moved (so parallel runs do not collide).
+TEST(DdsProfile, DiscoveryServerProfileOnLoopback) {
+  const int port = 21811;
+  std::ifstream in(std::string(BINN_DDS_DIR) + "/binn-discovery-server.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const auto at = xml.find("<port>11811</port>");
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, 18, "<port>" + std::to_string(port) + "</port>");
+  const auto file = (std::filesystem::temp_directory_path() / "binn-ds-test.xml").string();
+  std::ofstream(file) << xml;
+  const pid_t server = fork();
+  ASSERT_GE(server, 0);
+  if (server == 0) {
+    execlp("fastdds", "fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port).c_str(),
+           static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  {
+    Participant a(0, file, "binn.discovery_client"), b(0, file, "binn.discovery_client");
+    binn::msg::Target t;
+    t.id("via-server");
+    EXPECT_EQ(round_trip(a, b, "binn/world/targets", t).id(), "via-server");
+  }
+  kill(server, SIGINT);
+  int status = 0;
+  waitpid(server, &status, 0);
+  std::filesystem::remove(file);
+}
+
+// The opt-in multi-host profile sends on every interface, so it is exercised only inside a
+// fresh network namespace whose one interface is loopback (multicast enabled there): the
+// test re-runs itself under `unshare -n`. Skipped where namespaces are not permitted.
+TEST(DdsProfile, MultiHostProfileInAnIsolatedNetwork) {
+  const std::string file = std::string(BINN_DDS_DIR) + "/binn-multihost.xml";
+  if (std::getenv("BINN_DDS_NETNS")) {
+    Participant a(76, file, "binn.multihost"), b(76, file, "binn.multihost");
+    binn::msg::ClockTick t;
+    t.tick(7);
+    EXPECT_EQ(round_trip(a, b, "binn/clock", t).tick(), 7u);
+    return;
+  }
+  char self[4096] = {};
+  ASSERT_GT(readlink("/proc/self/exe", self, sizeof self - 1), 0);
+  const std::string cmd = std::string("unshare -n sh -c 'ip link set lo up && ip link set lo multicast on && "
+                                      "ip route add 224.0.0.0/4 dev lo && BINN_DDS_NETNS=1 exec ") +
+                          self + " --gtest_filter=DdsProfile.MultiHostProfileInAnIsolatedNetwork' > /dev/null 2>&1";
+  if (std::system("unshare -n true > /dev/null 2>&1") != 0) GTEST_SKIP() << "network namespaces not permitted here";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+}  // namespace
+}  // namespace binn::dds
