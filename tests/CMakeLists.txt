@@ -45,6 +45,7 @@ gtest_discover_tests(binn_claims_tests PROPERTIES LABELS "unit;claims" DISCOVERY
 # binn::dds on this host (real Fast DDS participants; each test on its own domain id).
 add_executable(binn_dds_tests dds/dds_test.cpp)
 target_link_libraries(binn_dds_tests PRIVATE binn::dds GTest::gtest_main)
-target_compile_definitions(binn_dds_tests PRIVATE BINN_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
+target_compile_definitions(binn_dds_tests PRIVATE BINN_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds" BINN_EXE="$<TARGET_FILE:binn>")
+add_dependencies(binn_dds_tests binn)
 binn_set_warnings(binn_dds_tests)
 gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 120)

@@ -3,10 +3,11 @@ add_library(binn_tools_core
   movingai.cpp
   render.cpp
   plan_command.cpp
+  echo_command.cpp
 )
 add_library(binn::tools_core ALIAS binn_tools_core)
 target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(binn_tools_core PUBLIC binn::lattice CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(binn_tools_core PUBLIC binn::lattice binn::dds CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::CAIRO spdlog::spdlog)
 binn_set_warnings(binn_tools_core)
 

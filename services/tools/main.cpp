@@ -4,6 +4,7 @@
 
 #include <exception>
 
+#include "echo_command.hpp"
 #include "plan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "binn 0.1.0");
   int code = 0;
   binn::tools::add_plan_command(app, &code);
+  binn::tools::add_echo_command(app, &code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 
 namespace binn::dds {
@@ -301,6 +302,85 @@ TEST(DdsProfile, MultiHostProfileInAnIsolatedNetwork) {
                           self + " --gtest_filter=DdsProfile.MultiHostProfileInAnIsolatedNetwork' > /dev/null 2>&1";
   if (std::system("unshare -n true > /dev/null 2>&1") != 0) GTEST_SKIP() << "network namespaces not permitted here";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+}  // namespace
+}  // namespace binn::dds
+
+namespace binn::dds {
+namespace {
+
+TEST(DdsConvert, ShapesAndPosesRoundTripAndBadSamplesAreRejected) {
+  const lattice::Polygon sq = lattice::rectangle(0, 0, 2, 1);
+  const auto back = to_obstacle(to_wire(sq));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(std::get<lattice::Polygon>(*back).v.size(), 4u);
+  const auto c = to_obstacle(to_wire(lattice::Circle{{1, 2}, 0.5}));
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(std::get<lattice::Circle>(*c).r, 0.5);
+  binn::msg::Shape2 bad = to_wire(sq);
+  bad.vertices()[1].x(std::nan(""));
+  EXPECT_FALSE(to_obstacle(bad).has_value());
+  bad = to_wire(lattice::Circle{{0, 0}, -1});
+  EXPECT_FALSE(to_obstacle(bad).has_value());
+  binn::msg::Shape2 two;
+  two.vertices().resize(2);
+  EXPECT_FALSE(to_obstacle(two).has_value());
+
+  const lattice::Shape s({lattice::Axis{20, 0.5, false}, lattice::Axis{10, 0.5, false},
+                          lattice::Axis{24, 0.2618, true}});
+  for (const lattice::Cell cell : {lattice::Cell{0, 0, 0}, lattice::Cell{19, 9, 23}, lattice::Cell{7, 3, 12}}) {
+    const auto got = to_cell(s, to_pose(s, cell));
+    ASSERT_TRUE(got.has_value());
+    EXPECT_EQ(*got, cell);
+  }
+  binn::msg::Pose2D p;
+  p.x(100);
+  EXPECT_FALSE(to_cell(s, p).has_value()) << "outside the lattice";
+  p.x(1);
+  p.theta(-0.2618);  // −15° is bin 23
+  EXPECT_EQ((*to_cell(s, p))[2], 23);
+  p.y(std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(to_cell(s, p).has_value());
+}
+
+}  // namespace
+}  // namespace binn::dds
+
+namespace binn::dds {
+namespace {
+
+// `binn echo` as a user runs it: a separate process printing JSON lines of what this test writes.
+TEST(DdsEcho, PrintsSamplesOfAnyTopicAsJsonLines) {
+  const std::string cmd = std::string(BINN_EXE) + " echo binn/robot/state --count 2 --timeout 20 --domain 79 2>&1";
+  FILE* out = popen(cmd.c_str(), "r");
+  ASSERT_NE(out, nullptr);
+  {
+    Participant p(79);
+    Writer<binn::msg::RobotState> w(p, "binn/robot/state");
+    ASSERT_TRUE(w.wait_for_readers(1, kMatch));
+    for (const char* id : {"r1", "r2"}) {
+      binn::msg::RobotState s;
+      s.robot_id(id);
+      s.kind("car");
+      s.status(binn::msg::ROBOT_MOVING);
+      s.pose().x(1.5);
+      w.write(s);
+    }
+    ASSERT_EQ(w.get()->wait_for_acknowledgments(Duration(10.0)), RETCODE_OK_);
+  }
+  std::vector<std::string> lines;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, out)) lines.emplace_back(buf);
+  const int st = pclose(out);
+  EXPECT_EQ(WEXITSTATUS(st), 0);
+  ASSERT_EQ(lines.size(), 2u);
+  // Two instances (keys r1, r2): DDS orders samples within an instance, not across them.
+  const bool r1_first = lines[0].find(R"("robot_id":"r1")") != std::string::npos;
+  EXPECT_NE(lines[r1_first ? 0 : 1].find(R"("robot_id":"r1")"), std::string::npos) << lines[0] << lines[1];
+  EXPECT_NE(lines[r1_first ? 1 : 0].find(R"("robot_id":"r2")"), std::string::npos) << lines[0] << lines[1];
+  EXPECT_NE(lines[0].find(R"("status":"moving")"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find(R"("x":1.5)"), std::string::npos) << lines[0];
 }
 
 }  // namespace

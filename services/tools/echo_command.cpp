@@ -1,0 +1,161 @@
+#include "echo_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "binn/dds/participant.hpp"
+
+namespace binn::tools {
+namespace {
+
+using nlohmann::json;
+namespace m = binn::msg;
+
+json j(const m::Vec2& v) { return {{"x", v.x()}, {"y", v.y()}}; }
+json j(const m::Pose2D& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.theta()}}; }
+json j(const m::Shape2& s) {
+  json out{{"kind", s.kind() == m::SHAPE_CIRCLE ? "circle" : "polygon"}};
+  if (s.kind() == m::SHAPE_CIRCLE) {
+    out["center"] = j(s.center());
+    out["radius"] = s.radius();
+  } else {
+    json v = json::array();
+    for (const auto& q : s.vertices()) v.push_back(j(q));
+    out["vertices"] = v;
+  }
+  return out;
+}
+const char* status(m::RobotStatus s) {
+  switch (s) {
+    case m::ROBOT_IDLE: return "idle";
+    case m::ROBOT_MOVING: return "moving";
+    case m::ROBOT_REACHED: return "reached";
+    case m::ROBOT_STUCK: return "stuck";
+    case m::ROBOT_FAILED: return "failed";
+  }
+  return "?";
+}
+json j(const m::WorldMap& x) {
+  json obs = json::array();
+  for (const auto& s : x.static_obstacles()) obs.push_back(j(s));
+  return {{"scenario", x.scenario()}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
+          {"static_obstacles", obs}};
+}
+json j(const m::Obstacle& x) { return {{"id", x.id()}, {"shape", j(x.shape())}, {"velocity", j(x.velocity())}}; }
+json j(const m::Target& x) { return {{"id", x.id()}, {"pose", j(x.pose())}, {"present", x.present()}}; }
+json j(const m::ClockTick& x) { return {{"tick", x.tick()}, {"time", x.time()}, {"dt", x.dt()}}; }
+json j(const m::RobotPose& x) {
+  return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"pose", j(x.pose())}, {"joints", x.joints()}};
+}
+json j(const m::Command& x) {
+  return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"next", j(x.next())}, {"joint_torques", x.joint_torques()}};
+}
+json j(const m::RobotState& x) {
+  return {{"robot_id", x.robot_id()}, {"tick", x.tick()},        {"kind", x.kind()},         {"pose", j(x.pose())},
+          {"next", j(x.next())},      {"footprint", j(x.footprint())}, {"status", status(x.status())}};
+}
+json j(const m::CollisionEvent& x) {
+  return {{"tick", x.tick()}, {"time", x.time()}, {"robot_id", x.robot_id()}, {"other_id", x.other_id()},
+          {"point", j(x.point())}};
+}
+json j(const m::RunSummary& x) {
+  return {{"scenario", x.scenario()}, {"ticks", x.ticks()},     {"time", x.time()},    {"reached", x.reached()},
+          {"collisions", x.collisions()}, {"success", x.success()}, {"detail", x.detail()}};
+}
+json j(const m::LandscapeSlice& x) {
+  return {{"robot_id", x.robot_id()}, {"tick", x.tick()},       {"width", x.width()},
+          {"height", x.height()},     {"heading", x.heading()}, {"activity", x.activity()}};
+}
+
+struct EchoArgs {
+  std::string topic;
+  bool list{false};
+  int count{0};
+  int domain{0};
+  double timeout{0};
+  std::string profile;
+};
+
+template <class T>
+int echo(const EchoArgs& a) {
+  dds::Participant p(a.domain, a.profile.empty() ? dds::default_profile_file() : a.profile);
+  dds::Reader<T> r(p, a.topic);
+  int printed = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (a.count == 0 || printed < a.count) {
+    if (a.timeout > 0) {
+      const double left = a.timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (left <= 0) break;
+      r.wait(std::chrono::milliseconds(static_cast<long>(std::min(left, 0.5) * 1000) + 1));
+    } else {
+      r.wait(std::chrono::milliseconds(500));
+    }
+    for (const auto& s : r.take()) {
+      std::cout << j(s).dump() << "\n" << std::flush;
+      if (a.count > 0 && ++printed >= a.count) break;
+    }
+  }
+  if (a.count > 0 && printed < a.count) {
+    spdlog::error("echo: {} sample(s) of {} in {} s, {} expected", printed, a.topic, a.timeout, a.count);
+    return 1;
+  }
+  return 0;
+}
+
+int run(const EchoArgs& a) {
+  const std::string type = dds::topic(a.topic).type;
+  if (type == "binn::msg::WorldMap") return echo<m::WorldMap>(a);
+  if (type == "binn::msg::Obstacle") return echo<m::Obstacle>(a);
+  if (type == "binn::msg::Target") return echo<m::Target>(a);
+  if (type == "binn::msg::ClockTick") return echo<m::ClockTick>(a);
+  if (type == "binn::msg::RobotPose") return echo<m::RobotPose>(a);
+  if (type == "binn::msg::Command") return echo<m::Command>(a);
+  if (type == "binn::msg::RobotState") return echo<m::RobotState>(a);
+  if (type == "binn::msg::CollisionEvent") return echo<m::CollisionEvent>(a);
+  if (type == "binn::msg::RunSummary") return echo<m::RunSummary>(a);
+  return echo<m::LandscapeSlice>(a);
+}
+
+}  // namespace
+
+void add_echo_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<EchoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "echo",
+      "Print samples of a binn topic as JSON lines (any binn topic; docs/topics.md), or list the topics.\n"
+      "Exit codes: 0 done, 1 fewer than --count samples before --timeout, 2 bad input or usage.");
+  cmd->add_option("topic", args->topic, "topic name, e.g. binn/robot/state");
+  cmd->add_flag("--list", args->list, "list the topics, their types and QoS");
+  cmd->add_option("--count", args->count, "stop after N samples (0 = run until interrupted)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  cmd->add_option("--timeout", args->timeout, "give up after S seconds (0 = never)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->callback([args, exit_code]() {
+    const auto& a = *args;
+    if (a.list) {
+      for (const auto& t : dds::topics())
+        std::printf("%-24s %-26s %-11s %-15s %s%s\n", t.name, t.type,
+                    t.reliability == dds::Reliability::Reliable ? "reliable" : "best-effort",
+                    t.durability == dds::Durability::TransientLocal ? "transient-local" : "volatile",
+                    t.depth == 0 ? "keep-all" : ("keep-last " + std::to_string(t.depth)).c_str(),
+                    t.keyed ? " (keyed)" : "");
+      *exit_code = 0;
+      return;
+    }
+    if (a.topic.empty()) throw CLI::ValidationError("echo", "give a topic, or --list");
+    try {
+      *exit_code = run(a);
+    } catch (const dds::DdsError& e) {
+      spdlog::error("echo: {}", e.what());
+      *exit_code = 2;
+    }
+  });
+}
+
+}  // namespace binn::tools
