@@ -49,3 +49,12 @@ target_compile_definitions(binn_dds_tests PRIVATE BINN_DDS_DIR="${PROJECT_SOURCE
 add_dependencies(binn_dds_tests binn)
 binn_set_warnings(binn_dds_tests)
 gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+
+# The services as separate processes, started by `binn launch`.
+add_executable(binn_launch_tests dds/launch_test.cpp)
+target_link_libraries(binn_launch_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+add_dependencies(binn_launch_tests binn binn-world binn-robot)
+binn_set_warnings(binn_launch_tests)
+gtest_discover_tests(binn_launch_tests PROPERTIES LABELS "dds;scenario" DISCOVERY_TIMEOUT 60 TIMEOUT 180)

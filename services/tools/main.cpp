@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "echo_command.hpp"
+#include "launch_command.hpp"
 #include "plan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   int code = 0;
   binn::tools::add_plan_command(app, &code);
   binn::tools::add_echo_command(app, &code);
+  binn::tools::add_launch_command(app, &code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,6 +5,7 @@
 #include <mutex>
 #include <set>
 
+#include <binnTypeObject.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace binn::dds {
@@ -65,6 +66,12 @@ fdds::DataReaderQos reader_qos(const TopicSpec& spec) {
 
 Participant::Participant(int domain, const std::string& profile_file, const std::string& profile) : domain_(domain) {
   if (domain < 0 || domain > 232) throw DdsError("domain id " + std::to_string(domain) + ": must be in [0, 232]");
+  // The types' TypeObjects are registered locally (content filters, local introspection) but
+  // not sent with discovery: Fast DDS 2.9 crashes building a remote TypeObject that holds a
+  // sequence of structs (eProsima/Fast-DDS#3296, #2926; seen here as a SIGSEGV in
+  // TypeObjectFactory during discovery). docs/topics.md.
+  static std::once_flag types;
+  std::call_once(types, [] { ::registerbinnTypes(); });
   load_profiles(profile_file);
   p_ = fdds::DomainParticipantFactory::get_instance()->create_participant_with_profile(
       static_cast<fdds::DomainId_t>(domain), profile);
@@ -95,7 +102,10 @@ fdds::Subscriber* Participant::subscriber() {
   return sub_;
 }
 
-fdds::Topic* Participant::topic(const TopicSpec& spec, fdds::TypeSupport type) {
+fdds::Topic* Participant::topic(const TopicSpec& spec, fdds::TopicDataType* data_type) {
+  data_type->auto_fill_type_object(false);
+  data_type->auto_fill_type_information(false);
+  fdds::TypeSupport type(data_type);
   if (auto it = topics_.find(spec.name); it != topics_.end()) return it->second;
   if (type.register_type(p_) != RETCODE_OK_ && !p_->find_type(type.get_type_name()))
     throw DdsError(std::string("type ") + spec.type + ": registration failed");

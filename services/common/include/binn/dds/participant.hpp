@@ -50,7 +50,7 @@ class Participant {
   fdds::Publisher* publisher();
   fdds::Subscriber* subscriber();
   /// The topic of `spec`, created (with its type registered) on first use.
-  fdds::Topic* topic(const TopicSpec& spec, fdds::TypeSupport type);
+  fdds::Topic* topic(const TopicSpec& spec, fdds::TopicDataType* type);
 
  private:
   int domain_;
@@ -79,7 +79,7 @@ class Writer {
  public:
   Writer(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
     check_type<T>(spec_);
-    fdds::Topic* t = p.topic(spec_, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+    fdds::Topic* t = p.topic(spec_, new typename PubSubTypeOf<T>::type());
     w_ = p.publisher()->create_datawriter(t, writer_qos(spec_));
     if (!w_) throw DdsError(std::string("DataWriter on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
                             "): creation failed");
@@ -119,7 +119,7 @@ class Reader {
  public:
   Reader(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
     check_type<T>(spec_);
-    fdds::Topic* t = p.topic(spec_, fdds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+    fdds::Topic* t = p.topic(spec_, new typename PubSubTypeOf<T>::type());
     r_ = p.subscriber()->create_datareader(t, reader_qos(spec_));
     if (!r_) throw DdsError(std::string("DataReader on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
                             "): creation failed");

@@ -1,3 +1,0 @@
-add_subdirectory(lattice)
-add_subdirectory(common)
-add_subdirectory(tools)

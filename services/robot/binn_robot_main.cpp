@@ -1,0 +1,176 @@
+// binn-robot --id ID SCENARIO — one robot's planning service: its neural lattice over the
+// workspace, static obstacles from binn/world/map and its peers (binn/robot/state) rasterised
+// as moving obstacles; on every clock tick it integrates the lattice, takes the next move
+// (eq. 2.8) from its cell and commands that cell's centre.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <map>
+#include <numbers>
+
+#include "binn/dds/convert.hpp"
+#include "binn/dds/participant.hpp"
+#include "binn/lattice/cspace.hpp"
+#include "binn/lattice/error.hpp"
+#include "binn/lattice/scene.hpp"
+#include "binn/world/scenario.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using namespace std::chrono_literals;
+namespace m = binn::msg;
+namespace lat = binn::lattice;
+
+// A polygon that contains the robot's disc (conservative): an octagon around radius r.
+lat::Polygon disc(double r) {
+  std::vector<lat::Vec2> v;
+  const double R = r / std::cos(std::numbers::pi / 8);
+  for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
+  return lat::convex_hull(v);
+}
+
+int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile) {
+  const auto& me = sc.robot(id);
+  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
+  binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
+  binn::dds::Reader<m::Target> target_r(p, "binn/world/targets");
+  binn::dds::Reader<m::ClockTick> clock_r(p, "binn/clock");
+  binn::dds::Reader<m::RobotPose> pose_r(p, "binn/world/robot_pose");
+  binn::dds::Reader<m::RobotState> peers_r(p, "binn/robot/state");
+  binn::dds::Reader<m::RunSummary> summary_r(p, "binn/world/summary");
+  binn::dds::Writer<m::Command> cmd_w(p, "binn/robot/command");
+  binn::dds::Writer<m::RobotState> state_w(p, "binn/robot/state");
+
+  // The map (transient-local: it is there even if the world started first).
+  m::WorldMap wm;
+  for (bool got = false; !got;) {
+    if (g_stop) return 0;
+    map_r.wait(200ms);
+    for (const auto& x : map_r.take()) wm = x, got = true;
+  }
+  const double res = wm.resolution();
+  const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
+  const lat::Shape shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
+  const lat::Polygon body = disc(me.radius);
+  lat::CSpace cs(shape, body);
+  // The world's boundary is a wall: slabs just outside it.
+  const double W = wm.width(), H = wm.height(), slab_t = 1.0;
+  for (const auto& slab : {lat::rectangle(-slab_t, -slab_t, W + slab_t, 0), lat::rectangle(-slab_t, H, W + slab_t, H + slab_t),
+                           lat::rectangle(-slab_t, -slab_t, 0, H + slab_t), lat::rectangle(W, -slab_t, W + slab_t, H + slab_t)})
+    cs.add(slab);
+  for (const auto& s : wm.static_obstacles()) {
+    if (auto o = binn::dds::to_obstacle(s)) cs.add(*o);
+    else spdlog::warn("robot {}: dropped a malformed static obstacle", id);
+  }
+  lat::DynamicPlanner planner(shape, me.model);
+  planner.set_blocked(cs.blocked());
+  (void)cs.take_changes();
+  const lat::Indexer ix(shape);
+  std::map<std::string, std::pair<int, int>> peer_ids;  // robot id -> obstacle ids (pose, next)
+  std::optional<lat::Cell> target_cell;
+  std::optional<m::Pose2D> pose;
+  const lat::Polygon peer_body = disc(me.radius);  // peers publish their footprint; this is the fallback
+  spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
+  while (!g_stop) {
+    if (!summary_r.take().empty()) break;
+    if (!clock_r.wait(200ms)) continue;
+    const auto ticks = clock_r.take();
+    if (ticks.empty()) continue;
+    const m::ClockTick tick = ticks.back();
+    for (const auto& t : target_r.take()) {
+      if (t.id() != me.target) continue;
+      target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
+    }
+    for (const auto& q : pose_r.take())
+      if (q.robot_id() == id) pose = q.pose();
+    for (const auto& s : peers_r.take()) {
+      if (s.robot_id() == id) continue;
+      auto fp = binn::dds::to_obstacle(s.footprint());
+      const lat::Polygon* shape_fp = fp ? std::get_if<lat::Polygon>(&*fp) : nullptr;
+      const lat::Polygon& b = shape_fp ? *shape_fp : peer_body;
+      if (!std::isfinite(s.pose().x()) || !std::isfinite(s.pose().y()) || !std::isfinite(s.next().x()) ||
+          !std::isfinite(s.next().y())) {
+        spdlog::warn("robot {}: dropped a non-finite state of {}", id, s.robot_id());
+        continue;
+      }
+      const lat::Obstacle now = lat::placed(b, s.pose().x(), s.pose().y(), 0), next = lat::placed(b, s.next().x(), s.next().y(), 0);
+      auto it = peer_ids.find(s.robot_id());
+      if (it == peer_ids.end()) {
+        peer_ids[s.robot_id()] = {cs.add(now), cs.add(next)};
+      } else {
+        cs.move(it->second.first, now);
+        cs.move(it->second.second, next);
+      }
+    }
+    for (const auto c : cs.take_changes()) planner.network().set_obstacle(ix.cell(c), cs.blocked()[c] != 0);
+    if (target_cell) {
+      const std::vector<lat::Cell> tc{*target_cell};
+      planner.set_targets(tc);
+    }
+    planner.integrate(tick.dt(), 0.01);
+    m::Command cmd;
+    cmd.robot_id(id);
+    cmd.tick(tick.tick());
+    m::RobotState st;
+    st.robot_id(id);
+    st.tick(tick.tick());
+    st.kind(me.kind);
+    st.footprint(binn::dds::to_wire(body));
+    st.status(m::ROBOT_IDLE);
+    if (pose) {
+      const auto cur = binn::dds::to_cell(shape, *pose);
+      m::Pose2D next = *pose;
+      if (cur) {
+        const lat::Move mv = planner.next_move(*cur);
+        next = binn::dds::to_pose(shape, mv.stay() ? *cur : mv.to);
+        st.status(target_cell && *cur == *target_cell ? m::ROBOT_REACHED : (mv.stay() ? m::ROBOT_STUCK : m::ROBOT_MOVING));
+      }
+      cmd.next(next);
+      st.pose(*pose);
+      st.next(next);
+    }
+    state_w.write(st);
+    cmd_w.write(cmd);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_pattern("binn-robot: %^%l%$: %v");
+  CLI::App app{"binn-robot — one robot's neural-lattice planning service over DDS"};
+  std::string scenario, id, profile;
+  int domain = 0;
+  app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();
+  app.add_option("--id", id, "robot id in the scenario")->required();
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const auto sc = binn::world::load_scenario(scenario);
+    return run(sc, id, domain, profile);
+  } catch (const binn::world::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const binn::lattice::ParameterError& e) {
+    spdlog::error("robot {}: {}", id, e.what());
+    return 2;
+  } catch (const binn::dds::DdsError& e) {
+    spdlog::error("{}", e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,147 @@
+#include "launch_command.hpp"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "binn/world/scenario.hpp"
+
+namespace binn::tools {
+namespace {
+
+volatile sig_atomic_t g_interrupted = 0;
+void on_interrupt(int) { g_interrupted = 1; }
+
+struct LaunchArgs {
+  std::string scenario, profile, out;
+  int domain{0};
+};
+
+std::string exe(const char* env, const char* built) {
+  const char* e = std::getenv(env);
+  return e && *e ? e : built;
+}
+
+pid_t spawn(const std::vector<std::string>& argv) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);  // own process group: a Ctrl-C reaches the launcher, which stops the children
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    std::fprintf(stderr, "binn launch: cannot run %s\n", a[0]);
+    _exit(127);
+  }
+  return pid;
+}
+
+void stop_all(std::vector<pid_t>& pids) {
+  for (const pid_t p : pids)
+    if (p > 0) kill(p, SIGTERM);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (pid_t& p : pids) {
+    while (p > 0) {
+      int st = 0;
+      if (waitpid(p, &st, WNOHANG) == p) {
+        p = -1;
+        break;
+      }
+      if (std::chrono::steady_clock::now() > end) {
+        kill(p, SIGKILL);
+        waitpid(p, &st, 0);
+        p = -1;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+}
+
+int run(const LaunchArgs& a) {
+  const auto sc = world::load_scenario(a.scenario);  // bad input: exit 2, nothing started
+  std::vector<std::string> common{"--domain", std::to_string(a.domain)};
+  if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
+  std::vector<std::string> w{exe("BINN_WORLD_EXE", BINN_WORLD_EXE), a.scenario};
+  w.insert(w.end(), common.begin(), common.end());
+  if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
+  std::printf("binn launch: %s: world + %zu robot(s) on domain %d\n", sc.name.c_str(), sc.robots.size(), a.domain);
+  std::fflush(stdout);
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::vector<pid_t> robots;
+  for (const auto& r : sc.robots) {
+    std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
+    argv.insert(argv.end(), common.begin(), common.end());
+    robots.push_back(spawn(argv));
+  }
+  pid_t world = spawn(w);
+  int code = 1;
+  while (true) {
+    int st = 0;
+    const pid_t done = waitpid(-1, &st, WNOHANG);
+    if (done == world) {
+      code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+      world = -1;
+      break;
+    }
+    if (done > 0) {
+      for (pid_t& r : robots)
+        if (r == done) r = -1;
+      // A robot ends by itself (status 0) once the world has published its summary; any other
+      // end before the world's is a crash, and the run stops.
+      if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+        spdlog::error("launch: a robot process failed ({}); stopping the run",
+                      WIFSIGNALED(st) ? "signal " + std::to_string(WTERMSIG(st)) : "exit " + std::to_string(WEXITSTATUS(st)));
+        code = 1;
+        break;
+      }
+    }
+    if (g_interrupted) {
+      spdlog::warn("launch: interrupted; stopping every process");
+      code = 130;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::vector<pid_t> all = robots;
+  all.push_back(world);
+  stop_all(all);
+  if (!a.out.empty()) std::printf("binn launch: run folder %s\n", a.out.c_str());
+  std::printf("binn launch: %s\n", code == 0 ? "success" : "FAILED");
+  return code;
+}
+
+}  // namespace
+
+void add_launch_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<LaunchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "launch",
+      "Run a scenario: binn-world and one binn-robot per robot as separate processes over DDS, in lockstep.\n"
+      "Exit codes: 0 the scenario succeeded, 1 it did not (or a process failed), 2 bad input, 130 interrupted.");
+  cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
+  cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--out", args->out, "run folder (summary.json with trajectories and collisions)");
+  cmd->callback([args, exit_code]() {
+    try {
+      *exit_code = run(*args);
+    } catch (const world::ScenarioError& e) {
+      spdlog::error("launch: {}", e.what());
+      *exit_code = 2;
+    }
+  });
+}
+
+}  // namespace binn::tools

@@ -1,0 +1,73 @@
+// `binn launch` end to end: binn-world and two binn-robot processes over DDS (domain 94)
+// swap ends of a room; each robot treats the other as a moving obstacle.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code{-1};
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+bool services_left(int domain) {
+  const std::string cmd = "pgrep -f 'binn-(world|robot) .*--domain " + std::to_string(domain) + "( |$)' > /dev/null";
+  return std::system(cmd.c_str()) == 0;
+}
+
+TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-swap";
+  std::filesystem::remove_all(out);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 94 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("every robot reached its target without collision"), std::string::npos) << r.out;
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f.good());
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j.at("success").get<bool>());
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  EXPECT_EQ(j.at("reached").size(), 2u);
+  // They really had to pass each other: their tracks cross x = 3 and they stayed apart.
+  const auto& a = j.at("trajectories").at("r1");
+  const auto& b = j.at("trajectories").at("r2");
+  double closest = 1e9;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    closest = std::min(closest, std::hypot(a[i][1].get<double>() - b[i][1].get<double>(),
+                                           a[i][2].get<double>() - b[i][2].get<double>()));
+  EXPECT_GT(closest, 0.5) << "two 0.25 m discs";
+  EXPECT_GT(a.back()[1].get<double>(), 4.0);
+  EXPECT_LT(b.back()[1].get<double>(), 2.0);
+  EXPECT_FALSE(services_left(94)) << "the launcher left a service running";
+}
+
+TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
+  const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
+  std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"
+                         "targets:\n  - {id: g, at: [1, 1]}\n"
+                         "robots:\n  - {id: r1, start: [1, 1], target: g, speed: 1, colour: red}\n";
+  const Result r = run("launch " + file.string() + " --domain 95");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(file.string() + ":6:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unknown key 'colour'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("world + "), std::string::npos) << "nothing may start";
+  EXPECT_FALSE(services_left(95));
+}
+
+}  // namespace

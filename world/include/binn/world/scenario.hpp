@@ -1,0 +1,58 @@
+#pragma once
+/// Scenario files (YAML), the subset the distributed service needs so far: world size and
+/// resolution, static rectangles and circles, static targets, point robots with a radius,
+/// start, target, speed and model. The full format is the scenario-library issue's
+/// (docs/scenario-format.md when it lands). Units: metres, seconds.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "binn/lattice/cspace.hpp"
+#include "binn/lattice/model.hpp"
+
+namespace binn::world {
+
+/// A scenario file is wrong: the message is "file:line:column: what, expected what".
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(const std::string& what) : std::runtime_error(what) {}
+};
+
+struct ScenarioObstacle {
+  std::string id;
+  lattice::Obstacle shape;
+};
+
+struct ScenarioTarget {
+  std::string id;
+  lattice::Vec2 at;
+};
+
+struct ScenarioRobot {
+  std::string id;
+  std::string kind{"point"};
+  double radius{0.25};
+  lattice::Vec2 start;
+  std::string target;
+  double speed{1.0};  ///< m/s
+  lattice::ModelParams model{};
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  double width{10}, height{10}, resolution{0.5};
+  double dt{0.05}, max_time{60};
+  std::vector<ScenarioObstacle> obstacles;
+  std::vector<ScenarioTarget> targets;
+  std::vector<ScenarioRobot> robots;
+
+  const ScenarioRobot& robot(const std::string& id) const;
+  const ScenarioTarget& target(const std::string& id) const;
+};
+
+/// @throws ScenarioError naming the file, line, column and what was expected.
+Scenario load_scenario(const std::string& file);
+
+}  // namespace binn::world

@@ -1,0 +1,43 @@
+#pragma once
+/// The Box2D 2.4 world of a scenario: static obstacles, robots as dynamic discs driven toward
+/// their commanded points at their speed, every contact involving a robot recorded.
+
+#include <box2d/box2d.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "binn/world/scenario.hpp"
+
+namespace binn::world {
+
+struct Contact {
+  std::string robot, other;
+  lattice::Vec2 point;
+};
+
+class Simulation : public b2ContactListener {
+ public:
+  explicit Simulation(const Scenario& s);
+  ~Simulation() override;
+
+  std::size_t robots() const { return bodies_.size(); }
+  lattice::Vec2 position(std::size_t i) const;
+  /// Drive robot i toward p (it stops there) at its speed.
+  void command(std::size_t i, const lattice::Vec2& p) { goal_[i] = p; }
+  /// One step of dt; returns the contacts that began during it.
+  std::vector<Contact> step(double dt);
+
+  void BeginContact(b2Contact* contact) override;
+
+ private:
+  const Scenario& sc_;
+  b2World world_{b2Vec2(0.0f, 0.0f)};
+  std::vector<b2Body*> bodies_;
+  std::vector<lattice::Vec2> goal_;
+  std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
+  std::vector<Contact> pending_;
+};
+
+}  // namespace binn::world

@@ -1,0 +1,187 @@
+// binn-world — the Box2D world of a scenario over DDS, in lockstep: publish tick k with every
+// robot's pose, wait until every live robot has answered k (or a timeout: the robot is
+// reported late and its last command stands), step, report contacts, repeat; then a summary.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "binn/dds/convert.hpp"
+#include "binn/dds/participant.hpp"
+#include "binn/world/simulation.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using namespace std::chrono_literals;
+namespace m = binn::msg;
+
+int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
+        double late_timeout) {
+  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
+  binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
+  binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
+  binn::dds::Writer<m::ClockTick> clock_w(p, "binn/clock");
+  binn::dds::Writer<m::RobotPose> pose_w(p, "binn/world/robot_pose");
+  binn::dds::Writer<m::CollisionEvent> coll_w(p, "binn/world/collisions");
+  binn::dds::Writer<m::RunSummary> sum_w(p, "binn/world/summary");
+  binn::dds::Reader<m::Command> cmd_r(p, "binn/robot/command");
+
+  m::WorldMap wm;
+  wm.scenario(sc.name);
+  wm.width(sc.width);
+  wm.height(sc.height);
+  wm.resolution(sc.resolution);
+  for (const auto& o : sc.obstacles)
+    wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
+  map_w.write(wm);
+  for (const auto& t : sc.targets) {
+    m::Target mt;
+    mt.id(t.id);
+    mt.pose().x(t.at.x);
+    mt.pose().y(t.at.y);
+    mt.present(true);
+    target_w.write(mt);
+  }
+  const int n = static_cast<int>(sc.robots.size());
+  spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
+  if (!binn::dds::wait_until([&] { return cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n; },
+                             30s) || g_stop) {
+    spdlog::error("world: only {} of {} robots joined within 30 s", cmd_r.matched(), n);
+    return 3;
+  }
+  binn::world::Simulation sim(sc);
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) index[sc.robots[i].id] = i;
+  std::vector<bool> reached(sc.robots.size(), false);
+  std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
+  nlohmann::json collisions = nlohmann::json::array();
+  int late = 0;
+  std::uint64_t k = 0;
+  auto last_progress = std::chrono::steady_clock::now();
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * sc.dt;
+    for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+      const auto q = sim.position(i);
+      m::RobotPose rp;
+      rp.robot_id(sc.robots[i].id);
+      rp.tick(k);
+      rp.pose().x(q.x);
+      rp.pose().y(q.y);
+      pose_w.write(rp);
+      traj[i].push_back({t, q.x, q.y});
+      const auto& tg = sc.target(sc.robots[i].target);
+      if (std::hypot(q.x - tg.at.x, q.y - tg.at.y) <= sc.robots[i].radius + 0.5 * sc.resolution) reached[i] = true;
+    }
+    const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
+    if (done == n || t >= sc.max_time || g_stop) break;
+    m::ClockTick tick;
+    tick.tick(k);
+    tick.time(t);
+    tick.dt(sc.dt);
+    clock_w.write(tick);
+    std::vector<bool> answered(sc.robots.size(), false);
+    int answers = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(late_timeout);
+    while (answers < n && std::chrono::steady_clock::now() < deadline && !g_stop) {
+      cmd_r.wait(5ms);
+      for (const auto& c : cmd_r.take()) {
+        const auto it = index.find(c.robot_id());
+        if (it == index.end() || !std::isfinite(c.next().x()) || !std::isfinite(c.next().y())) {
+          spdlog::warn("world: dropped a command from '{}' (unknown robot or non-finite)", c.robot_id());
+          continue;
+        }
+        if (c.tick() != k || answered[it->second]) continue;
+        answered[it->second] = true;
+        ++answers;
+        sim.command(it->second, {c.next().x(), c.next().y()});
+      }
+    }
+    if (answers < n) {
+      ++late;
+      spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, n - answers);
+    }
+    for (const auto& ct : sim.step(sc.dt)) {
+      m::CollisionEvent e;
+      e.tick(k);
+      e.time(t);
+      e.robot_id(ct.robot);
+      e.other_id(ct.other);
+      e.point().x(ct.point.x);
+      e.point().y(ct.point.y);
+      coll_w.write(e);
+      collisions.push_back({{"tick", k}, {"time", t}, {"robot", ct.robot}, {"other", ct.other}});
+      spdlog::warn("world: collision at t = {:.2f}: {} with {}", t, ct.robot, ct.other);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress > 1s) {
+      spdlog::info("world: tick {} (t = {:.1f} s), {}/{} reached, {} collision(s)", k, t, done, n, collisions.size());
+      last_progress = now;
+    }
+  }
+  const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
+  const bool success = done == n && collisions.empty();
+  m::RunSummary s;
+  s.scenario(sc.name);
+  s.ticks(k);
+  s.time(static_cast<double>(k) * sc.dt);
+  for (std::size_t i = 0; i < sc.robots.size(); ++i)
+    if (reached[i]) s.reached().push_back(sc.robots[i].id);
+  s.collisions(static_cast<std::uint32_t>(collisions.size()));
+  s.success(success);
+  s.detail(success ? "every robot reached its target without collision"
+                   : std::to_string(done) + "/" + std::to_string(n) + " reached, " +
+                         std::to_string(collisions.size()) + " collision(s)");
+  sum_w.write(s);
+  spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
+                     {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"detail", s.detail()}};
+    nlohmann::json robots;
+    for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
+    j["trajectories"] = robots;
+    std::ofstream(out_dir + "/summary.json") << j.dump(2) << "\n";
+  }
+  sum_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  return success ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_pattern("binn-world: %^%l%$: %v");
+  CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
+  std::string scenario, profile, out;
+  int domain = 0;
+  double late = 2.0;
+  app.add_option("scenario", scenario, "scenario file (YAML)")->required();
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  app.add_option("--out", out, "run folder: summary.json with trajectories and collisions");
+  app.add_option("--late-timeout", late, "seconds to wait for a robot's answer to a tick")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const auto sc = binn::world::load_scenario(scenario);
+    return run(sc, domain, profile, out, late);
+  } catch (const binn::world::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const binn::dds::DdsError& e) {
+    spdlog::error("{}", e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,96 @@
+#include "binn/world/simulation.hpp"
+
+#include <cmath>
+
+namespace binn::world {
+namespace {
+
+b2Vec2 v2(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& s) : sc_(s) {
+  world_.SetContactListener(this);
+  for (const auto& r : s.robots) {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position = v2(r.start.x, r.start.y);
+    bd.fixedRotation = true;
+    b2Body* b = world_.CreateBody(&bd);
+    b2CircleShape c;
+    c.m_radius = static_cast<float>(r.radius);
+    b2FixtureDef fd;
+    fd.shape = &c;
+    fd.density = 1.0f;
+    fd.friction = 0.0f;
+    fd.userData.pointer = names_.size();
+    names_.push_back(r.id);
+    b->CreateFixture(&fd);
+    bodies_.push_back(b);
+    goal_.push_back(r.start);
+  }
+  b2BodyDef sd;  // one static body carries every obstacle and the world's walls
+  b2Body* statics = world_.CreateBody(&sd);
+  for (const auto& o : s.obstacles) {
+    b2FixtureDef fd;
+    fd.userData.pointer = names_.size();
+    names_.push_back(o.id);
+    if (const auto* p = std::get_if<lattice::Polygon>(&o.shape)) {
+      std::vector<b2Vec2> pts;
+      for (const auto& q : p->v) pts.push_back(v2(q.x, q.y));
+      b2PolygonShape ps;
+      ps.Set(pts.data(), static_cast<int32>(pts.size()));
+      fd.shape = &ps;
+      statics->CreateFixture(&fd);
+    } else {
+      const auto& c = std::get<lattice::Circle>(o.shape);
+      b2CircleShape cs;
+      cs.m_p = v2(c.c.x, c.c.y);
+      cs.m_radius = static_cast<float>(c.r);
+      fd.shape = &cs;
+      statics->CreateFixture(&fd);
+    }
+  }
+  const double W = s.width, H = s.height;
+  const double corners[4][4] = {{0, 0, W, 0}, {W, 0, W, H}, {W, H, 0, H}, {0, H, 0, 0}};
+  for (const auto& e : corners) {
+    b2EdgeShape es;
+    es.SetTwoSided(v2(e[0], e[1]), v2(e[2], e[3]));
+    b2FixtureDef fd;
+    fd.shape = &es;
+    fd.userData.pointer = names_.size();
+    names_.push_back("boundary");
+    statics->CreateFixture(&fd);
+  }
+}
+
+Simulation::~Simulation() { world_.SetContactListener(nullptr); }
+
+lattice::Vec2 Simulation::position(std::size_t i) const {
+  const b2Vec2 p = bodies_[i]->GetPosition();
+  return {p.x, p.y};
+}
+
+std::vector<Contact> Simulation::step(double dt) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const lattice::Vec2 p = position(i);
+    const double dx = goal_[i].x - p.x, dy = goal_[i].y - p.y, d = std::hypot(dx, dy);
+    const double v = std::min(sc_.robots[i].speed, d / dt);  // arrive, do not overshoot
+    bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
+  }
+  pending_.clear();
+  world_.Step(static_cast<float>(dt), 8, 3);
+  return pending_;
+}
+
+void Simulation::BeginContact(b2Contact* contact) {
+  const auto a = contact->GetFixtureA()->GetUserData().pointer, b = contact->GetFixtureB()->GetUserData().pointer;
+  const std::size_t nr = bodies_.size();
+  if (a >= nr && b >= nr) return;  // no robot involved
+  b2WorldManifold m;
+  contact->GetWorldManifold(&m);
+  const std::size_t robot = a < nr ? a : b, other = a < nr ? b : a;
+  pending_.push_back({names_[robot], names_[other], {m.points[0].x, m.points[0].y}});
+}
+
+}  // namespace binn::world
