@@ -12,9 +12,11 @@ add_executable(binn_unit_tests
   unit/cspace_test.cpp
   unit/holonomic_test.cpp
   unit/car_test.cpp
+  unit/scenario_test.cpp
 )
-target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::tools_core GTest::gtest_main)
-target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}")
+target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::tools_core GTest::gtest_main)
+target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 binn_set_warnings(binn_unit_tests)
 gtest_discover_tests(binn_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
