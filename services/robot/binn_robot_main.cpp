@@ -73,11 +73,28 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   planner.set_blocked(cs.blocked());
   (void)cs.take_changes();
   const lat::Indexer ix(shape);
-  std::map<std::string, std::pair<int, int>> peer_ids;  // robot id -> obstacle ids (pose, next)
+  std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space
+  std::map<std::string, m::RobotPose> poses;           // latest world pose of every robot
+  std::map<std::string, lat::Polygon> footprints;      // peers' footprints from their states
   std::optional<lat::Cell> target_cell;
   std::optional<m::Pose2D> pose;
-  const lat::Polygon peer_body = disc(me.radius);  // peers publish their footprint; this is the fallback
   spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
+  // Ready: once the world's clock and poses reach this robot, say so (the world starts on it).
+  if (!clock_r.wait_for_writers(1, 30s) || !pose_r.wait_for_writers(1, 30s)) {
+    spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
+    return 3;
+  }
+  {
+    m::RobotState hello;
+    hello.robot_id(id);
+    hello.kind(me.kind);
+    hello.footprint(binn::dds::to_wire(body));
+    hello.status(m::ROBOT_IDLE);
+    hello.pose().x(me.start.x);
+    hello.pose().y(me.start.y);
+    hello.next(hello.pose());
+    state_w.write(hello);
+  }
   while (!g_stop) {
     if (!summary_r.take().empty()) break;
     if (!clock_r.wait(200ms)) continue;
@@ -88,26 +105,46 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       if (t.id() != me.target) continue;
       target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
     }
-    for (const auto& q : pose_r.take())
-      if (q.robot_id() == id) pose = q.pose();
-    for (const auto& s : peers_r.take()) {
-      if (s.robot_id() == id) continue;
-      auto fp = binn::dds::to_obstacle(s.footprint());
-      const lat::Polygon* shape_fp = fp ? std::get_if<lat::Polygon>(&*fp) : nullptr;
-      const lat::Polygon& b = shape_fp ? *shape_fp : peer_body;
-      if (!std::isfinite(s.pose().x()) || !std::isfinite(s.pose().y()) || !std::isfinite(s.next().x()) ||
-          !std::isfinite(s.next().y())) {
-        spdlog::warn("robot {}: dropped a non-finite state of {}", id, s.robot_id());
-        continue;
+    // Lockstep: plan tick k from the world's poses of tick k — every robot's, published before
+    // the tick — so a run is the same run every time (peers' states only add their footprint).
+    const bool complete = binn::dds::wait_until([&] {
+      for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
+      for (const auto& r : sc.robots) {
+        const auto it = poses.find(r.id);
+        if (it == poses.end() || it->second.tick() < tick.tick()) return false;
       }
-      const lat::Obstacle now = lat::placed(b, s.pose().x(), s.pose().y(), 0), next = lat::placed(b, s.next().x(), s.next().y(), 0);
-      auto it = peer_ids.find(s.robot_id());
-      if (it == peer_ids.end()) {
-        peer_ids[s.robot_id()] = {cs.add(now), cs.add(next)};
-      } else {
-        cs.move(it->second.first, now);
-        cs.move(it->second.second, next);
-      }
+      return true;
+    }, 2s);
+    if (!complete) spdlog::warn("robot {}: tick {}: not every pose arrived; planning with the latest", id, tick.tick());
+    if (const auto it = poses.find(id); it != poses.end()) pose = it->second.pose();
+    for (const auto& st : peers_r.take()) {
+      if (st.robot_id() == id) continue;
+      if (auto fp = binn::dds::to_obstacle(st.footprint()); fp && std::holds_alternative<lat::Polygon>(*fp))
+        footprints[st.robot_id()] = std::get<lat::Polygon>(*fp);
+      else
+        spdlog::warn("robot {}: dropped a malformed footprint of {}", id, st.robot_id());
+    }
+    // Peers are moving obstacles within the robot's peer horizon; farther ones are left out
+    // (they will have moved by the time they matter, and a peer parked on this robot's
+    // target must not erase the whole landscape: two robots swapping places would deadlock).
+    for (const auto& r : sc.robots) {
+      if (r.id == id) continue;
+      const auto it = poses.find(r.id);
+      if (it == poses.end() || !std::isfinite(it->second.pose().x()) || !std::isfinite(it->second.pose().y())) continue;
+      const double px = it->second.pose().x(), py = it->second.pose().y();
+      const bool near = pose && std::hypot(px - pose->x(), py - pose->y()) <= me.peer_horizon;
+      // Priority by id breaks the mirror symmetry of lockstep (two robots that see each other
+      // the same way would dodge the same way forever): a robot keeps an extra cell of
+      // clearance from peers whose id sorts before its own.
+      const auto fit = footprints.find(r.id);
+      const lat::Polygon b = r.id < id ? disc(r.radius + wm.resolution())
+                                       : (fit != footprints.end() ? fit->second : disc(r.radius));
+      // Out of the horizon: parked far outside the world, where it blocks nothing.
+      const lat::Obstacle at = near ? lat::placed(b, px, py, 0) : lat::placed(b, -1e3, -1e3, 0);
+      if (const auto pit = peer_ids.find(r.id); pit == peer_ids.end())
+        peer_ids[r.id] = cs.add(at);
+      else
+        cs.move(pit->second, at);
     }
     for (const auto c : cs.take_changes()) planner.network().set_obstacle(ix.cell(c), cs.blocked()[c] != 0);
     if (target_cell) {

@@ -57,6 +57,22 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   EXPECT_FALSE(services_left(94)) << "the launcher left a service running";
 }
 
+// Lockstep: two runs of one scenario are the same run (trajectories equal to the last bit).
+TEST(Launch, LockstepRunsAreReproducible) {
+  nlohmann::json runs[2];
+  for (int i = 0; i < 2; ++i) {
+    const auto out = std::filesystem::temp_directory_path() / ("binn-launch-det" + std::to_string(i));
+    std::filesystem::remove_all(out);
+    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 97 --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream f(out / "summary.json");
+    runs[i] = nlohmann::json::parse(f);
+  }
+  EXPECT_EQ(runs[0].at("late_ticks"), 0);
+  EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
+  EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
+}
+
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"

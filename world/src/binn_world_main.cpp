@@ -9,6 +9,7 @@
 #include <csignal>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "binn/dds/convert.hpp"
@@ -33,6 +34,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   binn::dds::Writer<m::CollisionEvent> coll_w(p, "binn/world/collisions");
   binn::dds::Writer<m::RunSummary> sum_w(p, "binn/world/summary");
   binn::dds::Reader<m::Command> cmd_r(p, "binn/robot/command");
+  binn::dds::Reader<m::RobotState> state_r(p, "binn/robot/state");
 
   m::WorldMap wm;
   wm.scenario(sc.name);
@@ -52,9 +54,15 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   }
   const int n = static_cast<int>(sc.robots.size());
   spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
-  if (!binn::dds::wait_until([&] { return cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n; },
-                             30s) || g_stop) {
-    spdlog::error("world: only {} of {} robots joined within 30 s", cmd_r.matched(), n);
+  // A robot is ready when it says so (a state sample), which it does once its clock and pose
+  // readers have matched this world: tick 0 is then not lost to a half-finished discovery.
+  std::set<std::string> ready;
+  if (!binn::dds::wait_until([&] {
+        for (const auto& st : state_r.take()) ready.insert(st.robot_id());
+        return static_cast<int>(ready.size()) >= n && cmd_r.matched() >= n && clock_w.matched() >= n &&
+               pose_w.matched() >= n;
+      }, 30s) || g_stop) {
+    spdlog::error("world: only {} of {} robots ready within 30 s", ready.size(), n);
     return 3;
   }
   binn::world::Simulation sim(sc);

@@ -140,7 +140,7 @@ Scenario load_scenario(const std::string& file) {
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
-    c.keys(r, "robot", {"id", "kind", "radius", "start", "target", "speed", "model"});
+    c.keys(r, "robot", {"id", "kind", "radius", "start", "target", "speed", "peer_horizon", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
@@ -156,6 +156,7 @@ Scenario load_scenario(const std::string& file) {
     for (const auto& t : s.targets) found = found || t.id == sr.target;
     if (!found) c.fail(r["target"], "robot '" + sr.id + "': unknown target '" + sr.target + "'");
     if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
+    if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
     if (r["model"]) {
       const auto m = r["model"];
       c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu"});

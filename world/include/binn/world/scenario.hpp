@@ -36,6 +36,7 @@ struct ScenarioRobot {
   lattice::Vec2 start;
   std::string target;
   double speed{1.0};  ///< m/s
+  double peer_horizon{2.0};  ///< m: peers nearer than this are obstacles in the robot's lattice
   lattice::ModelParams model{};
 };
 
