@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and plan across the shipped Boston map with `binn plan`,
-# printing a summary and writing a picture of the path to out/plan.png.
+# The main job: set up, build, and run the thesis' fig. 4.6 — four robot processes and a Box2D
+# world over DDS (on this host only), each robot treating the others as moving obstacles —
+# writing the run folder out/fig4_6 (summary.json: trajectories, collisions). Then the
+# offline planner across the Boston map, with a picture of the path in out/plan.png.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/deploy/build.sh" >/dev/null
 mkdir -p "$root/out"
+"$root/build/services/tools/binn" launch "$root/world/scenarios/fig4_6_four_robots.yaml" \
+  --domain "${BINN_DOMAIN:-0}" --out "$root/out/fig4_6"
 "$root/build/services/tools/binn" plan "$root/bench/data/movingai/Boston_2_256.map" \
-  --start 254,4 --goal 74,247 --png "$root/out/plan.png" "$@"
+  --start 254,4 --goal 74,247 --png "$root/out/plan.png"

@@ -28,12 +28,12 @@ using namespace std::chrono_literals;
 namespace m = binn::msg;
 namespace lat = binn::lattice;
 
-// A polygon that contains the robot's disc (conservative): an octagon around radius r.
-lat::Polygon disc(double r) {
-  std::vector<lat::Vec2> v;
-  const double R = r / std::cos(std::numbers::pi / 8);
-  for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
-  return lat::convex_hull(v);
+// The footprint of a peer this robot must give way to: one cell larger all round.
+lat::Polygon grown(binn::world::ScenarioRobot r, double by) {
+  r.radius += by;
+  r.length += 2 * by;
+  r.width += 2 * by;
+  return binn::world::footprint(r);
 }
 
 int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile) {
@@ -57,8 +57,11 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   }
   const double res = wm.resolution();
   const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
-  const lat::Shape shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
-  const lat::Polygon body = disc(me.radius);
+  const bool holonomic = me.kind == "holonomic";
+  const lat::Shape shape = holonomic ? lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false},
+                                                   lat::Axis{me.headings, 2 * std::numbers::pi / me.headings, true}})
+                                     : lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
+  const lat::Polygon body = binn::world::footprint(me);
   lat::CSpace cs(shape, body);
   // The world's boundary is a wall: slabs just outside it.
   const double W = wm.width(), H = wm.height(), slab_t = 1.0;
@@ -92,6 +95,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     hello.status(m::ROBOT_IDLE);
     hello.pose().x(me.start.x);
     hello.pose().y(me.start.y);
+    hello.pose().theta(me.start_heading);
     hello.next(hello.pose());
     state_w.write(hello);
   }
@@ -131,16 +135,16 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       if (r.id == id) continue;
       const auto it = poses.find(r.id);
       if (it == poses.end() || !std::isfinite(it->second.pose().x()) || !std::isfinite(it->second.pose().y())) continue;
-      const double px = it->second.pose().x(), py = it->second.pose().y();
+      const double px = it->second.pose().x(), py = it->second.pose().y(), pth = it->second.pose().theta();
       const bool near = pose && std::hypot(px - pose->x(), py - pose->y()) <= me.peer_horizon;
       // Priority by id breaks the mirror symmetry of lockstep (two robots that see each other
       // the same way would dodge the same way forever): a robot keeps an extra cell of
       // clearance from peers whose id sorts before its own.
       const auto fit = footprints.find(r.id);
-      const lat::Polygon b = r.id < id ? disc(r.radius + wm.resolution())
-                                       : (fit != footprints.end() ? fit->second : disc(r.radius));
+      const lat::Polygon b = r.id < id ? grown(r, wm.resolution())
+                                       : (fit != footprints.end() ? fit->second : binn::world::footprint(r));
       // Out of the horizon: parked far outside the world, where it blocks nothing.
-      const lat::Obstacle at = near ? lat::placed(b, px, py, 0) : lat::placed(b, -1e3, -1e3, 0);
+      const lat::Obstacle at = near ? lat::placed(b, px, py, std::isfinite(pth) ? pth : 0.0) : lat::placed(b, -1e3, -1e3, 0);
       if (const auto pit = peer_ids.find(r.id); pit == peer_ids.end())
         peer_ids[r.id] = cs.add(at);
       else

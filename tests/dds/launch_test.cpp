@@ -73,6 +73,34 @@ TEST(Launch, LockstepRunsAreReproducible) {
   EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
 }
 
+// Thesis fig. 4.6: four holonomic robots (x, y, θ lattices), five processes over DDS, each
+// robot treating the other three as moving obstacles: all four arrive, facing their target
+// headings, with zero collisions, and they did have to avoid each other in the middle.
+TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-fig4_6";
+  std::filesystem::remove_all(out);
+  const Result r =
+      run("launch " + std::string(BINN_SCENARIOS) + "/fig4_6_four_robots.yaml --domain 99 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j.at("success").get<bool>());
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  EXPECT_EQ(j.at("reached").size(), 4u);
+  const auto& t = j.at("trajectories");
+  double closest = 1e9;
+  for (const char* a : {"r1", "r2", "r3", "r4"})
+    for (const char* b : {"r1", "r2", "r3", "r4"}) {
+      if (std::string(a) >= b) continue;
+      for (std::size_t k = 0; k < std::min(t.at(a).size(), t.at(b).size()); ++k)
+        closest = std::min(closest, std::hypot(t.at(a)[k][1].get<double>() - t.at(b)[k][1].get<double>(),
+                                               t.at(a)[k][2].get<double>() - t.at(b)[k][2].get<double>()));
+    }
+  EXPECT_LT(closest, 6.0) << "the robots met (their straight lines cross in the middle)";
+  EXPECT_GT(closest, 0.8) << "2 x 0.8 m bodies never overlapped";
+  EXPECT_FALSE(services_left(99));
+}
+
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"

@@ -49,6 +49,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     mt.id(t.id);
     mt.pose().x(t.at.x);
     mt.pose().y(t.at.y);
+    mt.pose().theta(t.heading);
     mt.present(true);
     target_w.write(mt);
   }
@@ -83,10 +84,17 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       rp.tick(k);
       rp.pose().x(q.x);
       rp.pose().y(q.y);
+      rp.pose().theta(sim.heading(i));
       pose_w.write(rp);
-      traj[i].push_back({t, q.x, q.y});
-      const auto& tg = sc.target(sc.robots[i].target);
-      if (std::hypot(q.x - tg.at.x, q.y - tg.at.y) <= sc.robots[i].radius + 0.5 * sc.resolution) reached[i] = true;
+      traj[i].push_back({t, q.x, q.y, sim.heading(i)});
+      const auto& rb = sc.robots[i];
+      const auto& tg = sc.target(rb.target);
+      const bool near = std::hypot(q.x - tg.at.x, q.y - tg.at.y) <= (rb.kind == "holonomic" ? 0.75 : 0.5) * sc.resolution +
+                                                                    (rb.kind == "holonomic" ? 0.0 : rb.radius);
+      const bool facing = rb.kind != "holonomic" ||
+                          std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * 3.14159265358979323846)) <=
+                              3.14159265358979323846 / rb.headings;
+      if (near && facing) reached[i] = true;
     }
     const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
     if (done == n || t >= sc.max_time || g_stop) break;
@@ -109,7 +117,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         if (c.tick() != k || answered[it->second]) continue;
         answered[it->second] = true;
         ++answers;
-        sim.command(it->second, {c.next().x(), c.next().y()});
+        sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
       }
     }
     if (answers < n) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <set>
 
 #include "binn/lattice/error.hpp"
@@ -74,6 +75,18 @@ const ScenarioTarget& Scenario::target(const std::string& id) const {
   throw ScenarioError(file + ": no target '" + id + "'");
 }
 
+lattice::Polygon footprint(const ScenarioRobot& r) {
+  if (r.kind == "holonomic") return lattice::rectangle(-r.length / 2, -r.width / 2, r.length / 2, r.width / 2);
+  std::vector<lattice::Vec2> v;  // an octagon around the disc
+  const double R = r.radius / std::cos(std::numbers::pi / 8);
+  for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
+  return lattice::convex_hull(v);
+}
+
+double reach(const ScenarioRobot& r) {
+  return r.kind == "holonomic" ? 0.5 * std::hypot(r.length, r.width) : r.radius;
+}
+
 Scenario load_scenario(const std::string& file) {
   if (!std::filesystem::exists(file)) throw ScenarioError(file + ": no such file");
   YAML::Node root;
@@ -133,24 +146,41 @@ Scenario load_scenario(const std::string& file) {
     ScenarioTarget st;
     st.id = c.text(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
-    const auto v = c.numbers(c.required(t, "at", "target"), "target.at [x, y]", 2);
+    const auto at = c.required(t, "at", "target");
+    const auto v = c.numbers(at, "target.at [x, y] or [x, y, heading in degrees]", at.IsSequence() && at.size() == 3 ? 3 : 2);
     st.at = {v[0], v[1]};
+    if (v.size() == 3) st.heading = v[2] * std::numbers::pi / 180.0;
     s.targets.push_back(st);
   }
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
-    c.keys(r, "robot", {"id", "kind", "radius", "start", "target", "speed", "peer_horizon", "model"});
+    c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "start", "target", "speed", "peer_horizon", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
     if (r["kind"]) {
       sr.kind = c.text(r["kind"], "robot.kind");
-      if (sr.kind != "point") c.fail(r["kind"], "robot.kind '" + sr.kind + "': this version runs point robots only");
+      if (sr.kind != "point" && sr.kind != "holonomic")
+        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point or holonomic (car and arm: not in the service yet)");
+    }
+    if (sr.kind == "holonomic") {
+      sr.model.A = 50;  // sub-critical with 26 neighbours (A = 10 saturates); a model.A overrides it
+      if (r["footprint"]) {
+        const auto f = c.numbers(r["footprint"], "robot.footprint [length, width]", 2);
+        if (!(f[0] > 0 && f[1] > 0)) c.fail(r["footprint"], "robot.footprint: expected length, width > 0");
+        sr.length = f[0], sr.width = f[1];
+      }
+      if (r["headings"]) sr.headings = static_cast<int>(c.number(r["headings"], "robot.headings", 4, 360));
+    } else if (r["footprint"] || r["headings"]) {
+      c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots");
     }
     if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
-    const auto v = c.numbers(c.required(r, "start", "robot"), "robot.start [x, y]", 2);
+    const auto st_node = c.required(r, "start", "robot");
+    const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
+                             st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
     sr.start = {v[0], v[1]};
+    if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
     sr.target = c.text(c.required(r, "target", "robot"), "robot.target");
     bool found = false;
     for (const auto& t : s.targets) found = found || t.id == sr.target;

@@ -1,5 +1,6 @@
 #include "binn/world/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace binn::world {
@@ -15,12 +16,15 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
     bd.position = v2(r.start.x, r.start.y);
-    bd.fixedRotation = true;
+    bd.angle = static_cast<float>(r.start_heading);
+    bd.fixedRotation = r.kind != "holonomic";
     b2Body* b = world_.CreateBody(&bd);
     b2CircleShape c;
     c.m_radius = static_cast<float>(r.radius);
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(r.length / 2), static_cast<float>(r.width / 2));
     b2FixtureDef fd;
-    fd.shape = &c;
+    fd.shape = r.kind == "holonomic" ? static_cast<const b2Shape*>(&box) : &c;
     fd.density = 1.0f;
     fd.friction = 0.0f;
     fd.userData.pointer = names_.size();
@@ -28,6 +32,7 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     b->CreateFixture(&fd);
     bodies_.push_back(b);
     goal_.push_back(r.start);
+    goal_heading_.push_back(r.start_heading);
   }
   b2BodyDef sd;  // one static body carries every obstacle and the world's walls
   b2Body* statics = world_.CreateBody(&sd);
@@ -66,6 +71,8 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
 
 Simulation::~Simulation() { world_.SetContactListener(nullptr); }
 
+double Simulation::heading(std::size_t i) const { return bodies_[i]->GetAngle(); }
+
 lattice::Vec2 Simulation::position(std::size_t i) const {
   const b2Vec2 p = bodies_[i]->GetPosition();
   return {p.x, p.y};
@@ -77,6 +84,11 @@ std::vector<Contact> Simulation::step(double dt) {
     const double dx = goal_[i].x - p.x, dy = goal_[i].y - p.y, d = std::hypot(dx, dy);
     const double v = std::min(sc_.robots[i].speed, d / dt);  // arrive, do not overshoot
     bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
+    if (sc_.robots[i].kind == "holonomic") {
+      const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * 3.14159265358979323846);
+      const double w_max = sc_.robots[i].speed / std::max(1e-6, reach(sc_.robots[i]));
+      bodies_[i]->SetAngularVelocity(static_cast<float>(std::clamp(dth / dt, -w_max, w_max)));
+    }
   }
   pending_.clear();
   world_.Step(static_cast<float>(dt), 8, 3);

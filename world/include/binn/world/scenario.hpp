@@ -27,13 +27,17 @@ struct ScenarioObstacle {
 struct ScenarioTarget {
   std::string id;
   lattice::Vec2 at;
+  double heading{0.0};  ///< radians (holonomic robots must arrive facing it); `at: [x, y, deg]`
 };
 
 struct ScenarioRobot {
   std::string id;
-  std::string kind{"point"};
+  std::string kind{"point"};  ///< point (a disc of `radius`) or holonomic (a `footprint` rectangle)
   double radius{0.25};
+  double length{1.0}, width{0.5};  ///< holonomic: the footprint, centred on the base point, heading +x
+  int headings{24};                ///< holonomic: heading bins of its lattice
   lattice::Vec2 start;
+  double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
   std::string target;
   double speed{1.0};  ///< m/s
   double peer_horizon{2.0};  ///< m: peers nearer than this are obstacles in the robot's lattice
@@ -52,6 +56,12 @@ struct Scenario {
   const ScenarioRobot& robot(const std::string& id) const;
   const ScenarioTarget& target(const std::string& id) const;
 };
+
+/// The robot's footprint in its own frame (base point at the origin, heading +x); point robots
+/// are a polygon containing their disc.
+lattice::Polygon footprint(const ScenarioRobot& r);
+/// Half the footprint's diagonal (point robots: the radius).
+double reach(const ScenarioRobot& r);
 
 /// @throws ScenarioError naming the file, line, column and what was expected.
 Scenario load_scenario(const std::string& file);

@@ -24,8 +24,13 @@ class Simulation : public b2ContactListener {
 
   std::size_t robots() const { return bodies_.size(); }
   lattice::Vec2 position(std::size_t i) const;
-  /// Drive robot i toward p (it stops there) at its speed.
-  void command(std::size_t i, const lattice::Vec2& p) { goal_[i] = p; }
+  double heading(std::size_t i) const;
+  /// Drive robot i toward p (it stops there) at its speed; holonomic robots also turn toward
+  /// `heading` (radians), their far corner moving at most at their speed.
+  void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0) {
+    goal_[i] = p;
+    goal_heading_[i] = heading;
+  }
   /// One step of dt; returns the contacts that began during it.
   std::vector<Contact> step(double dt);
 
@@ -36,6 +41,7 @@ class Simulation : public b2ContactListener {
   b2World world_{b2Vec2(0.0f, 0.0f)};
   std::vector<b2Body*> bodies_;
   std::vector<lattice::Vec2> goal_;
+  std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
   std::vector<Contact> pending_;
 };
