@@ -3,6 +3,8 @@
 // Run: build/bench/binn_bench   (figures recorded in docs/performance.md)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -10,6 +12,7 @@
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/scene.hpp"
 #include "movingai.hpp"
 
 namespace {
@@ -114,6 +117,46 @@ void BM_CSpaceUpdate(benchmark::State& state) {
   state.counters["changed_per_update"] = static_cast<double>(changed) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_CSpaceUpdate)->Unit(benchmark::kMicrosecond);
+
+// One robot's planner cycle per tick (issue 5 target: <= 1 ms p99): 60x60x24 lattice, a
+// 2 x 0.8 footprint, 3 peers and 10 moving obstacles moved, the changed configurations
+// applied, the network integrated over one 0.05 s tick (5 steps of 0.01), the next move.
+void BM_PlannerCycle(benchmark::State& state) {
+  const Shape s({Axis{60, 1.0, false}, Axis{60, 1.0, false}, Axis{24, 0.2618, true}});
+  const Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
+  CSpace cs(s, body);
+  ModelParams p;
+  p.A = 50;
+  DynamicPlanner planner(s, p);
+  planner.set_blocked(cs.blocked());
+  const Cell goal{50, 50, 0};
+  planner.set_targets(std::span<const Cell>(&goal, 1));
+  std::vector<int> ids;
+  auto moving = [](int i, double t) {
+    const double x = 5 + 5 * i + 3 * std::sin(t + i), y = 30 + 20 * std::cos(0.5 * t + i);
+    return rectangle(x, y, x + 1.5, y + 1);
+  };
+  auto peer = [&](int i, double t) { return placed(body, 15 + 15 * i + 2 * std::cos(t), 10 + 2 * std::sin(t), t + i); };
+  for (int i = 0; i < 10; ++i) ids.push_back(cs.add(moving(i, 0)));
+  for (int i = 0; i < 3; ++i) ids.push_back(cs.add(peer(i, 0)));
+  const Indexer ix(s);
+  double t = 0;
+  std::vector<double> ms;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    t += 0.05;
+    for (int i = 0; i < 10; ++i) cs.move(ids[i], moving(i, t));
+    for (int i = 0; i < 3; ++i) cs.move(ids[10 + i], peer(i, t));
+    for (const auto c : cs.take_changes()) planner.network().set_obstacle(ix.cell(c), cs.blocked()[c] != 0);
+    planner.integrate(0.05, 0.01);
+    benchmark::DoNotOptimize(planner.next_move({10, 10, 0}));
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+}
+BENCHMARK(BM_PlannerCycle)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
