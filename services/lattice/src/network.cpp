@@ -68,6 +68,17 @@ void Network<T>::init() {
     wz_ = w(0, 0, 1); wxz_ = w(1, 0, 1); wyz_ = w(0, 1, 1); wxyz_ = w(1, 1, 1);
   }
   row_irr_.assign(static_cast<std::size_t>(shape_.size(1)) * shape_.size(2) + 1, 0);
+  use_masks_ = nb_.size() <= 32 && !nb_.spec().corner_cutting;
+  if (use_masks_) {
+    inside_.assign(pix_.total(), 0);
+    for (std::size_t i = 0; i < dix_.total(); ++i) inside_[padded(i)] = 1;
+    refresh_ghosts(inside_);
+    for (int z = 0; z < nb_.planes(); ++z)
+      for (const auto& o : nb_.offsets(z)) {
+        between_flat_.emplace_back();
+        for (const auto& bc : o.between) between_flat_.back().push_back(pix_.offset(bc));
+      }
+  }
 }
 
 template <class T>
@@ -92,6 +103,8 @@ void Network<T>::set_obstacles(std::span<const std::uint8_t> blocked) {
     input_[p] = target_[p] ? T(params_.E) : (blocked_[p] ? T(-params_.E) : T(0));  // eq. (2.4)
   }
   irregular_dirty_ = true;
+  full_masks_ = true;
+  dirty_.clear();
 }
 
 template <class T>
@@ -102,6 +115,7 @@ void Network<T>::set_obstacle(const Cell& c, bool b) {
   blocked_[p] = b ? 1 : 0;
   input_[p] = target_[p] ? T(params_.E) : (b ? T(-params_.E) : T(0));  // eq. (2.4)
   irregular_dirty_ = true;
+  if (use_masks_ && !full_masks_) dirty_.push_back(c);
 }
 
 template <class T>
@@ -121,7 +135,8 @@ void Network<T>::clear_targets() {
 }
 
 template <class T>
-void Network<T>::refresh_ghosts(std::vector<T>& buf) const {
+template <class V>
+void Network<T>::refresh_ghosts(std::vector<V>& buf) const {
   for (int a = 0; a < shape_.axes(); ++a) {
     if (!shape_.axis(a).periodic || pix_.pad(a) == 0) continue;
     const int p = pix_.pad(a), n = shape_.size(a);
@@ -146,8 +161,78 @@ bool Network<T>::connection_legal(std::int64_t pi, std::size_t k) const {
                        [&](const Cell& m) { return blocked_[pix_.index(m)] != 0; });
 }
 
+// connection_legal() from the padded occupancy through flat offsets (blocked_'s periodic
+// ghosts refreshed): the destination outside a non-periodic axis is a zero ghost (legal);
+// otherwise every cell between must be free.
+template <class T>
+bool Network<T>::fast_legal(std::int64_t pi, std::size_t pb, std::size_t k) const {
+  if (!inside_[pi + off_[pb + k]]) return true;
+  for (const auto b : between_flat_[pb + k])
+    if (blocked_[pi + b]) return false;
+  return true;
+}
+
+template <class T>
+void Network<T>::rebuild_masks_full() {
+  mask_.assign(dix_.total(), 0);
+  for (std::size_t i = 0; i < dix_.total(); ++i) {
+    if (!blocked_[padded(i)]) continue;
+    const Cell b = dix_.cell(static_cast<std::int64_t>(i));
+    update_masks(b);
+  }
+  full_masks_ = false;
+}
+
+// Recomputes, for every connection that passes between cells over `changed`, its mask bit.
+template <class T>
+void Network<T>::update_masks(const Cell& changed) {
+  for (int z = 0; z < nb_.planes(); ++z) {
+    const auto& offs = nb_.offsets(z);
+    const std::size_t pb = plane_base(z);
+    for (std::size_t k = 0; k < offs.size(); ++k)
+      for (const auto& m : offs[k].between) {
+        const Cell n = shifted(shape_, changed, {-m[0], -m[1], -m[2]});
+        if (!shape_.contains(n) || (nb_.is_car() && n[2] != z)) continue;
+        const auto pi = pix_.index(n);
+        auto& bits = mask_[dix_.index(n)];
+        const std::uint32_t bit = 1u << k;
+        bits = fast_legal(pi, pb, k) ? (bits & ~bit) : (bits | bit);
+      }
+  }
+}
+
 template <class T>
 void Network<T>::rebuild_irregular() {
+  if (use_masks_) {
+    refresh_ghosts(blocked_);
+    if (full_masks_) {
+      rebuild_masks_full();
+    } else {
+      for (const auto& c : dirty_) update_masks(c);
+    }
+    dirty_.clear();
+    irr_cell_.clear();
+    irr_begin_.assign(1, 0);
+    irr_k_.clear();
+    const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+    std::size_t i = 0;  // dense index, x fastest
+    for (int z = 0; z < n2; ++z)
+      for (int y = 0; y < n1; ++y) {
+        row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(irr_cell_.size());
+        for (int x = 0; x < n0; ++x, ++i) {
+          const std::uint32_t bits = mask_[i];
+          if (!bits) continue;
+          irr_cell_.push_back(pix_.index({x, y, z}));
+          const std::size_t pb = plane_base(z);
+          for (std::size_t k = 0; k < nb_.size(); ++k)
+            if (!(bits >> k & 1u)) irr_k_.push_back(static_cast<std::uint32_t>(pb + k));
+          irr_begin_.push_back(static_cast<std::uint32_t>(irr_k_.size()));
+        }
+      }
+    row_irr_.back() = static_cast<std::uint32_t>(irr_cell_.size());
+    irregular_dirty_ = false;
+    return;
+  }
   irr_cell_.clear();
   irr_begin_.assign(1, 0);
   irr_k_.clear();

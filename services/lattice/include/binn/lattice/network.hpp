@@ -92,7 +92,11 @@ class Network {
   T masked_lateral(std::uint32_t e) const;
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
-  void refresh_ghosts(std::vector<T>& buf) const;
+  template <class V>
+  void refresh_ghosts(std::vector<V>& buf) const;
+  void rebuild_masks_full();
+  void update_masks(const Cell& changed);
+  bool fast_legal(std::int64_t pi, std::size_t pb, std::size_t k) const;
   std::int64_t padded(std::size_t dense) const;
   bool connection_legal(std::int64_t pi, std::size_t k) const;
 
@@ -118,6 +122,13 @@ class Network {
   // Cells whose connections are not all legal (corner cutting): CSR of legal offsets,
   // indexed per row so the row kernel can patch them.
   bool irregular_dirty_{true};
+  // Per cell, a bit per offset whose connection is masked (when the neighbourhood has at most
+  // 32 offsets): obstacle changes update only the cells next to them.
+  bool use_masks_{false}, full_masks_{true};
+  std::vector<std::uint32_t> mask_;                  // dense
+  std::vector<Cell> dirty_;                          // cells whose occupancy changed
+  std::vector<std::uint8_t> inside_;                 // padded: 1 inside the lattice (periodic ghosts too)
+  std::vector<std::vector<std::int64_t>> between_flat_;  // per flat offset: padded flat offsets of its between cells
   std::vector<std::int64_t> irr_cell_;
   std::vector<std::uint32_t> irr_begin_;
   std::vector<std::uint32_t> irr_k_;  // flat indices into off_/w_
