@@ -82,9 +82,19 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::optional<lat::Cell> target_cell;
   std::optional<m::Pose2D> pose;
   spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
-  // Ready: once the world's clock and poses reach this robot, say so (the world starts on it).
+  // Ready: once the world's clock and poses reach this robot and its target is known, say so
+  // (the world starts on it; a target arriving a few ticks late would change the run).
   if (!clock_r.wait_for_writers(1, 30s) || !pose_r.wait_for_writers(1, 30s)) {
     spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
+    return 3;
+  }
+  const bool have_target = binn::dds::wait_until([&] {
+    for (const auto& t : target_r.take())
+      if (t.id() == me.target) target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
+    return target_cell.has_value();
+  }, 30s);
+  if (!have_target) {
+    spdlog::error("robot {}: target '{}' not published within 30 s", id, me.target);
     return 3;
   }
   {
