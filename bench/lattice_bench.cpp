@@ -139,7 +139,6 @@ void BM_PlannerCycle(benchmark::State& state) {
   auto peer = [&](int i, double t) { return placed(body, 15 + 15 * i + 2 * std::cos(t), 10 + 2 * std::sin(t), t + i); };
   for (int i = 0; i < 10; ++i) ids.push_back(cs.add(moving(i, 0)));
   for (int i = 0; i < 3; ++i) ids.push_back(cs.add(peer(i, 0)));
-  const Indexer ix(s);
   double t = 0;
   std::vector<double> ms;
   for (auto _ : state) {
@@ -147,7 +146,7 @@ void BM_PlannerCycle(benchmark::State& state) {
     t += 0.05;
     for (int i = 0; i < 10; ++i) cs.move(ids[i], moving(i, t));
     for (int i = 0; i < 3; ++i) cs.move(ids[10 + i], peer(i, t));
-    for (const auto c : cs.take_changes()) planner.network().set_obstacle(ix.cell(c), cs.blocked()[c] != 0);
+    planner.apply_changes(cs.take_changes(), cs.blocked());
     planner.integrate(0.05, 0.01);
     benchmark::DoNotOptimize(planner.next_move({10, 10, 0}));
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -14,6 +14,7 @@
 
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "binn/world/service.hpp"
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/scene.hpp"
@@ -21,8 +22,7 @@
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+std::atomic<bool>& g_stop = binn::world::stop_requested();
 
 using namespace std::chrono_literals;
 namespace m = binn::msg;
@@ -75,7 +75,6 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   lat::DynamicPlanner planner(shape, me.model);
   planner.set_blocked(cs.blocked());
   (void)cs.take_changes();
-  const lat::Indexer ix(shape);
   std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space
   std::map<std::string, m::RobotPose> poses;           // latest world pose of every robot
   std::map<std::string, lat::Polygon> footprints;      // peers' footprints from their states
@@ -160,7 +159,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       else
         cs.move(pit->second, at);
     }
-    for (const auto c : cs.take_changes()) planner.network().set_obstacle(ix.cell(c), cs.blocked()[c] != 0);
+    planner.apply_changes(cs.take_changes(), cs.blocked());
     if (target_cell) {
       const std::vector<lat::Cell> tc{*target_cell};
       planner.set_targets(tc);
@@ -204,24 +203,5 @@ int main(int argc, char** argv) {
   app.add_option("--id", id, "robot id in the scenario")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  try {
-    const auto sc = binn::world::load_scenario(scenario);
-    return run(sc, id, domain, profile);
-  } catch (const binn::world::ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const binn::lattice::ParameterError& e) {
-    spdlog::error("robot {}: {}", id, e.what());
-    return 2;
-  } catch (const binn::dds::DdsError& e) {
-    spdlog::error("{}", e.what());
-    return 3;
-  }
+  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, id, domain, profile); });
 }

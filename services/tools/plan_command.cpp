@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -180,7 +181,7 @@ int run_kind(const PlanArgs& a) {
     map_ptr = &m;
     const bool car = a.robot == "car";
     shape = lat::Shape({lat::Axis{m.width, 1.0, false}, lat::Axis{m.height, 1.0, false},
-                        lat::Axis{a.headings, 2 * 3.14159265358979323846 / a.headings, true}});
+                        lat::Axis{a.headings, 2 * std::numbers::pi / a.headings, true}});
     std::vector<double> fp = car ? std::vector<double>{-0.5, -0.6, 2.5, 0.6} : std::vector<double>{-1.0, -0.4, 1.0, 0.4};
     if (!a.footprint.empty()) fp = parse_numbers(a.footprint, "--footprint", 4, 4, "x0,y0,x1,y1 (cells, robot frame)");
     if (!(fp[0] < fp[2] && fp[1] < fp[3]))

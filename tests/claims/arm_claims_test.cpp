@@ -15,18 +15,10 @@ namespace {
 constexpr double kR = 0.1;
 const Circle kRight{{0.8, 0.0}, kR}, kBelow{{0.0, -1.5}, kR}, kAbove{{0.0, 1.5}, kR};
 
-std::vector<Cell> cells_of(const Shape& s, const std::vector<std::uint8_t>& occ) {
-  std::vector<Cell> out;
-  const Indexer ix(s);
-  for (std::size_t i = 0; i < occ.size(); ++i)
-    if (occ[i]) out.push_back(ix.cell(static_cast<std::int64_t>(i)));
-  return out;
-}
-
 Scene arm_scene(const std::vector<Circle>& obstacles, double A = 10, double E = 50) {
   Scene s;
   s.shape = arm_lattice(60);
-  s.static_obstacles = cells_of(s.shape, arm_cspace(s.shape, ArmSpec{}, obstacles));
+  s.static_obstacles = blocked_cells(s.shape, arm_cspace(s.shape, ArmSpec{}, obstacles));
   SceneTarget t1, t2;
   t1.id = "target1";
   t1.route.points = {{50, 5, 0}};  // (300°, 30°)
@@ -115,7 +107,7 @@ TEST(ArmClaims, Fig3_9_3_11_SuddenObstacleSendsTheArmToTheOtherTarget) {
   ev.on_enter = true;  // when θ1 <= 18° (cell 3) on the way to target 2
   ev.region_lo = {0, 0, 0};
   ev.region_hi = {3, 59, 0};
-  ev.add_obstacles = cells_of(s.shape, arm_cspace(s.shape, ArmSpec{}, std::vector<Circle>{kRight}));
+  ev.add_obstacles = blocked_cells(s.shape, arm_cspace(s.shape, ArmSpec{}, std::vector<Circle>{kRight}));
   s.events.push_back(ev);
   const SceneResult plain = run_scene(s);
   ASSERT_TRUE(std::isfinite(plain.event_time[0]));

@@ -49,9 +49,7 @@ TEST(HolonomicClaims, Fig4_4_SuddenVShapedObstacles) {
   SceneEvent ev;
   ev.on_enter = true;
   ev.region_lo = ev.region_hi = {11, 14, 15};
-  const Indexer ix(s);
-  for (std::size_t i = 0; i < s.cells(); ++i)
-    if (cs.blocked()[i]) ev.add_obstacles.push_back(ix.cell(static_cast<std::int64_t>(i)));
+  ev.add_obstacles = blocked_cells(s, cs.blocked());
   sc.events = {ev};
   const SceneResult r = run_scene(sc);
   ASSERT_TRUE(std::isfinite(r.event_time[0]));

@@ -178,9 +178,7 @@ TEST(Car, Fig5_4_SuddenVShapedObstacles) {
   ev.on_enter = true;
   ev.region_lo = {12, 12, 0};  // where the free run passes, heading ~30° (the thesis: (15,22,2))
   ev.region_hi = {15, 16, 23};
-  const Indexer ix(s);
-  for (std::size_t i = 0; i < s.cells(); ++i)
-    if (vcs.blocked()[i]) ev.add_obstacles.push_back(ix.cell(static_cast<std::int64_t>(i)));
+  ev.add_obstacles = blocked_cells(s, vcs.blocked());
   sc.events = {ev};
   const SceneResult r = run_scene(sc);
   ASSERT_TRUE(std::isfinite(r.event_time[0])) << "the car never came near the V";

@@ -10,6 +10,7 @@
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/planner.hpp"
+#include "test_maps.hpp"
 
 namespace binn::lattice {
 namespace {
@@ -71,11 +72,7 @@ namespace binn::lattice {
 namespace {
 
 std::vector<std::uint8_t> occupancy(const Shape& s, double density, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution b(density);
-  std::vector<std::uint8_t> occ(s.cells());
-  for (auto& c : occ) c = b(rng) ? 1 : 0;
-  return occ;
+  return test::random_occupancy(s.cells(), density, seed);
 }
 
 ModelParams params_of(Model m) {

@@ -22,11 +22,7 @@ ModelParams cube_params() {
 }
 
 std::vector<std::uint8_t> random_occupancy(const Shape& s, double density, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution b(density);
-  std::vector<std::uint8_t> occ(s.cells());
-  for (auto& c : occ) c = b(rng) ? 1 : 0;
-  return occ;
+  return test::random_occupancy(s.cells(), density, seed);
 }
 
 std::vector<double> random_activity(const Shape& s, const ModelParams& p, unsigned seed) {

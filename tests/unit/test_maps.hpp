@@ -59,6 +59,15 @@ inline Grid maze17(unsigned seed = 1999) {
   return g;
 }
 
+/// Seeded random occupancy of any lattice size (dense; 1 = blocked with probability density).
+inline std::vector<std::uint8_t> random_occupancy(std::size_t cells, double density, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution b(density);
+  std::vector<std::uint8_t> occ(cells);
+  for (auto& c : occ) c = b(rng) ? 1 : 0;
+  return occ;
+}
+
 inline Grid random_grid(int w, int h, double density, unsigned seed) {
   Grid g{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0)};
   std::mt19937 rng(seed);

@@ -9,17 +9,18 @@
 #include <csignal>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <nlohmann/json.hpp>
 
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "binn/world/service.hpp"
 #include "binn/world/simulation.hpp"
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+std::atomic<bool>& g_stop = binn::world::stop_requested();
 
 using namespace std::chrono_literals;
 namespace m = binn::msg;
@@ -92,8 +93,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       const bool near = std::hypot(q.x - tg.at.x, q.y - tg.at.y) <= (rb.kind == "holonomic" ? 0.75 : 0.5) * sc.resolution +
                                                                     (rb.kind == "holonomic" ? 0.0 : rb.radius);
       const bool facing = rb.kind != "holonomic" ||
-                          std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * 3.14159265358979323846)) <=
-                              3.14159265358979323846 / rb.headings;
+                          std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
       if (near && facing) reached[i] = true;
     }
     const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
@@ -183,21 +183,5 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   app.add_option("--out", out, "run folder: summary.json with trajectories and collisions");
   app.add_option("--late-timeout", late, "seconds to wait for a robot's answer to a tick")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  try {
-    const auto sc = binn::world::load_scenario(scenario);
-    return run(sc, domain, profile, out, late);
-  } catch (const binn::world::ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const binn::dds::DdsError& e) {
-    spdlog::error("{}", e.what());
-    return 3;
-  }
+  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, domain, profile, out, late); });
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace binn::world {
 namespace {
@@ -85,7 +86,7 @@ std::vector<Contact> Simulation::step(double dt) {
     const double v = std::min(sc_.robots[i].speed, d / dt);  // arrive, do not overshoot
     bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
     if (sc_.robots[i].kind == "holonomic") {
-      const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * 3.14159265358979323846);
+      const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * std::numbers::pi);
       const double w_max = sc_.robots[i].speed / std::max(1e-6, reach(sc_.robots[i]));
       bodies_[i]->SetAngularVelocity(static_cast<float>(std::clamp(dth / dt, -w_max, w_max)));
     }

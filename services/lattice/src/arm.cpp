@@ -10,12 +10,6 @@
 namespace binn::lattice {
 namespace {
 
-double seg_dist(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-  const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
-}
-
 void positive(const char* field, double v) {
   if (!(std::isfinite(v) && v > 0)) throw ParameterError(std::string("arm.") + field + ": must be > 0");
 }
@@ -44,7 +38,7 @@ Vec2 arm_tip(const ArmSpec& a, double th1, double th2) {
 
 double arm_distance(const ArmSpec& a, double th1, double th2, const Vec2& p) {
   const Vec2 e = arm_elbow(a, th1), t = arm_tip(a, th1, th2);
-  return std::min(seg_dist(p, a.base, e), seg_dist(p, e, t));
+  return std::min(segment_distance(p, a.base, e), segment_distance(p, e, t));
 }
 
 std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Circle> obstacles,

@@ -11,23 +11,27 @@ namespace {
 
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
-double seg_dist(const Vec2& p, const Vec2& a, const Vec2& b) {
+}  // namespace
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
   double t = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
   return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
+namespace {
+
 // Distance from p to a convex counter-clockwise polygon (0 inside or on the boundary).
 double distance(const Vec2& p, const Polygon& poly) {
   const auto& v = poly.v;
   if (v.size() == 1) return std::hypot(p.x - v[0].x, p.y - v[0].y);
-  if (v.size() == 2) return seg_dist(p, v[0], v[1]);
+  if (v.size() == 2) return segment_distance(p, v[0], v[1]);
   bool inside = true;
   for (std::size_t i = 0; i < v.size() && inside; ++i) inside = cross(v[i], v[(i + 1) % v.size()], p) >= 0;
   if (inside) return 0.0;
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, seg_dist(p, v[i], v[(i + 1) % v.size()]));
+  for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, segment_distance(p, v[i], v[(i + 1) % v.size()]));
   return d;
 }
 

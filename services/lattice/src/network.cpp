@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "binn/lattice/error.hpp"
 
@@ -449,13 +450,14 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
       const std::size_t pb = plane_base(z);
       T* ep = has_pos_ ? accp.data() : nullptr;
       T* nn = has_neg_ ? accn.data() : nullptr;
-      if (ep) {
-        std::fill(ep, ep + n0, T(0));
+      // Σ_k w_k S[i + off_k] (or the max, for max-lateral) of a signal S over the row.
+      auto lateral = [&](T* acc, const std::vector<T>& signal, auto max) {
+        std::fill(acc, acc + n0, T(0));
         for (std::size_t q = 0; q < K; ++q) {
           const T w = w_[pb + q];
-          const T* __restrict src = pos_.data() + base + off_[pb + q];
-          T* __restrict a = ep;
-          if (use_max) {
+          const T* __restrict src = signal.data() + base + off_[pb + q];
+          T* __restrict a = acc;
+          if constexpr (decltype(max)::value) {
 #pragma omp simd
             for (int x = 0; x < n0; ++x) a[x] = std::max(a[x], w * src[x]);
           } else {
@@ -463,17 +465,10 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
             for (int x = 0; x < n0; ++x) a[x] += w * src[x];
           }
         }
-      }
-      if (nn) {
-        std::fill(nn, nn + n0, T(0));
-        for (std::size_t q = 0; q < K; ++q) {
-          const T w = w_[pb + q];
-          const T* __restrict src = neg_.data() + base + off_[pb + q];
-          T* __restrict a = nn;
-#pragma omp simd
-          for (int x = 0; x < n0; ++x) a[x] += w * src[x];
-        }
-      }
+      };
+      if (ep && use_max) lateral(ep, pos_, std::true_type{});
+      if (ep && !use_max) lateral(ep, pos_, std::false_type{});
+      if (nn) lateral(nn, neg_, std::false_type{});
       for (auto e = row_irr_[r]; e < row_irr_[r + 1]; ++e) {
         const std::int64_t x = irr_cell_[e] - base;
         if (ep) ep[x] = use_max ? masked_max(e) : masked_lateral(e);

@@ -33,6 +33,23 @@ void DynamicPlanner::set_blocked(std::span<const std::uint8_t> blocked) {
   }
 }
 
+void DynamicPlanner::apply_changes(std::span<const std::int64_t> changed, std::span<const std::uint8_t> blocked) {
+  const Indexer ix(net_.shape());
+  for (const auto c : changed) {
+    const auto i = static_cast<std::size_t>(c);
+    blocked_[i] = blocked[i] ? 1 : 0;
+    net_.set_obstacle(ix.cell(c), blocked_[i] != 0);
+  }
+}
+
+std::vector<Cell> blocked_cells(const Shape& shape, std::span<const std::uint8_t> blocked) {
+  const Indexer ix(shape);
+  std::vector<Cell> out;
+  for (std::size_t i = 0; i < blocked.size(); ++i)
+    if (blocked[i]) out.push_back(ix.cell(static_cast<std::int64_t>(i)));
+  return out;
+}
+
 void DynamicPlanner::set_targets(std::span<const Cell> targets) {
   for (const auto& c : targets_)
     if (std::find(targets.begin(), targets.end(), c) == targets.end()) net_.set_target(c, false);

@@ -74,15 +74,24 @@ bool wait_until(Ready&& ready, std::chrono::milliseconds timeout) {
   return true;
 }
 
+/// The topic of `spec` for samples of type T. @throws DdsError when T is not its type.
+template <class T>
+fdds::Topic* typed_topic(Participant& p, const TopicSpec& spec) {
+  check_type<T>(spec);
+  return p.topic(spec, new typename PubSubTypeOf<T>::type());
+}
+
+inline DdsError creation_failed(const char* what, const TopicSpec& spec, const Participant& p) {
+  return DdsError(std::string(what) + " on " + spec.name + " (domain " + std::to_string(p.domain()) +
+                  "): creation failed");
+}
+
 template <class T>
 class Writer {
  public:
   Writer(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
-    check_type<T>(spec_);
-    fdds::Topic* t = p.topic(spec_, new typename PubSubTypeOf<T>::type());
-    w_ = p.publisher()->create_datawriter(t, writer_qos(spec_));
-    if (!w_) throw DdsError(std::string("DataWriter on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
-                            "): creation failed");
+    w_ = p.publisher()->create_datawriter(typed_topic<T>(p, spec_), writer_qos(spec_));
+    if (!w_) throw creation_failed("DataWriter", spec_, p);
   }
   ~Writer() { p_.publisher()->delete_datawriter(w_); }
   Writer(const Writer&) = delete;
@@ -118,11 +127,8 @@ template <class T>
 class Reader {
  public:
   Reader(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
-    check_type<T>(spec_);
-    fdds::Topic* t = p.topic(spec_, new typename PubSubTypeOf<T>::type());
-    r_ = p.subscriber()->create_datareader(t, reader_qos(spec_));
-    if (!r_) throw DdsError(std::string("DataReader on ") + spec_.name + " (domain " + std::to_string(p.domain()) +
-                            "): creation failed");
+    r_ = p.subscriber()->create_datareader(typed_topic<T>(p, spec_), reader_qos(spec_));
+    if (!r_) throw creation_failed("DataReader", spec_, p);
   }
   ~Reader() { p_.subscriber()->delete_datareader(r_); }
   Reader(const Reader&) = delete;

@@ -42,6 +42,8 @@ Polygon rectangle(double x0, double y0, double x1, double y1);
 Polygon cell_square(int i, int j, double cx = 1.0, double cy = 1.0);
 /// A polygon placed at a pose: rotated by theta about the origin, then translated by (x, y).
 Polygon placed(const Polygon& p, double x, double y, double theta);
+/// Distance from p to the segment a–b.
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Convex hull of points (counter-clockwise, no collinear points).
 Polygon convex_hull(std::vector<Vec2> pts);
 

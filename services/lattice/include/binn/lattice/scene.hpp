@@ -29,6 +29,8 @@ class DynamicPlanner {
   /// Replaces the obstacle set (dense occupancy, Indexer order; non-zero = blocked). Only the
   /// cells that changed touch the network.
   void set_blocked(std::span<const std::uint8_t> blocked);
+  /// Applies the cells that changed in `blocked` (dense indices, e.g. CSpace::take_changes()).
+  void apply_changes(std::span<const std::int64_t> changed, std::span<const std::uint8_t> blocked);
   /// Replaces the target set.
   void set_targets(std::span<const Cell> targets);
   /// Integrates the network for `duration` time units in steps of at most max_step.
@@ -144,6 +146,9 @@ struct SceneResult {
 /// it is within Scene::catch_distance of the robot.
 /// @throws ParameterError from Scene::validate().
 SceneResult run_scene(const Scene& scene);
+
+/// The cells of a dense occupancy array that are blocked (non-zero), in Indexer order.
+std::vector<Cell> blocked_cells(const Shape& shape, std::span<const std::uint8_t> blocked);
 
 /// Distance (lattice metric) from c to the nearest blocked cell in a dense occupancy array;
 /// infinity when there is none.

@@ -1,0 +1,49 @@
+#pragma once
+/// What binn-world and binn-robot share around their run loop: the command line, a stop flag
+/// set by SIGINT/SIGTERM, loading the scenario, and one mapping of failures to exit codes
+/// (usage or bad input 2, DDS 3). Header-only; its users link binn::dds.
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <string>
+
+#include "binn/dds/error.hpp"
+#include "binn/lattice/error.hpp"
+#include "binn/world/scenario.hpp"
+
+namespace binn::world {
+
+/// True once SIGINT or SIGTERM arrived (after service_main installed the handlers).
+inline std::atomic<bool>& stop_requested() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+/// Parses `app`, installs the stop handlers, loads `scenario` and returns run(scenario).
+template <class Run>
+int service_main(CLI::App& app, int argc, char** argv, const std::string& scenario, Run&& run) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, [](int) { stop_requested() = true; });
+  std::signal(SIGTERM, [](int) { stop_requested() = true; });
+  try {
+    return run(load_scenario(scenario));
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const lattice::ParameterError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const dds::DdsError& e) {
+    spdlog::error("{}", e.what());
+    return 3;
+  }
+}
+
+}  // namespace binn::world
