@@ -7,6 +7,13 @@
 #include <limits>
 #include <type_traits>
 
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#define BINN_HW_FLUSH 1
+#else
+#define BINN_HW_FLUSH 0
+#endif
+
 #include "binn/lattice/error.hpp"
 
 namespace binn::lattice {
@@ -138,18 +145,20 @@ void Network<T>::clear_targets() {
 template <class T>
 template <class V>
 void Network<T>::refresh_ghosts(std::vector<V>& buf) const {
+  // Memory order x, y, z (x fastest): along axis a the ghost layers of one "outer" index
+  // (the axes above a) are contiguous blocks of p·stride(a) values, copied whole.
   for (int a = 0; a < shape_.axes(); ++a) {
     if (!shape_.axis(a).periodic || pix_.pad(a) == 0) continue;
     const int p = pix_.pad(a), n = shape_.size(a);
-    const int b1 = (a + 1) % kMaxAxes, b2 = (a + 2) % kMaxAxes;
-    for (int q2 = 0; q2 < pix_.extent(b2); ++q2)
-      for (int q1 = 0; q1 < pix_.extent(b1); ++q1) {
-        const std::int64_t line = q1 * pix_.stride(b1) + q2 * pix_.stride(b2);
-        for (int g = 0; g < p; ++g) {
-          buf[line + g * pix_.stride(a)] = buf[line + (g + n) * pix_.stride(a)];
-          buf[line + (p + n + g) * pix_.stride(a)] = buf[line + (p + g) * pix_.stride(a)];
-        }
-      }
+    const std::int64_t sa = pix_.stride(a), block = p * sa;
+    const std::int64_t outer_stride = sa * pix_.extent(a);  // = stride(a + 1)
+    std::int64_t outers = 1;
+    for (int b = a + 1; b < kMaxAxes; ++b) outers *= pix_.extent(b);
+    for (std::int64_t o = 0; o < outers; ++o) {
+      V* line = buf.data() + o * outer_stride;
+      std::copy(line + n * sa, line + n * sa + block, line);                  // low ghosts ← last cells
+      std::copy(line + p * sa, line + p * sa + block, line + (p + n) * sa);  // high ghosts ← first cells
+    }
   }
 }
 
@@ -320,13 +329,28 @@ inline void coefficients(T I, T Ep, T Nn, const Coef<T>& k, T& a, T& b) {
   }
 }
 
+// Subnormals are flushed to zero: they are ~100x slower to compute with and carry no usable
+// gradient (docs/numerics.md); reach ends at the smallest normal. On x86 the kernels run
+// with the FPU's flush-to-zero and denormals-are-zero modes set for the step (per thread,
+// restored after), which flushes every subnormal result in hardware; elsewhere the update
+// flushes its result explicitly. The explicit compare cost float a third of its throughput.
+class FlushSubnormals {
+ public:
+#if BINN_HW_FLUSH
+  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
+  ~FlushSubnormals() { _mm_setcsr(saved_); }
+
+ private:
+  unsigned saved_;
+#endif
+};
+
 // The linearly-implicit (backward-Euler in ξ_i) update of dξ/dt = −aξ + b: a convex
 // combination of ξ_i and its equilibrium b/a, stable for every h > 0. Steady: h = ∞.
 template <class T, bool Steady>
 inline T advance(T a, T b, T xi, T h) {
   const T v = Steady ? b / a : (xi + h * b) / (T(1) + h * a);
-  // Subnormals are flushed to zero here, explicitly: they are ~100x slower to compute with
-  // and carry no usable gradient (docs/numerics.md). Reach ends at the smallest normal.
+  if constexpr (BINN_HW_FLUSH) return v;  // flushed by the FPU mode (FlushSubnormals)
   return std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
 }
 
@@ -442,6 +466,7 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
   std::size_t changed = 0;
 #pragma omp parallel num_threads(threads_) reduction(+ : changed)
   {
+    const FlushSubnormals flush;
     std::vector<T> accp(has_pos_ ? static_cast<std::size_t>(n0) : 0), accn(has_neg_ ? static_cast<std::size_t>(n0) : 0);
 #pragma omp for schedule(static)
     for (std::int64_t r = 0; r < rows; ++r) {
@@ -505,18 +530,29 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
 // connections are recomputed exactly from the connection lists.
 template <class T>
 std::size_t Network<T>::step_box(bool steady, bool count, T h, T tol) {
+  const int units = shape_.axes() == 3 ? shape_.size(2) : shape_.size(1);
+  const int threads = std::max(1, std::min(threads_, units));
+  if (scratch_.size() < static_cast<std::size_t>(threads)) scratch_.resize(static_cast<std::size_t>(threads));
+  // One thread runs the share directly, not in an OpenMP region: the region's outlined body
+  // reloads captured values inside the loops (measured: float 1.0 -> 1.4 G neurons/s).
+  if (threads == 1) return step_box_share(steady, count, h, tol, 0, 1);
+  std::size_t changed_total = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : changed_total)
+  changed_total += step_box_share(steady, count, h, tol, omp_get_thread_num(), omp_get_num_threads());
+  return changed_total;
+}
+
+// Thread t of nt: θ-planes (3-D) or rows (2-D) [t·units/nt, (t+1)·units/nt).
+template <class T>
+std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int t, int nt) {
   const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
   const bool has_z = shape_.axes() == 3;
   const std::int64_t s1 = pix_.stride(1), s2 = has_z ? pix_.stride(2) : 0;
   const std::int64_t plane = has_z ? s2 : static_cast<std::int64_t>(pix_.total());
   const bool wrap_x = shape_.axis(0).periodic;
-  std::size_t changed_total = 0;
   const int units = has_z ? n2 : n1;  // 3-D: blocks of θ-planes per thread; 2-D: blocks of rows
-  const int threads = std::max(1, std::min(threads_, units));
-  if (scratch_.size() < static_cast<std::size_t>(threads)) scratch_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads) reduction(+ : changed_total)
   {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const FlushSubnormals flush;
     const int ua = static_cast<int>(static_cast<std::int64_t>(units) * t / nt);
     const int ub = static_cast<int>(static_cast<std::int64_t>(units) * (t + 1) / nt);
     const int za = has_z ? ua : 0, zb = has_z ? ub : 1;
@@ -612,9 +648,8 @@ std::size_t Network<T>::step_box(bool steady, bool count, T h, T tol) {
         }
       }
     }
-    changed_total += static_cast<std::size_t>(changed);
+    return static_cast<std::size_t>(changed);
   }
-  return changed_total;
 }
 
 template <class T>

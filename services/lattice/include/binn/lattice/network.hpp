@@ -89,6 +89,7 @@ class Network {
   T masked_neg(std::uint32_t e) const;
   void init_neg();
   std::size_t step_box(bool steady, bool count, T h, T tol);
+  std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
   T masked_lateral(std::uint32_t e) const;
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
