@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -225,6 +226,7 @@ void Network<T>::rebuild_irregular() {
     irr_begin_.assign(1, 0);
     irr_k_.clear();
     const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+    const std::uint32_t all = nb_.size() >= 32 ? ~0u : (1u << nb_.size()) - 1u;
     std::size_t i = 0;  // dense index, x fastest
     for (int z = 0; z < n2; ++z)
       for (int y = 0; y < n1; ++y) {
@@ -234,8 +236,8 @@ void Network<T>::rebuild_irregular() {
           if (!bits) continue;
           irr_cell_.push_back(pix_.index({x, y, z}));
           const std::size_t pb = plane_base(z);
-          for (std::size_t k = 0; k < nb_.size(); ++k)
-            if (!(bits >> k & 1u)) irr_k_.push_back(static_cast<std::uint32_t>(pb + k));
+          for (std::uint32_t legal = ~bits & all; legal; legal &= legal - 1)  // set bits: legal
+            irr_k_.push_back(static_cast<std::uint32_t>(pb + static_cast<std::size_t>(std::countr_zero(legal))));
           irr_begin_.push_back(static_cast<std::uint32_t>(irr_k_.size()));
         }
       }

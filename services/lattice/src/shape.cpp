@@ -45,8 +45,13 @@ bool Shape::contains(const Cell& c) const {
 }
 
 Cell Shape::wrap(Cell c) const {
-  for (int a = 0; a < axes(); ++a)
-    if (axes_[a].periodic) c[a] = ((c[a] % axes_[a].size) + axes_[a].size) % axes_[a].size;
+  for (int a = 0; a < axes(); ++a) {
+    if (!axes_[a].periodic) continue;
+    const int n = axes_[a].size;
+    if (c[a] < 0) c[a] += n;  // the common case: a neighbour one lap away at most
+    else if (c[a] >= n) c[a] -= n;
+    if (c[a] < 0 || c[a] >= n) c[a] = ((c[a] % n) + n) % n;
+  }
   return c;
 }
 
