@@ -60,3 +60,14 @@ target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:bin
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
 gtest_discover_tests(binn_launch_tests PROPERTIES LABELS "dds;scenario" DISCOVERY_TIMEOUT 60 TIMEOUT 180)
+
+# Kill -9 of a robot: the world reports it and it rejoins (domain 93); the launcher with a
+# crashed child (domain 96). One at a time: both count zombie shared-memory segments.
+add_executable(binn_robustness_tests dds/robustness_test.cpp)
+target_link_libraries(binn_robustness_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
+                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+add_dependencies(binn_robustness_tests binn binn-world binn-robot)
+binn_set_warnings(binn_robustness_tests)
+gtest_discover_tests(binn_robustness_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 180 RESOURCE_LOCK shm_zombies)

@@ -12,10 +12,11 @@
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>4</sec>
+              <sec>2</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>

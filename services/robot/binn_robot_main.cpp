@@ -96,8 +96,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     spdlog::error("robot {}: target '{}' not published within 30 s", id, me.target);
     return 3;
   }
+  m::RobotState hello;
   {
-    m::RobotState hello;
+    // Hello from where the world has this robot: its start, or — restarted mid-run — the pose
+    // its body holds (the world's latest pose of it, if one has arrived).
     hello.robot_id(id);
     hello.kind(me.kind);
     hello.footprint(binn::dds::to_wire(body));
@@ -105,12 +107,21 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     hello.pose().x(me.start.x);
     hello.pose().y(me.start.y);
     hello.pose().theta(me.start_heading);
+    for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
+    if (const auto it = poses.find(id); it != poses.end()) hello.pose(it->second.pose());
     hello.next(hello.pose());
     state_w.write(hello);
   }
+  bool ticking = false;
   while (!g_stop) {
     if (!summary_r.take().empty()) break;
-    if (!clock_r.wait(200ms)) continue;
+    if (!clock_r.wait(200ms)) {
+      // Until the first tick, say hello again: the world's state reader may not have matched
+      // this writer when the first one went out (volatile: it would never arrive).
+      if (!ticking) state_w.write(hello);
+      continue;
+    }
+    ticking = true;
     const auto ticks = clock_r.take();
     if (ticks.empty()) continue;
     const m::ClockTick tick = ticks.back();

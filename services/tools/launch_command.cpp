@@ -44,7 +44,10 @@ pid_t spawn(const std::vector<std::string>& argv) {
   return pid;
 }
 
-void stop_all(std::vector<pid_t>& pids) {
+// Stops the processes still running (SIGTERM, then SIGKILL after 5 s). Returns whether one of
+// them ended by a signal, leaving shared-memory segments behind.
+bool stop_all(std::vector<pid_t>& pids) {
+  bool signalled = false;
   for (const pid_t p : pids)
     if (p > 0) kill(p, SIGTERM);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -52,10 +55,12 @@ void stop_all(std::vector<pid_t>& pids) {
     while (p > 0) {
       int st = 0;
       if (waitpid(p, &st, WNOHANG) == p) {
+        signalled = signalled || WIFSIGNALED(st);
         p = -1;
         break;
       }
       if (std::chrono::steady_clock::now() > end) {
+        signalled = true;
         kill(p, SIGKILL);
         waitpid(p, &st, 0);
         p = -1;
@@ -64,6 +69,15 @@ void stop_all(std::vector<pid_t>& pids) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  return signalled;
+}
+
+// A process killed by a signal cannot remove its Fast DDS shared-memory segments
+// (/dev/shm/fastrtps_*); `fastdds shm clean` removes every segment no live process holds.
+void clean_shared_memory() {
+  const int rc = std::system("fastdds shm clean > /dev/null 2>&1");
+  if (rc != 0) spdlog::warn("launch: 'fastdds shm clean' failed (exit {}): stale segments may remain in /dev/shm", rc);
+  else std::printf("binn launch: cleaned the shared-memory segments of the processes that were killed\n");
 }
 
 int run(const LaunchArgs& a) {
@@ -87,9 +101,11 @@ int run(const LaunchArgs& a) {
   }
   pid_t world = spawn(w);
   int code = 1;
+  bool signalled = false;
   while (true) {
     int st = 0;
     const pid_t done = waitpid(-1, &st, WNOHANG);
+    if (done > 0 && WIFSIGNALED(st)) signalled = true;
     if (done == world) {
       code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
       world = -1;
@@ -116,7 +132,7 @@ int run(const LaunchArgs& a) {
   }
   std::vector<pid_t> all = robots;
   all.push_back(world);
-  stop_all(all);
+  if (stop_all(all) || signalled) clean_shared_memory();
   if (!a.out.empty()) std::printf("binn launch: run folder %s\n", a.out.c_str());
   std::printf("binn launch: %s\n", code == 0 ? "success" : "FAILED");
   return code;

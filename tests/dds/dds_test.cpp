@@ -241,7 +241,8 @@ TEST(DdsRoundTrip, BetweenProcesses) {
   }
   Participant p(75);
   Reader<binn::msg::ClockTick> r(p, "binn/clock");
-  ASSERT_TRUE(r.wait(kMatch));
+  // The child is a fresh process that must start, discover and write: more than a match.
+  ASSERT_TRUE(r.wait(std::chrono::seconds(30)));
   const auto got = r.take();
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].tick(), 42u);

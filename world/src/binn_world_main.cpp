@@ -1,6 +1,9 @@
 // binn-world — the Box2D world of a scenario over DDS, in lockstep: publish tick k with every
 // robot's pose, wait until every live robot has answered k (or a timeout: the robot is
 // reported late and its last command stands), step, report contacts, repeat; then a summary.
+// A robot whose state writer loses liveliness (killed, hung, cut off) is reported lost: its
+// body holds where it stands, the world stops waiting for it, and the peers keep avoiding it
+// (they see its pose); a robot with the same id that says hello again rejoins from there.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -10,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -35,7 +39,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   binn::dds::Writer<m::CollisionEvent> coll_w(p, "binn/world/collisions");
   binn::dds::Writer<m::RunSummary> sum_w(p, "binn/world/summary");
   binn::dds::Reader<m::Command> cmd_r(p, "binn/robot/command");
-  binn::dds::Reader<m::RobotState> state_r(p, "binn/robot/state");
+  binn::dds::Reader<m::RobotState> state_r(p, "binn/robot/state", /*watch_liveliness=*/true);
 
   m::WorldMap wm;
   wm.scenario(sc.name);
@@ -55,12 +59,22 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     target_w.write(mt);
   }
   const int n = static_cast<int>(sc.robots.size());
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) index[sc.robots[i].id] = i;
+  // Which state writer speaks for which robot (the latest hello wins: a restarted robot).
+  std::vector<std::optional<binn::dds::WriterKey>> writer_of(sc.robots.size());
+  std::vector<bool> alive(sc.robots.size(), true);
   spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
   // A robot is ready when it says so (a state sample), which it does once its clock and pose
   // readers have matched this world: tick 0 is then not lost to a half-finished discovery.
   std::set<std::string> ready;
   if (!binn::dds::wait_until([&] {
-        for (const auto& st : state_r.take()) ready.insert(st.robot_id());
+        for (const auto& [st, w] : state_r.take_with_writer()) {
+          const auto it = index.find(st.robot_id());
+          if (it == index.end()) continue;
+          writer_of[it->second] = w;
+          ready.insert(st.robot_id());
+        }
         return static_cast<int>(ready.size()) >= n && cmd_r.matched() >= n && clock_w.matched() >= n &&
                pose_w.matched() >= n;
       }, 30s) || g_stop) {
@@ -68,13 +82,41 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     return 3;
   }
   binn::world::Simulation sim(sc);
-  std::map<std::string, std::size_t> index;
-  for (std::size_t i = 0; i < sc.robots.size(); ++i) index[sc.robots[i].id] = i;
   std::vector<bool> reached(sc.robots.size(), false);
   std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
-  nlohmann::json collisions = nlohmann::json::array();
+  nlohmann::json collisions = nlohmann::json::array(), lost = nlohmann::json::array(), rejoined = nlohmann::json::array();
   int late = 0;
   std::uint64_t k = 0;
+  // Robots' hellos and liveliness: lost when the writer that speaks for a robot loses its
+  // liveliness (lease: topics.cpp); back when a state arrives from a new writer for its id.
+  auto follow_robots = [&](std::uint64_t tick, double t) {
+    for (const auto& [st, w] : state_r.take_with_writer()) {
+      const auto it = index.find(st.robot_id());
+      if (it == index.end()) {
+        spdlog::warn("world: dropped a state of unknown robot '{}'", st.robot_id());
+        continue;
+      }
+      const std::size_t i = it->second;
+      writer_of[i] = w;
+      if (alive[i]) continue;
+      alive[i] = true;
+      rejoined.push_back({{"robot", sc.robots[i].id}, {"tick", tick}, {"time", t}});
+      spdlog::info("world: robot {} rejoined at tick {} (t = {:.2f} s) from its pose ({:.2f}, {:.2f})", sc.robots[i].id,
+                   tick, t, sim.position(i).x, sim.position(i).y);
+    }
+    for (const auto& ch : state_r.liveliness_changes()) {
+      if (ch.alive) continue;
+      for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+        if (!alive[i] || writer_of[i] != ch.writer) continue;  // an old writer of a restarted robot: no news
+        alive[i] = false;
+        sim.command(i, sim.position(i), sim.heading(i));  // its body holds where it stands
+        lost.push_back({{"robot", sc.robots[i].id}, {"tick", tick}, {"time", t}});
+        spdlog::warn("world: robot {} lost at tick {} (t = {:.2f} s): liveliness expired; its body holds at ({:.2f}, {:.2f})",
+                     sc.robots[i].id, tick, t, sim.position(i).x, sim.position(i).y);
+      }
+    }
+  };
+  auto live_count = [&] { return static_cast<int>(std::count(alive.begin(), alive.end(), true)); };
   auto last_progress = std::chrono::steady_clock::now();
   for (;; ++k) {
     const double t = static_cast<double>(k) * sc.dt;
@@ -106,23 +148,25 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     std::vector<bool> answered(sc.robots.size(), false);
     int answers = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(late_timeout);
-    while (answers < n && std::chrono::steady_clock::now() < deadline && !g_stop) {
+    follow_robots(k, t);
+    while (answers < live_count() && std::chrono::steady_clock::now() < deadline && !g_stop) {
       cmd_r.wait(5ms);
+      follow_robots(k, t);
       for (const auto& c : cmd_r.take()) {
         const auto it = index.find(c.robot_id());
         if (it == index.end() || !std::isfinite(c.next().x()) || !std::isfinite(c.next().y())) {
           spdlog::warn("world: dropped a command from '{}' (unknown robot or non-finite)", c.robot_id());
           continue;
         }
-        if (c.tick() != k || answered[it->second]) continue;
+        if (c.tick() != k || answered[it->second] || !alive[it->second]) continue;
         answered[it->second] = true;
         ++answers;
         sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
       }
     }
-    if (answers < n) {
+    if (answers < live_count()) {
       ++late;
-      spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, n - answers);
+      spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, live_count() - answers);
     }
     for (const auto& ct : sim.step(sc.dt)) {
       m::CollisionEvent e;
@@ -138,7 +182,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     }
     const auto now = std::chrono::steady_clock::now();
     if (now - last_progress > 1s) {
-      spdlog::info("world: tick {} (t = {:.1f} s), {}/{} reached, {} collision(s)", k, t, done, n, collisions.size());
+      spdlog::info("world: tick {} (t = {:.1f} s), {}/{} reached, {} collision(s), {} lost", k, t, done, n,
+                   collisions.size(), n - live_count());
       last_progress = now;
     }
   }
@@ -160,7 +205,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
-                     {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"detail", s.detail()}};
+                     {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
     j["trajectories"] = robots;

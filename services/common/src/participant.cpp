@@ -47,6 +47,10 @@ void apply(const TopicSpec& s, Q& q) {
     q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = ms(s.liveliness_lease_ms);
   }
+  // No data sharing: its segments (/dev/shm/fast_datasharing_*) outlive a killed process and
+  // `fastdds shm clean` does not remove them. The shared-memory transport still carries the
+  // data between processes on this host, and its segments are cleanable.
+  q.data_sharing().off();
 }
 
 }  // namespace

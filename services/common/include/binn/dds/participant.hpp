@@ -3,9 +3,12 @@
 /// whose QoS comes from the topic table (topics.hpp). Every failure throws DdsError naming
 /// the entity, the topic and the domain.
 
+#include <array>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -15,6 +18,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -123,14 +127,55 @@ class Writer {
   fdds::DataWriter* w_{nullptr};
 };
 
+/// A remote DataWriter, by its publication handle (SampleInfo::publication_handle).
+using WriterKey = std::array<std::uint8_t, 16>;
+inline WriterKey writer_key(const fdds::InstanceHandle_t& h) {
+  WriterKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];
+  return k;
+}
+
+/// One writer's liveliness changed: lost (lease expired, or the writer is gone) or regained.
+struct LivelinessChange {
+  WriterKey writer;
+  bool alive;
+};
+
+/// Queues every liveliness change a reader sees (called on Fast DDS's thread, one call per
+/// writer and change); drained with take().
+class LivelinessQueue : public fdds::DataReaderListener {
+ public:
+  void on_liveliness_changed(fdds::DataReader*, const eprosima::fastrtps::LivelinessChangedStatus& s) override {
+    const std::lock_guard<std::mutex> g(m_);
+    if (s.alive_count_change < 0) events_.push_back({writer_key(s.last_publication_handle), false});
+    if (s.alive_count_change > 0) events_.push_back({writer_key(s.last_publication_handle), true});
+  }
+  std::vector<LivelinessChange> take() {
+    const std::lock_guard<std::mutex> g(m_);
+    std::vector<LivelinessChange> out;
+    out.swap(events_);
+    return out;
+  }
+
+ private:
+  std::mutex m_;
+  std::vector<LivelinessChange> events_;
+};
+
 template <class T>
 class Reader {
  public:
-  Reader(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
-    r_ = p.subscriber()->create_datareader(typed_topic<T>(p, spec_), reader_qos(spec_));
+  /// watch_liveliness: queue the writers' liveliness changes (liveliness_changes()).
+  Reader(Participant& p, std::string_view topic_name, bool watch_liveliness = false) : p_(p), spec_(topic(topic_name)) {
+    if (watch_liveliness) liveliness_ = std::make_unique<LivelinessQueue>();
+    r_ = p.subscriber()->create_datareader(typed_topic<T>(p, spec_), reader_qos(spec_), liveliness_.get(),
+                                           liveliness_ ? fdds::StatusMask::liveliness_changed() : fdds::StatusMask::none());
     if (!r_) throw creation_failed("DataReader", spec_, p);
   }
-  ~Reader() { p_.subscriber()->delete_datareader(r_); }
+  ~Reader() {
+    if (liveliness_) r_->set_listener(nullptr);
+    p_.subscriber()->delete_datareader(r_);
+  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
@@ -143,6 +188,17 @@ class Reader {
       if (info.valid_data) out.push_back(sample);
     return out;
   }
+  /// Every sample since the last call with the writer that sent it.
+  std::vector<std::pair<T, WriterKey>> take_with_writer() {
+    std::vector<std::pair<T, WriterKey>> out;
+    T sample;
+    fdds::SampleInfo info;
+    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
+      if (info.valid_data) out.emplace_back(sample, writer_key(info.publication_handle));
+    return out;
+  }
+  /// The liveliness changes since the last call (empty unless constructed watching them).
+  std::vector<LivelinessChange> liveliness_changes() { return liveliness_ ? liveliness_->take() : std::vector<LivelinessChange>{}; }
   /// Blocks until a sample is available or the timeout. Returns whether one is.
   bool wait(std::chrono::milliseconds timeout) {
     return r_->wait_for_unread_message(Duration(static_cast<double>(timeout.count()) / 1000.0));
@@ -161,6 +217,7 @@ class Reader {
  private:
   Participant& p_;
   const TopicSpec& spec_;
+  std::unique_ptr<LivelinessQueue> liveliness_;
   fdds::DataReader* r_{nullptr};
 };
 

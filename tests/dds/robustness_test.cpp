@@ -1,0 +1,185 @@
+// Robustness of the distributed service (issue 5, item 7), with real processes (domains 93, 96):
+// a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
+// writer's liveliness lease, the world goes on without waiting for it, its peer keeps
+// avoiding the body it left, and the robot restarted with the same id rejoins from the
+// world's pose and the run still succeeds.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kLeaseSeconds = 2.0;  // binn/robot/state liveliness lease (services/common/src/topics.cpp)
+
+pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Waits (polling the log, at most `limit`) for `text`; returns the seconds it took or -1.
+double wait_for_log(const fs::path& log, const std::string& text, std::chrono::seconds limit) {
+  const auto t0 = Clock::now();
+  while (Clock::now() - t0 < limit) {
+    if (slurp(log).find(text) != std::string::npos) return std::chrono::duration<double>(Clock::now() - t0).count();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+// `binn echo binn/clock --count N`: returns once N more ticks have been published (a real
+// DDS subscriber; the world is live and not stuck waiting).
+int ticks_pass(int domain, int n) {
+  const std::string cmd = std::string(BINN_EXE) + " echo binn/clock --domain " + std::to_string(domain) +
+                          " --count " + std::to_string(n) + " --timeout 60 > /dev/null 2>&1";
+  return std::system(cmd.c_str());
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds limit) {
+  const auto t0 = Clock::now();
+  int st = 0;
+  while (Clock::now() - t0 < limit) {
+    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &st, 0);
+  return -1;
+}
+
+bool services_left(int domain) {
+  const std::string cmd = "pgrep -f 'binn-(world|robot) .*--domain " + std::to_string(domain) + "( |$)' > /dev/null";
+  return std::system(cmd.c_str()) == 0;
+}
+
+TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
+  const int domain = 93;
+  const std::string d = std::to_string(domain);
+  const fs::path out = fs::temp_directory_path() / "binn-robustness";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  // swap.yaml with room for a restart: in lockstep the world runs as fast as its live robots
+  // answer, so without r2 it races through simulated time; the run ends when both arrive.
+  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
+  const auto at = text.find("max: 40");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 7, "max: 1500");
+  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
+    text.replace(sp, 10, "speed: 0.25");  // slower: the kill below lands mid-room even on a loaded machine
+  const std::string scenario = (out / "swap-long.yaml").string();
+  std::ofstream(scenario) << text;
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--out", (out / "run").string()}, out / "world.log");
+  const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
+  pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
+  ASSERT_GT(world, 0);
+  ASSERT_GT(r1, 0);
+  ASSERT_GT(r2, 0);
+
+  // Kill r2 once the world has it in the middle of the room (x in [2, 4); it starts at 5).
+  const std::string mid = std::string(BINN_EXE) + " echo binn/world/robot_pose --domain " + d +
+                          " --count 1000000 --timeout 60 | grep -q -m1 -E '\"x\":[23]\\.[0-9]*,\"y\":[0-9.]*\\},\"robot_id\":\"r2\"'";
+  ASSERT_EQ(std::system(mid.c_str()), 0) << slurp(out / "world.log");
+  ASSERT_EQ(kill(r2, SIGKILL), 0);
+  waitpid(r2, nullptr, 0);
+  const double noticed = wait_for_log(out / "world.log", "robot r2 lost", std::chrono::seconds(15));
+  ASSERT_GE(noticed, 0.0) << slurp(out / "world.log");
+  EXPECT_LE(noticed, 2 * kLeaseSeconds) << "liveliness loss noticed after " << noticed << " s";
+  std::printf("kill -9 of r2: the world reported it lost %.2f s later (lease %.1f s)\n", noticed, kLeaseSeconds);
+  // Without r2 the world keeps ticking (it no longer waits for r2's answers).
+  ASSERT_EQ(ticks_pass(domain, 30), 0) << slurp(out / "world.log");
+
+  r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2-restarted.log");
+  ASSERT_GT(r2, 0);
+  EXPECT_EQ(wait_exit(world, std::chrono::seconds(120)), 0) << slurp(out / "world.log");
+  EXPECT_EQ(wait_exit(r1, std::chrono::seconds(20)), 0) << slurp(out / "r1.log");
+  EXPECT_EQ(wait_exit(r2, std::chrono::seconds(20)), 0) << slurp(out / "r2-restarted.log");
+
+  std::ifstream f(out / "run" / "summary.json");
+  ASSERT_TRUE(f.good());
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
+  EXPECT_EQ(j.at("collisions").size(), 0u) << "r1 kept off the body r2 left, and r2 off r1 after its restart";
+  ASSERT_EQ(j.at("lost").size(), 1u);
+  ASSERT_EQ(j.at("rejoined").size(), 1u);
+  EXPECT_EQ(j.at("lost")[0].at("robot"), "r2");
+  EXPECT_EQ(j.at("rejoined")[0].at("robot"), "r2");
+  const auto lost_tick = j.at("lost")[0].at("tick").get<int>();
+  const auto back_tick = j.at("rejoined")[0].at("tick").get<int>();
+  EXPECT_GT(back_tick, lost_tick + 25);
+  // While lost, r2's body held still: the world stopped driving it.
+  const auto& t2 = j.at("trajectories").at("r2");
+  const auto& held = t2.at(static_cast<std::size_t>(lost_tick + 2));
+  const auto& later = t2.at(static_cast<std::size_t>(back_tick - 1));
+  EXPECT_NEAR(held[1].get<double>(), later[1].get<double>(), 0.02);
+  EXPECT_NEAR(held[2].get<double>(), later[2].get<double>(), 0.02);
+  // ... and the restarted robot took over from there, not from its scenario start (5, 2).
+  EXPECT_NE(slurp(out / "world.log").find("robot r2 rejoined"), std::string::npos);
+  EXPECT_GT(std::abs(later[1].get<double>() - 5.0), 0.5) << "r2 had moved before it was killed";
+  EXPECT_LT(t2.back()[1].get<double>(), 2.0) << "and reached the west end after its restart";
+  // The killed process left its shared-memory segments; clean them as an operator would.
+  EXPECT_EQ(std::system("fastdds shm clean > /dev/null 2>&1"), 0);
+}
+
+// A robot child killed with SIGKILL: the launcher stops the run (exit 1), leaves no process,
+// and no shared-memory segment that no live process holds (`fastdds shm clean` finds none).
+TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSegment) {
+  const std::string scenario = std::string(BINN_SCENARIOS) + "/swap.yaml";
+  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain 96 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  // Once the run is under way (a tick line from the world or a robot's first plan), kill r2.
+  const std::string kill_r2 = "pkill -KILL -f 'binn-robot .*--id r2 --domain 96( |$)'";
+  const std::string mid = std::string(BINN_EXE) +
+                          " echo binn/world/robot_pose --domain 96 --count 5 --timeout 60 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(mid.c_str()), 0);
+  ASSERT_EQ(std::system(kill_r2.c_str()), 0);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 1) << out;
+  EXPECT_NE(out.find("a robot process failed (signal 9)"), std::string::npos) << out;
+  EXPECT_NE(out.find("cleaned the shared-memory segments"), std::string::npos) << out;
+  EXPECT_FALSE(services_left(96)) << out;
+  std::string clean;
+  FILE* c = popen("fastdds shm clean 2>&1", "r");
+  while (std::fgets(buf, sizeof buf, c)) clean += buf;
+  pclose(c);
+  EXPECT_NE(clean.find("0 zombie ports cleaned"), std::string::npos) << clean;
+  EXPECT_NE(clean.find("0 zombie segments cleaned"), std::string::npos) << clean;
+}
+
+}  // namespace
