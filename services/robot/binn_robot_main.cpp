@@ -200,6 +200,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     state_w.write(st);
     cmd_w.write(cmd);
   }
+  // The last state reaches its readers before this writer goes away (lossy links included).
+  // Not when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.
+  if (!g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
   return 0;
 }
 

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -81,13 +83,19 @@ struct EchoArgs {
   std::string profile;
 };
 
+std::atomic<bool> g_echo_stop{false};
+
 template <class T>
 int echo(const EchoArgs& a) {
   dds::Participant p(a.domain, a.profile.empty() ? dds::default_profile_file() : a.profile);
   dds::Reader<T> r(p, a.topic);
+  spdlog::info("echo: listening on {} (domain {})", a.topic, a.domain);
+  // Ctrl-C or SIGTERM ends the echo cleanly (the participant removes its shared memory).
+  std::signal(SIGINT, [](int) { g_echo_stop = true; });
+  std::signal(SIGTERM, [](int) { g_echo_stop = true; });
   int printed = 0;
   const auto start = std::chrono::steady_clock::now();
-  while (a.count == 0 || printed < a.count) {
+  while ((a.count == 0 || printed < a.count) && !g_echo_stop) {
     if (a.timeout > 0) {
       const double left = a.timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (left <= 0) break;

@@ -1,5 +1,6 @@
 // binn — the user CLI. Subcommands are registered by their own files.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -9,6 +10,8 @@
 #include "plan_command.hpp"
 
 int main(int argc, char** argv) {
+  // Messages on stderr: stdout carries the data (`binn echo` JSON lines, `--json` results).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("binn"));
   spdlog::set_pattern("binn: %^%l%$: %v");
   CLI::App app{"binn — distributed multi-robot motion planning with Yang–Meng neural lattices"};
   app.require_subcommand(1);

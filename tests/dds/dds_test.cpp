@@ -353,7 +353,7 @@ namespace {
 
 // `binn echo` as a user runs it: a separate process printing JSON lines of what this test writes.
 TEST(DdsEcho, PrintsSamplesOfAnyTopicAsJsonLines) {
-  const std::string cmd = std::string(BINN_EXE) + " echo binn/robot/state --count 2 --timeout 20 --domain 79 2>&1";
+  const std::string cmd = std::string(BINN_EXE) + " echo binn/robot/state --count 2 --timeout 20 --domain 79 2>/dev/null";  // stdout: JSON only
   FILE* out = popen(cmd.c_str(), "r");
   ASSERT_NE(out, nullptr);
   {

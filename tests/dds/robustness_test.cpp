@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -180,6 +182,80 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   pclose(c);
   EXPECT_NE(clean.find("0 zombie ports cleaned"), std::string::npos) << clean;
   EXPECT_NE(clean.find("0 zombie segments cleaned"), std::string::npos) << clean;
+}
+
+
+// Fast DDS's test UDP transport in every process (BINN_DDS_TEST_DROP_PERCENT, participant.cpp)
+// drops 30 % of the DATA messages each sends. Four robots that ignore each other (peer
+// horizon 0) meet in the middle of a room: the world reports collisions. A tool subscribed
+// over the same lossy links still gets every collision event the world recorded and each
+// robot's final state (reliable QoS repairs the losses).
+TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollision) {
+  const int domain = 91;
+  const std::string d = std::to_string(domain);
+  const fs::path out = fs::temp_directory_path() / "binn-lossy";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  // Four blind robots cross a 6 m room to the opposite corners: they pile up in the middle.
+  const std::string scenario = (out / "blind-cross.yaml").string();
+  std::ofstream(scenario) << "name: blind-cross\n"
+                             "world: {width: 6, height: 6, resolution: 0.25}\n"
+                             "time: {dt: 0.05, max: 8}\n"
+                             "targets:\n"
+                             "  - {id: ne, at: [5, 5]}\n  - {id: sw, at: [1, 1]}\n"
+                             "  - {id: nw, at: [1, 5]}\n  - {id: se, at: [5, 1]}\n"
+                             "robots:\n"
+                             "  - {id: r1, radius: 0.3, start: [1, 1], target: ne, speed: 1.0, peer_horizon: 0}\n"
+                             "  - {id: r2, radius: 0.3, start: [5, 5], target: sw, speed: 1.0, peer_horizon: 0}\n"
+                             "  - {id: r3, radius: 0.3, start: [5, 1], target: nw, speed: 1.0, peer_horizon: 0}\n"
+                             "  - {id: r4, radius: 0.3, start: [1, 5], target: se, speed: 1.0, peer_horizon: 0}\n";
+
+  ASSERT_EQ(setenv("BINN_DDS_TEST_DROP_PERCENT", "30", 1), 0);
+  const pid_t coll = spawn_logged({BINN_EXE, "echo", "binn/world/collisions", "--domain", d}, out / "collisions.jsonl");
+  const pid_t states = spawn_logged({BINN_EXE, "echo", "binn/robot/state", "--domain", d}, out / "states.jsonl");
+  // Both tools are on the domain before the run starts (one participant after another).
+  ASSERT_GE(wait_for_log(out / "collisions.jsonl", "listening on", std::chrono::seconds(30)), 0.0);
+  ASSERT_GE(wait_for_log(out / "states.jsonl", "listening on", std::chrono::seconds(30)), 0.0);
+  const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--out", (out / "run").string()},
+                                    out / "launch.log");
+  unsetenv("BINN_DDS_TEST_DROP_PERCENT");
+  ASSERT_GT(coll, 0);
+  ASSERT_GT(states, 0);
+  ASSERT_GT(launch, 0);
+  EXPECT_EQ(wait_exit(launch, std::chrono::seconds(150)), 1) << "collisions: the run fails\n" << slurp(out / "launch.log");
+  kill(coll, SIGTERM);
+  kill(states, SIGTERM);
+  EXPECT_EQ(wait_exit(coll, std::chrono::seconds(10)), 0);
+  EXPECT_EQ(wait_exit(states, std::chrono::seconds(10)), 0);
+
+  std::ifstream f(out / "run" / "summary.json");
+  ASSERT_TRUE(f.good()) << slurp(out / "launch.log");
+  const auto j = nlohmann::json::parse(f);
+  const auto& recorded = j.at("collisions");
+  ASSERT_GE(recorded.size(), 2u) << "the blind robots must have hit each other";
+  std::vector<std::pair<int, std::string>> got, want;
+  for (const auto& c : recorded) want.emplace_back(c.at("tick").get<int>(), c.at("robot").get<std::string>());
+  std::ifstream cl(out / "collisions.jsonl");
+  for (std::string line; std::getline(cl, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto e = nlohmann::json::parse(line);
+    got.emplace_back(e.at("tick").get<int>(), e.at("robot_id").get<std::string>());
+  }
+  std::sort(got.begin(), got.end());
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(got, want) << "every collision event, none twice";
+  // Each robot's final state: the state of the last tick the world published.
+  const int last_tick = j.at("ticks").get<int>() - 1;
+  std::map<std::string, int> final_tick;
+  std::ifstream sl(out / "states.jsonl");
+  for (std::string line; std::getline(sl, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto s = nlohmann::json::parse(line);
+    auto& ft = final_tick[s.at("robot_id").get<std::string>()];
+    ft = std::max(ft, s.at("tick").get<int>());
+  }
+  for (const char* id : {"r1", "r2", "r3", "r4"}) EXPECT_EQ(final_tick[id], last_tick) << id;
+  std::printf("30 %% DATA loss: %zu collision events and all four final states (tick %d) delivered\n", got.size(), last_tick);
 }
 
 }  // namespace

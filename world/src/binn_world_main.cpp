@@ -211,7 +211,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     j["trajectories"] = robots;
     std::ofstream(out_dir + "/summary.json") << j.dump(2) << "\n";
   }
-  sum_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  // Every collision event and the summary reach the readers before this writer goes away
+  // (reliable: lost packets are repaired; bounded, so a dead reader cannot hold the world).
+  // (Shorter when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.)
+  const eprosima::fastrtps::Duration_t patience(g_stop ? 1.0 : 3.0);
+  coll_w.get()->wait_for_acknowledgments(patience);
+  sum_w.get()->wait_for_acknowledgments(patience);
   return success ? 0 : 1;
 }
 

@@ -1,5 +1,9 @@
 #include "binn/dds/participant.hpp"
 
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -58,7 +62,11 @@ void apply(const TopicSpec& s, Q& q) {
 fdds::DataWriterQos writer_qos(const TopicSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply(spec, q);
-  if (spec.liveliness_lease_ms > 0) q.liveliness().announcement_period = ms(spec.liveliness_lease_ms / 4);
+  // Eight assertions per lease: a lossy link must lose eight in a row to fake a dead robot.
+  if (spec.liveliness_lease_ms > 0) q.liveliness().announcement_period = ms(spec.liveliness_lease_ms / 8);
+  // A lost sample is repaired at the writer's next heartbeat (Fast DDS's default period is
+  // 3 s): in lockstep that stalls a tick, so heartbeats every 50 ms (tiny on loopback).
+  q.reliable_writer_qos().times.heartbeatPeriod = ms(50);
   return q;
 }
 
@@ -77,8 +85,42 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
   static std::once_flag types;
   std::call_once(types, [] { ::registerbinnTypes(); });
   load_profiles(profile_file);
-  p_ = fdds::DomainParticipantFactory::get_instance()->create_participant_with_profile(
-      static_cast<fdds::DomainId_t>(domain), profile);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (const char* drop = std::getenv("BINN_DDS_TEST_DROP_PERCENT"); drop && *drop) {
+    // Test hook (tests/dds/robustness_test.cpp): the profile's discovery and QoS over Fast
+    // DDS's test UDP transport on 127.0.0.1, dropping that share of the DATA messages it sends
+    // (no shared memory, which would not lose anything). Reliability must make up for it.
+    char* end = nullptr;
+    const long pct = std::strtol(drop, &end, 10);
+    if (*end != '\0' || pct < 0 || pct > 100)
+      throw DdsError(std::string("BINN_DDS_TEST_DROP_PERCENT='") + drop + "': expected an integer percentage in [0, 100]");
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(profile, qos) != RETCODE_OK_)
+      throw DdsError("profile '" + profile + "' from " + profile_file + ": not found");
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->interfaceWhiteList.push_back("127.0.0.1");
+    lossy->maxInitialPeersRange = 64;
+    lossy->dropDataMessagesPercentage = static_cast<std::uint8_t>(pct);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(lossy);
+    // The test transport ignores maxInitialPeersRange (it keeps Fast DDS's default, 4), so a
+    // participant with id >= 4 would never hear from one that started later. Initial peers
+    // with explicit ports instead: the metatraffic unicast port of participant ids 0..63.
+    auto& peers = qos.wire_protocol().builtin.initialPeersList;
+    peers.clear();
+    const auto& port = qos.wire_protocol().port;
+    for (std::uint32_t id = 0; id < 64; ++id) {
+      eprosima::fastrtps::rtps::Locator_t loc;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, 127, 0, 0, 1);
+      loc.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain) + port.offsetd1 +
+                 port.participantIDGain * id;
+      peers.push_back(loc);
+    }
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+  } else {
+    p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile);
+  }
   if (!p_)
     throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +
                    profile_file + ": creation failed (unknown profile, or transports unavailable)");

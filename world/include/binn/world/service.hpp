@@ -30,6 +30,7 @@ int service_main(CLI::App& app, int argc, char** argv, const std::string& scenar
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  spdlog::flush_on(spdlog::level::info);  // every line out at once: a killed service keeps its log
   std::signal(SIGINT, [](int) { stop_requested() = true; });
   std::signal(SIGTERM, [](int) { stop_requested() = true; });
   try {
