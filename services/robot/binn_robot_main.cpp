@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -113,6 +114,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     state_w.write(hello);
   }
   bool ticking = false;
+  std::vector<double> answer_ms;  // per tick: the tick taken -> the command written
   while (!g_stop) {
     if (!summary_r.take().empty()) break;
     if (!clock_r.wait(200ms)) {
@@ -125,20 +127,28 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     const auto ticks = clock_r.take();
     if (ticks.empty()) continue;
     const m::ClockTick tick = ticks.back();
+    const auto tick_in = std::chrono::steady_clock::now();
     for (const auto& t : target_r.take()) {
       if (t.id() != me.target) continue;
       target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
     }
     // Lockstep: plan tick k from the world's poses of tick k — every robot's, published before
     // the tick — so a run is the same run every time (peers' states only add their footprint).
-    const bool complete = binn::dds::wait_until([&] {
+    auto all_poses = [&] {
       for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
       for (const auto& r : sc.robots) {
         const auto it = poses.find(r.id);
         if (it == poses.end() || it->second.tick() < tick.tick()) return false;
       }
       return true;
-    }, 2s);
+    };
+    // Blocking on the reader (woken by the next pose), not polling: this is the tick's latency.
+    const auto pose_deadline = std::chrono::steady_clock::now() + 2s;
+    bool complete = all_poses();
+    while (!complete && std::chrono::steady_clock::now() < pose_deadline && !g_stop) {
+      pose_r.wait(20ms);
+      complete = all_poses();
+    }
     if (!complete) spdlog::warn("robot {}: tick {}: not every pose arrived; planning with the latest", id, tick.tick());
     if (const auto it = poses.find(id); it != poses.end()) pose = it->second.pose();
     for (const auto& st : peers_r.take()) {
@@ -199,6 +209,12 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     state_w.write(st);
     cmd_w.write(cmd);
+    answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
+  }
+  if (!answer_ms.empty()) {
+    std::sort(answer_ms.begin(), answer_ms.end());
+    spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
+                 answer_ms.size(), answer_ms[answer_ms.size() / 2], answer_ms[answer_ms.size() * 99 / 100]);
   }
   // The last state reaches its readers before this writer goes away (lossy links included).
   // Not when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -86,6 +87,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
   nlohmann::json collisions = nlohmann::json::array(), lost = nlohmann::json::array(), rejoined = nlohmann::json::array();
   int late = 0;
+  std::vector<double> round_trip_ms;  // tick published -> every live robot's answer in (answered ticks)
   std::uint64_t k = 0;
   // Robots' hellos and liveliness: lost when the writer that speaks for a robot loses its
   // liveliness (lease: topics.cpp); back when a state arrives from a new writer for its id.
@@ -144,6 +146,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     tick.tick(k);
     tick.time(t);
     tick.dt(sc.dt);
+    const auto published = std::chrono::steady_clock::now();
     clock_w.write(tick);
     std::vector<bool> answered(sc.robots.size(), false);
     int answers = 0;
@@ -164,6 +167,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
       }
     }
+    if (answers >= live_count())
+      round_trip_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - published).count());
     if (answers < live_count()) {
       ++late;
       spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, live_count() - answers);
@@ -206,6 +211,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     std::filesystem::create_directories(out_dir);
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
+    std::sort(round_trip_ms.begin(), round_trip_ms.end());
+    auto pct = [&](double q) {
+      return round_trip_ms.empty() ? 0.0 : round_trip_ms[std::min(round_trip_ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(round_trip_ms.size())))];
+    };
+    j["round_trip_ms"] = {{"median", pct(0.5)}, {"p99", pct(0.99)}, {"max", round_trip_ms.empty() ? 0.0 : round_trip_ms.back()},
+                          {"ticks", round_trip_ms.size()}};
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
     j["trajectories"] = robots;
