@@ -23,6 +23,7 @@ void on_interrupt(int) { g_interrupted = 1; }
 struct LaunchArgs {
   std::string scenario, profile, out;
   int domain{0};
+  double real_time{0.0};  // > 0: binn-world --real-time FACTOR
 };
 
 std::string exe(const char* env, const char* built) {
@@ -87,6 +88,7 @@ int run(const LaunchArgs& a) {
   std::vector<std::string> w{exe("BINN_WORLD_EXE", BINN_WORLD_EXE), a.scenario};
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
+  if (a.real_time > 0) w.insert(w.end(), {"--real-time", std::to_string(a.real_time)});
   std::printf("binn launch: %s: world + %zu robot(s) on domain %d\n", sc.name.c_str(), sc.robots.size(), a.domain);
   std::fflush(stdout);
   struct sigaction sa {};
@@ -150,6 +152,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   cmd->add_option("--out", args->out, "run folder (summary.json with trajectories and collisions)");
+  cmd->add_option("--real-time", args->real_time,
+                  "run in real time at FACTOR x the wall clock instead of lockstep (1 = the clock itself)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([args, exit_code]() {
     try {
       *exit_code = run(*args);

@@ -101,6 +101,25 @@ TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
   EXPECT_FALSE(services_left(99));
 }
 
+// Real-time mode: the world paces the ticks on the wall clock (here 4x), so a run can never
+// take less wall time than its simulated time / 4; the robots keep up and still arrive.
+TEST(Launch, RealTimeModePacesTicksOnTheWallClock) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-realtime";
+  std::filesystem::remove_all(out);
+  const Result r =
+      run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 98 --real-time 4 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("real-time mode, 4x the wall clock"), std::string::npos) << r.out;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("mode"), "real-time");
+  EXPECT_TRUE(j.at("success").get<bool>());
+  const double sim = j.at("time").get<double>(), wall = j.at("wall_s").get<double>();
+  EXPECT_GE(wall, 0.99 * sim / 4) << "ticks came no faster than the clock allows";
+  EXPECT_GT(sim, 3.0) << "the robots needed a few seconds to swap";
+  EXPECT_FALSE(services_left(98));
+}
+
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "binn/dds/convert.hpp"
@@ -30,8 +31,9 @@ std::atomic<bool>& g_stop = binn::world::stop_requested();
 using namespace std::chrono_literals;
 namespace m = binn::msg;
 
+// real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
-        double late_timeout) {
+        double late_timeout, double real_time) {
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
@@ -120,6 +122,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   };
   auto live_count = [&] { return static_cast<int>(std::count(alive.begin(), alive.end(), true)); };
   auto last_progress = std::chrono::steady_clock::now();
+  auto last_late_log = last_progress - 1h;
+  const auto run_start = std::chrono::steady_clock::now();
+  if (real_time > 0) spdlog::info("world: real-time mode, {}x the wall clock", real_time);
   for (;; ++k) {
     const double t = static_cast<double>(k) * sc.dt;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) {
@@ -150,7 +155,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     clock_w.write(tick);
     std::vector<bool> answered(sc.robots.size(), false);
     int answers = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(late_timeout);
+    // Lockstep: wait for every live robot (up to the late timeout). Real time: until the next
+    // tick is due on the wall clock; whoever has not answered by then keeps its last command.
+    const auto deadline = real_time > 0 ? run_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>((t + sc.dt) / real_time))
+                                        : std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                                 std::chrono::duration<double>(late_timeout));
     follow_robots(k, t);
     while (answers < live_count() && std::chrono::steady_clock::now() < deadline && !g_stop) {
       cmd_r.wait(5ms);
@@ -171,8 +181,13 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       round_trip_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - published).count());
     if (answers < live_count()) {
       ++late;
-      spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, live_count() - answers);
+      if (real_time <= 0 || std::chrono::steady_clock::now() - last_late_log > 1s) {
+        spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k, live_count() - answers);
+        last_late_log = std::chrono::steady_clock::now();
+      }
     }
+    // Real time: the step happens when the tick is due, not before.
+    if (real_time > 0) std::this_thread::sleep_until(deadline);
     for (const auto& ct : sim.step(sc.dt)) {
       m::CollisionEvent e;
       e.tick(k);
@@ -210,7 +225,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
-                     {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
+                     {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
+                     {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
     std::sort(round_trip_ms.begin(), round_trip_ms.end());
     auto pct = [&](double q) {
       return round_trip_ms.empty() ? 0.0 : round_trip_ms[std::min(round_trip_ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(round_trip_ms.size())))];
@@ -238,11 +254,15 @@ int main(int argc, char** argv) {
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
   std::string scenario, profile, out;
   int domain = 0;
-  double late = 2.0;
+  double late = 2.0, real_time = 0.0;
   app.add_option("scenario", scenario, "scenario file (YAML)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   app.add_option("--out", out, "run folder: summary.json with trajectories and collisions");
-  app.add_option("--late-timeout", late, "seconds to wait for a robot's answer to a tick")->capture_default_str();
-  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, domain, profile, out, late); });
+  app.add_option("--late-timeout", late, "lockstep: seconds to wait for a robot's answer to a tick")->capture_default_str();
+  app.add_option("--real-time", real_time,
+                 "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock; a robot "
+                 "that has not answered keeps its last command); default: lockstep")
+      ->check(CLI::PositiveNumber);
+  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, domain, profile, out, late, real_time); });
 }
