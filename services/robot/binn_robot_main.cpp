@@ -37,7 +37,9 @@ lat::Polygon grown(binn::world::ScenarioRobot r, double by) {
   return binn::world::footprint(r);
 }
 
-int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile) {
+// landscape_every > 0: a landscape slice (best effort) every that many ticks; 0: none.
+int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
+        int landscape_every) {
   const auto& me = sc.robot(id);
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
@@ -48,6 +50,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   binn::dds::Reader<m::RunSummary> summary_r(p, "binn/world/summary");
   binn::dds::Writer<m::Command> cmd_w(p, "binn/robot/command");
   binn::dds::Writer<m::RobotState> state_w(p, "binn/robot/state");
+  binn::dds::Writer<m::LandscapeSlice> land_w(p, "binn/robot/landscape");
 
   // The map (transient-local: it is there even if the world started first).
   m::WorldMap wm;
@@ -209,6 +212,25 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     state_w.write(st);
     cmd_w.write(cmd);
+    // For viewers: the activity of the θ-plane the robot is in (the only plane of a 2-D
+    // lattice), after this tick's integration. Best effort; never delays the answer above.
+    if (landscape_every > 0 && tick.tick() % static_cast<std::uint64_t>(landscape_every) == 0) {
+      const auto act = planner.network().activity();
+      const int w = shape.size(0), h = shape.size(1);
+      int plane = 0;
+      if (pose && shape.axes() == 3)
+        if (const auto cur = binn::dds::to_cell(shape, *pose)) plane = (*cur)[2];
+      m::LandscapeSlice ls;
+      ls.robot_id(id);
+      ls.tick(tick.tick());
+      ls.width(static_cast<std::uint32_t>(w));
+      ls.height(static_cast<std::uint32_t>(h));
+      ls.heading(static_cast<std::uint32_t>(plane));
+      const std::size_t base = static_cast<std::size_t>(plane) * static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+      ls.activity().resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+      for (std::size_t i = 0; i < ls.activity().size(); ++i) ls.activity()[i] = static_cast<float>(act[base + i]);
+      land_w.write(ls);
+    }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
   }
   if (!answer_ms.empty()) {
@@ -233,5 +255,12 @@ int main(int argc, char** argv) {
   app.add_option("--id", id, "robot id in the scenario")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
-  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, id, domain, profile); });
+  int landscape_every = 10;
+  app.add_option("--landscape-every", landscape_every,
+                 "publish a landscape slice (binn/robot/landscape, best effort) every N ticks; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    return run(sc, id, domain, profile, landscape_every);
+  });
 }

@@ -120,6 +120,41 @@ TEST(Launch, RealTimeModePacesTicksOnTheWallClock) {
   EXPECT_FALSE(services_left(98));
 }
 
+// Landscape slices (best effort, every 10 ticks by default): a viewer subscribed during a run
+// gets each robot's activity plane, sized like its lattice, highest at its target's cell.
+TEST(Launch, RobotsPublishTheirLandscapeSlices) {
+  const std::string echo = std::string(BINN_EXE) + " echo binn/robot/landscape --domain 92 --count 4 --timeout 60 2>/dev/null";
+  FILE* viewer = popen(echo.c_str(), "r");
+  ASSERT_NE(viewer, nullptr);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 92");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<nlohmann::json> slices;
+  char buf[1 << 16];
+  std::string line;
+  while (std::fgets(buf, sizeof buf, viewer)) {
+    line += buf;
+    if (!line.empty() && line.back() == '\n') {
+      slices.push_back(nlohmann::json::parse(line));
+      line.clear();
+    }
+  }
+  pclose(viewer);
+  ASSERT_EQ(slices.size(), 4u);
+  for (const auto& s : slices) {
+    // swap.yaml: 6 m x 4 m at 0.25 m: 25 x 17 cells; east target (5, 2) = cell (20, 8), west (1, 2) = (4, 8).
+    ASSERT_EQ(s.at("width"), 25);
+    ASSERT_EQ(s.at("height"), 17);
+    const auto& a = s.at("activity");
+    ASSERT_EQ(a.size(), 25u * 17u);
+    EXPECT_EQ(s.at("tick").get<int>() % 10, 0);
+    const std::size_t target = s.at("robot_id") == "r1" ? 8 * 25 + 20 : 8 * 25 + 4;
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a[i].get<double>() > a[best].get<double>()) best = i;
+    EXPECT_EQ(best, target) << s.at("robot_id") << " tick " << s.at("tick");
+  }
+}
+
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"
