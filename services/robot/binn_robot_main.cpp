@@ -11,6 +11,7 @@
 #include <cmath>
 #include <csignal>
 #include <map>
+#include <set>
 #include <numbers>
 
 #include "binn/dds/convert.hpp"
@@ -44,6 +45,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
   binn::dds::Reader<m::Target> target_r(p, "binn/world/targets");
+  binn::dds::Reader<m::Obstacle> obst_r(p, "binn/world/obstacles");
   binn::dds::Reader<m::ClockTick> clock_r(p, "binn/clock");
   binn::dds::Reader<m::RobotPose> pose_r(p, "binn/world/robot_pose");
   binn::dds::Reader<m::RobotState> peers_r(p, "binn/robot/state");
@@ -83,6 +85,11 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, m::RobotPose> poses;           // latest world pose of every robot
   std::map<std::string, lat::Polygon> footprints;      // peers' footprints from their states
   std::optional<lat::Cell> target_cell;
+  std::optional<m::Target> my_target;                  // latest sample of this robot's target
+  const bool target_moves = sc.target(me.target).moving();
+  std::map<std::string, m::Obstacle> moving;           // latest sample of every moving obstacle
+  std::map<std::string, int> obstacle_ids;             // moving obstacle -> its obstacle in the C-space
+  std::set<std::string> bad_shapes;
   std::optional<m::Pose2D> pose;
   spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
   // Ready: once the world's clock and poses reach this robot and its target is known, say so
@@ -93,7 +100,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   }
   const bool have_target = binn::dds::wait_until([&] {
     for (const auto& t : target_r.take())
-      if (t.id() == me.target) target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
+      if (t.id() == me.target) {
+        my_target = t;
+        target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
+      }
     return target_cell.has_value();
   }, 30s);
   if (!have_target) {
@@ -131,28 +141,46 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     if (ticks.empty()) continue;
     const m::ClockTick tick = ticks.back();
     const auto tick_in = std::chrono::steady_clock::now();
-    for (const auto& t : target_r.take()) {
-      if (t.id() != me.target) continue;
-      target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
-    }
-    // Lockstep: plan tick k from the world's poses of tick k — every robot's, published before
-    // the tick — so a run is the same run every time (peers' states only add their footprint).
-    auto all_poses = [&] {
+    // Lockstep: plan tick k from the world's poses, moving obstacles and moving target of tick
+    // k — all published before the tick — so a run is the same run every time (peers' states
+    // only add their footprint).
+    auto inputs_of_tick = [&] {
       for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
+      for (const auto& o : obst_r.take()) moving[o.id()] = o;
+      for (const auto& t : target_r.take())
+        if (t.id() == me.target) my_target = t;
       for (const auto& r : sc.robots) {
         const auto it = poses.find(r.id);
         if (it == poses.end() || it->second.tick() < tick.tick()) return false;
       }
-      return true;
+      for (const auto& o : sc.obstacles) {
+        if (!o.moving()) continue;
+        const auto it = moving.find(o.id);
+        if (it == moving.end() || it->second.tick() < tick.tick()) return false;
+      }
+      return !target_moves || (my_target && my_target->tick() >= tick.tick());
     };
-    // Blocking on the reader (woken by the next pose), not polling: this is the tick's latency.
+    // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
     const auto pose_deadline = std::chrono::steady_clock::now() + 2s;
-    bool complete = all_poses();
+    bool complete = inputs_of_tick();
     while (!complete && std::chrono::steady_clock::now() < pose_deadline && !g_stop) {
-      pose_r.wait(20ms);
-      complete = all_poses();
+      pose_r.wait(2ms);
+      complete = inputs_of_tick();
     }
-    if (!complete) spdlog::warn("robot {}: tick {}: not every pose arrived; planning with the latest", id, tick.tick());
+    if (my_target) target_cell = my_target->present() ? binn::dds::to_cell(shape, my_target->pose()) : std::nullopt;
+    // Moving obstacles into the C-space (a malformed shape: dropped, one line, the last stands).
+    for (const auto& [oid, o] : moving) {
+      const auto ob = binn::dds::to_obstacle(o.shape());
+      if (!ob) {
+        if (bad_shapes.insert(oid).second) spdlog::warn("robot {}: dropped a malformed shape of obstacle '{}'", id, oid);
+        continue;
+      }
+      if (const auto it = obstacle_ids.find(oid); it == obstacle_ids.end())
+        obstacle_ids[oid] = cs.add(*ob);
+      else
+        cs.move(it->second, *ob);
+    }
+    if (!complete) spdlog::warn("robot {}: tick {}: not every pose or moving obstacle arrived; planning with the latest", id, tick.tick());
     if (const auto it = poses.find(id); it != poses.end()) pose = it->second.pose();
     for (const auto& st : peers_r.take()) {
       if (st.robot_id() == id) continue;

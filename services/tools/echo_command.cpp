@@ -48,8 +48,10 @@ json j(const m::WorldMap& x) {
   return {{"scenario", x.scenario()}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
           {"static_obstacles", obs}};
 }
-json j(const m::Obstacle& x) { return {{"id", x.id()}, {"shape", j(x.shape())}, {"velocity", j(x.velocity())}}; }
-json j(const m::Target& x) { return {{"id", x.id()}, {"pose", j(x.pose())}, {"present", x.present()}}; }
+json j(const m::Obstacle& x) {
+  return {{"id", x.id()}, {"tick", x.tick()}, {"shape", j(x.shape())}, {"velocity", j(x.velocity())}};
+}
+json j(const m::Target& x) { return {{"id", x.id()}, {"tick", x.tick()}, {"pose", j(x.pose())}, {"present", x.present()}}; }
 json j(const m::ClockTick& x) { return {{"tick", x.tick()}, {"time", x.time()}, {"dt", x.dt()}}; }
 json j(const m::RobotPose& x) {
   return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"pose", j(x.pose())}, {"joints", x.joints()}};

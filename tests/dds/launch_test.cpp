@@ -155,6 +155,45 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
   }
 }
 
+// A box sweeping back and forth across the robot's way (binn/world/obstacles, a kinematic
+// body in Box2D): the robot swerves off its straight line around it and arrives, no collision.
+TEST(Launch, RobotSwervesAroundAMovingObstacle) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-mover";
+  std::filesystem::remove_all(out);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain 92 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  double swerve = 0, closest = 1e9;
+  for (const auto& p : j.at("trajectories").at("r1")) {
+    const double t = p[0].get<double>(), x = p[1].get<double>(), y = p[2].get<double>();
+    swerve = std::max(swerve, std::abs(y - 3.0));
+    // The box's centre: x = 5, y back and forth over [0.8, 5.2] at 0.5 m/s (the scenario).
+    double s = std::fmod(0.5 * t, 8.8);
+    if (s > 4.4) s = 8.8 - s;
+    closest = std::min(closest, std::hypot(x - 5.0, y - (0.8 + s)));
+  }
+  EXPECT_GT(swerve, 0.5) << "off the straight line y = 3";
+  EXPECT_LT(closest, 1.5) << "they met";
+  EXPECT_GT(closest, 0.25 + 0.5) << "and the robot's disc stayed off the 1 m box";
+}
+
+// A target on a route (binn/world/targets every tick): the robot catches it where it has gone.
+TEST(Launch, RobotCatchesATargetOnARoute) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-runner";
+  std::filesystem::remove_all(out);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain 92 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  const auto& last = j.at("trajectories").at("r1").back();
+  const double t = last[0].get<double>(), target_y = 1.0 + 0.3 * t;  // (8, 1) -> (8, 5) at 0.3 m/s
+  EXPECT_GT(target_y, 2.5) << "the target had moved well away from its start when caught";
+  EXPECT_NEAR(last[1].get<double>(), 8.0, 0.4);
+  EXPECT_NEAR(last[2].get<double>(), target_y, 0.4) << "caught where the target was then, at t = " << t;
+}
+
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   const auto file = std::filesystem::temp_directory_path() / "binn-bad-scenario.yaml";
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"

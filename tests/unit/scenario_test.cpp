@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <variant>
 
 namespace binn::world {
 namespace {
@@ -48,6 +49,35 @@ TEST(Scenario, ErrorsNameFileLineColumnAndWhatWasExpected) {
   f = write("s6.yaml", kHead);
   EXPECT_NE(error_of(f).find("missing 'robots'"), std::string::npos) << error_of(f);
   EXPECT_EQ(error_of("/nonexistent.yaml"), "/nonexistent.yaml: no such file");
+}
+
+// Moving obstacles and targets: where they are at a time, and precise errors for their keys.
+TEST(Scenario, MovingObstaclesAndTargetsFollowTheirPaths) {
+  const Scenario s = load_scenario(std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml");
+  const auto& o = s.obstacles.at(0);
+  ASSERT_TRUE(o.moving());
+  EXPECT_DOUBLE_EQ(o.centre().y, 0.8);
+  const auto box = std::get<lattice::Polygon>(o.at(2.0));  // 0.5 m/s up: centre (5, 1.8)
+  double ymin = 1e9, ymax = -1e9;
+  for (const auto& v : box.v) ymin = std::min(ymin, v.y), ymax = std::max(ymax, v.y);
+  EXPECT_NEAR(ymin, 1.3, 1e-12);
+  EXPECT_NEAR(ymax, 2.3, 1e-12);
+  const auto later = std::get<lattice::Polygon>(o.at(17.6 + 2.0));
+  EXPECT_NEAR(later.v[0].y, box.v[0].y, 1e-9) << "back and forth over 4.4 m at 0.5 m/s: period 17.6 s";
+  const Scenario m = load_scenario(std::string(BINN_SCENARIOS) + "/moving_target.yaml");
+  EXPECT_NEAR(m.target("runner").position(5.0).y, 2.5, 1e-12);
+  EXPECT_NEAR(m.target("runner").position(100.0).y, 5.0, 1e-12) << "once: stays at the end";
+
+  const std::string robot = "robots:\n  - {id: r1, start: [1, 1], target: g}\n";
+  std::string f = write("m1.yaml", kHead + "obstacles:\n  - {id: b, rect: [2, 2, 3, 3], speed: 1}\n" + robot);
+  EXPECT_NE(error_of(f).find(f + ":6:"), std::string::npos) << error_of(f);
+  EXPECT_NE(error_of(f).find("obstacle 'b'.speed: only with a 'path'"), std::string::npos) << error_of(f);
+  f = write("m2.yaml", kHead + "obstacles:\n  - {id: b, rect: [2, 2, 3, 3], path: [[3, 3]], speed: 1, mode: zigzag}\n" + robot);
+  EXPECT_NE(error_of(f).find("obstacle 'b'.mode 'zigzag': expected once, loop or back-and-forth"), std::string::npos) << error_of(f);
+  f = write("m3.yaml", kHead + "obstacles:\n  - {id: b, circle: [2, 2, 0.5], path: [[3, 3]]}\n" + robot);
+  EXPECT_NE(error_of(f).find("missing 'speed'"), std::string::npos) << error_of(f);
+  f = write("m4.yaml", kHead + "obstacles:\n  - {id: b, circle: [2, 2, 0.5], path: [3, 3], speed: 1}\n" + robot);
+  EXPECT_NE(error_of(f).find("path point [x, y]: expected a list of 2 numbers"), std::string::npos) << error_of(f);
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
+  binn::dds::Writer<m::Obstacle> obst_w(p, "binn/world/obstacles");
   binn::dds::Writer<m::ClockTick> clock_w(p, "binn/clock");
   binn::dds::Writer<m::RobotPose> pose_w(p, "binn/world/robot_pose");
   binn::dds::Writer<m::CollisionEvent> coll_w(p, "binn/world/collisions");
@@ -50,7 +51,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   wm.height(sc.height);
   wm.resolution(sc.resolution);
   for (const auto& o : sc.obstacles)
-    wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
+    if (!o.moving()) wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
   map_w.write(wm);
   for (const auto& t : sc.targets) {
     m::Target mt;
@@ -127,6 +128,30 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   if (real_time > 0) spdlog::info("world: real-time mode, {}x the wall clock", real_time);
   for (;; ++k) {
     const double t = static_cast<double>(k) * sc.dt;
+    // Moving obstacles and targets of tick k, before its poses and the tick itself.
+    for (const auto& o : sc.obstacles) {
+      if (!o.moving()) continue;
+      const auto a = o.motion->at(t), b = o.motion->at(t + sc.dt);
+      m::Obstacle mo;
+      mo.id(o.id);
+      mo.tick(k);
+      mo.shape(std::visit([](const auto& x) { return binn::dds::to_wire(x); }, o.at(t)));
+      mo.velocity().x((b[0] - a[0]) / sc.dt);
+      mo.velocity().y((b[1] - a[1]) / sc.dt);
+      obst_w.write(mo);
+    }
+    for (const auto& tg : sc.targets) {
+      if (!tg.moving()) continue;
+      const auto q = tg.position(t);
+      m::Target mt;
+      mt.id(tg.id);
+      mt.tick(k);
+      mt.pose().x(q.x);
+      mt.pose().y(q.y);
+      mt.pose().theta(tg.heading);
+      mt.present(true);
+      target_w.write(mt);
+    }
     for (std::size_t i = 0; i < sc.robots.size(); ++i) {
       const auto q = sim.position(i);
       m::RobotPose rp;
@@ -139,7 +164,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       traj[i].push_back({t, q.x, q.y, sim.heading(i)});
       const auto& rb = sc.robots[i];
       const auto& tg = sc.target(rb.target);
-      const bool near = std::hypot(q.x - tg.at.x, q.y - tg.at.y) <= (rb.kind == "holonomic" ? 0.75 : 0.5) * sc.resolution +
+      const binn::lattice::Vec2 at = tg.position(t);
+      const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.kind == "holonomic" ? 0.75 : 0.5) * sc.resolution +
                                                                     (rb.kind == "holonomic" ? 0.0 : rb.radius);
       const bool facing = rb.kind != "holonomic" ||
                           std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;

@@ -63,6 +63,30 @@ struct Ctx {
 
 }  // namespace
 
+lattice::Vec2 ScenarioObstacle::centre() const {
+  if (const auto* c = std::get_if<lattice::Circle>(&shape)) return c->c;
+  const auto& v = std::get<lattice::Polygon>(shape).v;
+  lattice::Vec2 m{0, 0};
+  for (const auto& p : v) m = {m.x + p.x / static_cast<double>(v.size()), m.y + p.y / static_cast<double>(v.size())};
+  return m;
+}
+
+lattice::Obstacle ScenarioObstacle::at(double t) const {
+  if (!motion) return shape;
+  const auto p = motion->at(t);
+  const lattice::Vec2 c0 = centre(), d{p[0] - c0.x, p[1] - c0.y};
+  if (const auto* c = std::get_if<lattice::Circle>(&shape)) return lattice::Circle{{c->c.x + d.x, c->c.y + d.y}, c->r};
+  lattice::Polygon q = std::get<lattice::Polygon>(shape);
+  for (auto& v : q.v) v = {v.x + d.x, v.y + d.y};
+  return q;
+}
+
+lattice::Vec2 ScenarioTarget::position(double t) const {
+  if (!motion) return at;
+  const auto p = motion->at(t);
+  return {p[0], p[1]};
+}
+
 const ScenarioRobot& Scenario::robot(const std::string& id) const {
   for (const auto& r : robots)
     if (r.id == id) return r;
@@ -115,13 +139,38 @@ Scenario load_scenario(const std::string& file) {
     if (t["max"]) s.max_time = c.number(t["max"], "time.max", 0.01, 86400);
   }
   std::set<std::string> ids;
+  // path: [[x, y], ...] (the waypoints after the start), speed (m/s, > 0), delay (s), mode.
+  auto motion = [&](const YAML::Node& n, const std::string& what, lattice::Vec2 start) -> std::optional<Motion> {
+    if (!n["path"]) {
+      for (const char* k : {"speed", "delay", "mode"})
+        if (n[k]) c.fail(n[k], what + "." + k + ": only with a 'path'");
+      return std::nullopt;
+    }
+    if (!n["path"].IsSequence() || n["path"].size() == 0) c.fail(n["path"], what + ".path: expected a list of [x, y] waypoints");
+    Motion m;
+    m.points.push_back({start.x, start.y, 0.0});
+    for (const auto& q : n["path"]) {
+      const auto v = c.numbers(q, what + ".path point [x, y]", 2);
+      m.points.push_back({v[0], v[1], 0.0});
+    }
+    m.speed = c.number(c.required(n, "speed", what + " with a path"), what + ".speed (m/s)", 1e-6, 1e3);
+    if (n["delay"]) m.delay = c.number(n["delay"], what + ".delay (s)", 0, 1e6);
+    if (n["mode"]) {
+      const auto mode = c.text(n["mode"], what + ".mode");
+      if (mode == "once") m.mode = Motion::Mode::Once;
+      else if (mode == "loop") m.mode = Motion::Mode::Loop;
+      else if (mode == "back-and-forth") m.mode = Motion::Mode::BackAndForth;
+      else c.fail(n["mode"], what + ".mode '" + mode + "': expected once, loop or back-and-forth");
+    }
+    return m;
+  };
   auto unique = [&](const YAML::Node& n, const std::string& id) {
     if (!ids.insert(id).second) c.fail(n, "duplicate id '" + id + "'");
   };
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) c.fail(root["obstacles"], "obstacles: expected a list");
     for (const auto& o : root["obstacles"]) {
-      c.keys(o, "obstacle", {"id", "rect", "circle"});
+      c.keys(o, "obstacle", {"id", "rect", "circle", "path", "speed", "delay", "mode"});
       ScenarioObstacle so;
       so.id = c.text(c.required(o, "id", "obstacle"), "obstacle.id");
       unique(o["id"], so.id);
@@ -137,12 +186,13 @@ Scenario load_scenario(const std::string& file) {
       } else {
         c.fail(o, "obstacle '" + so.id + "': expected rect or circle");
       }
+      so.motion = motion(o, "obstacle '" + so.id + "'", so.centre());
       s.obstacles.push_back(so);
     }
   }
   if (!root["targets"] || !root["targets"].IsSequence()) c.fail(root, "scenario: missing 'targets' (a list)");
   for (const auto& t : root["targets"]) {
-    c.keys(t, "target", {"id", "at"});
+    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode"});
     ScenarioTarget st;
     st.id = c.text(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
@@ -150,6 +200,7 @@ Scenario load_scenario(const std::string& file) {
     const auto v = c.numbers(at, "target.at [x, y] or [x, y, heading in degrees]", at.IsSequence() && at.size() == 3 ? 3 : 2);
     st.at = {v[0], v[1]};
     if (v.size() == 3) st.heading = v[2] * std::numbers::pi / 180.0;
+    st.motion = motion(t, "target '" + st.id + "'", st.at);
     s.targets.push_back(st);
   }
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)

@@ -35,26 +35,38 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     goal_.push_back(r.start);
     goal_heading_.push_back(r.start_heading);
   }
-  b2BodyDef sd;  // one static body carries every obstacle and the world's walls
+  b2BodyDef sd;  // one static body carries every fixed obstacle and the world's walls
   b2Body* statics = world_.CreateBody(&sd);
   for (const auto& o : s.obstacles) {
+    // A moving obstacle is a kinematic body at its centre, the shape relative to it; its
+    // velocity is set every step so that it follows its path exactly (it pushes robots).
+    b2Body* body = statics;
+    lattice::Vec2 at{0, 0};
+    if (o.moving()) {
+      b2BodyDef kd;
+      kd.type = b2_kinematicBody;
+      at = o.centre();
+      kd.position = v2(at.x, at.y);
+      body = world_.CreateBody(&kd);
+      movers_.push_back({&o, body});
+    }
     b2FixtureDef fd;
     fd.userData.pointer = names_.size();
     names_.push_back(o.id);
     if (const auto* p = std::get_if<lattice::Polygon>(&o.shape)) {
       std::vector<b2Vec2> pts;
-      for (const auto& q : p->v) pts.push_back(v2(q.x, q.y));
+      for (const auto& q : p->v) pts.push_back(v2(q.x - at.x, q.y - at.y));
       b2PolygonShape ps;
       ps.Set(pts.data(), static_cast<int32>(pts.size()));
       fd.shape = &ps;
-      statics->CreateFixture(&fd);
+      body->CreateFixture(&fd);
     } else {
       const auto& c = std::get<lattice::Circle>(o.shape);
       b2CircleShape cs;
-      cs.m_p = v2(c.c.x, c.c.y);
+      cs.m_p = v2(c.c.x - at.x, c.c.y - at.y);
       cs.m_radius = static_cast<float>(c.r);
       fd.shape = &cs;
-      statics->CreateFixture(&fd);
+      body->CreateFixture(&fd);
     }
   }
   const double W = s.width, H = s.height;
@@ -91,8 +103,14 @@ std::vector<Contact> Simulation::step(double dt) {
       bodies_[i]->SetAngularVelocity(static_cast<float>(std::clamp(dth / dt, -w_max, w_max)));
     }
   }
+  for (const auto& m : movers_) {
+    const auto a = m.obstacle->motion->at(t_), b = m.obstacle->motion->at(t_ + dt);
+    m.body->SetTransform(v2(a[0], a[1]), 0.0f);  // on its path (no float drift over a long run)
+    m.body->SetLinearVelocity(v2((b[0] - a[0]) / dt, (b[1] - a[1]) / dt));
+  }
   pending_.clear();
   world_.Step(static_cast<float>(dt), 8, 3);
+  t_ += dt;
   return pending_;
 }
 

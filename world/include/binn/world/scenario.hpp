@@ -8,8 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/model.hpp"
+#include "binn/lattice/scene.hpp"
 
 namespace binn::world {
 
@@ -19,15 +22,26 @@ class ScenarioError : public std::runtime_error {
   explicit ScenarioError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// Motion along waypoints (metres) at a speed (m/s) after a delay (s): once, loop (closing
+/// back to the start) or back-and-forth. The first point is where the thing starts.
+using Motion = lattice::Route;
+
 struct ScenarioObstacle {
   std::string id;
-  lattice::Obstacle shape;
+  lattice::Obstacle shape;         ///< at time 0
+  std::optional<Motion> motion;    ///< moving obstacles: the path of the shape's centre
+  bool moving() const { return motion.has_value(); }
+  lattice::Vec2 centre() const;    ///< of the shape at time 0
+  lattice::Obstacle at(double t) const;  ///< the shape at time t
 };
 
 struct ScenarioTarget {
   std::string id;
   lattice::Vec2 at;
   double heading{0.0};  ///< radians (holonomic robots must arrive facing it); `at: [x, y, deg]`
+  std::optional<Motion> motion;  ///< targets on a route
+  bool moving() const { return motion.has_value(); }
+  lattice::Vec2 position(double t) const;
 };
 
 struct ScenarioRobot {

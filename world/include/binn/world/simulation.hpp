@@ -1,6 +1,7 @@
 #pragma once
-/// The Box2D 2.4 world of a scenario: static obstacles, robots as dynamic discs driven toward
-/// their commanded points at their speed, every contact involving a robot recorded.
+/// The Box2D 2.4 world of a scenario: static obstacles, moving obstacles as kinematic bodies
+/// on their paths, robots as dynamic discs (or boxes) driven toward their commanded points at
+/// their speed, every contact involving a robot recorded.
 
 #include <box2d/box2d.h>
 
@@ -44,6 +45,12 @@ class Simulation : public b2ContactListener {
   std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
   std::vector<Contact> pending_;
+  struct Mover {
+    const ScenarioObstacle* obstacle;
+    b2Body* body;
+  };
+  std::vector<Mover> movers_;  // moving obstacles: kinematic bodies
+  double t_{0.0};              // simulated time of the next step's start
 };
 
 }  // namespace binn::world
