@@ -63,7 +63,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   }
   const double res = wm.resolution();
   const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
-  const bool holonomic = me.kind == "holonomic";
+  const bool holonomic = me.has_heading();  // holonomic robots and cars: x, y, θ lattices
   const lat::Shape shape = holonomic ? lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false},
                                                    lat::Axis{me.headings, 2 * std::numbers::pi / me.headings, true}})
                                      : lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
@@ -78,7 +78,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     if (auto o = binn::dds::to_obstacle(s)) cs.add(*o);
     else spdlog::warn("robot {}: dropped a malformed static obstacle", id);
   }
-  lat::DynamicPlanner planner(shape, me.model);
+  // A car connects only along its six motion primitives per heading bin (thesis ch. 5).
+  lat::DynamicPlanner planner = me.kind == "car"
+                                    ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}))
+                                    : lat::DynamicPlanner(shape, me.model);
   planner.set_blocked(cs.blocked());
   (void)cs.take_changes();
   std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space

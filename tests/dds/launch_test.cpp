@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -192,6 +193,33 @@ TEST(Launch, RobotCatchesATargetOnARoute) {
   EXPECT_GT(target_y, 2.5) << "the target had moved well away from its start when caught";
   EXPECT_NEAR(last[1].get<double>(), 8.0, 0.4);
   EXPECT_NEAR(last[2].get<double>(), target_y, 0.4) << "caught where the target was then, at t = " << t;
+}
+
+// A car (x, y, θ lattice on its six primitives) drives around an island to its bay and
+// arrives facing north. Its motion is a car's: never sideways, never tighter than its
+// minimum turning radius (1.9 m).
+TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-launch-car";
+  std::filesystem::remove_all(out);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain 92 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  const auto& t = j.at("trajectories").at("car");
+  double sideways = 0, tightest = 1e9, travelled = 0;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    const double dx = t[k][1].get<double>() - t[k - 1][1].get<double>(), dy = t[k][2].get<double>() - t[k - 1][2].get<double>();
+    const double th = t[k - 1][3].get<double>(), ds = std::hypot(dx, dy);
+    const double dth = std::abs(std::remainder(t[k][3].get<double>() - th, 2 * M_PI));
+    sideways = std::max(sideways, std::abs(-dx * std::sin(th) + dy * std::cos(th)));
+    if (dth > 1e-6) tightest = std::min(tightest, ds / dth);
+    travelled += ds;
+  }
+  EXPECT_LT(sideways, 1e-3) << "m per tick perpendicular to the heading";
+  EXPECT_GT(tightest, 1.9 * 0.99) << "turning radius";
+  EXPECT_GT(travelled, 9.0);
+  EXPECT_NEAR(std::remainder(t.back()[3].get<double>() - M_PI / 2, 2 * M_PI), 0.0, M_PI / 24) << "facing north";
 }
 
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {

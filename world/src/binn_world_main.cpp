@@ -165,9 +165,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       const auto& rb = sc.robots[i];
       const auto& tg = sc.target(rb.target);
       const binn::lattice::Vec2 at = tg.position(t);
-      const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.kind == "holonomic" ? 0.75 : 0.5) * sc.resolution +
-                                                                    (rb.kind == "holonomic" ? 0.0 : rb.radius);
-      const bool facing = rb.kind != "holonomic" ||
+      const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * sc.resolution +
+                                                                    (rb.has_heading() ? 0.0 : rb.radius);
+      const bool facing = !rb.has_heading() ||
                           std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
       if (near && facing) reached[i] = true;
     }

@@ -100,7 +100,7 @@ const ScenarioTarget& Scenario::target(const std::string& id) const {
 }
 
 lattice::Polygon footprint(const ScenarioRobot& r) {
-  if (r.kind == "holonomic") return lattice::rectangle(-r.length / 2, -r.width / 2, r.length / 2, r.width / 2);
+  if (r.has_heading()) return lattice::rectangle(-r.length / 2, -r.width / 2, r.length / 2, r.width / 2);
   std::vector<lattice::Vec2> v;  // an octagon around the disc
   const double R = r.radius / std::cos(std::numbers::pi / 8);
   for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
@@ -108,7 +108,7 @@ lattice::Polygon footprint(const ScenarioRobot& r) {
 }
 
 double reach(const ScenarioRobot& r) {
-  return r.kind == "holonomic" ? 0.5 * std::hypot(r.length, r.width) : r.radius;
+  return r.has_heading() ? 0.5 * std::hypot(r.length, r.width) : r.radius;
 }
 
 Scenario load_scenario(const std::string& file) {
@@ -206,16 +206,21 @@ Scenario load_scenario(const std::string& file) {
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
-    c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "start", "target", "speed", "peer_horizon", "model"});
+    c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
+                        "peer_horizon", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
     if (r["kind"]) {
       sr.kind = c.text(r["kind"], "robot.kind");
-      if (sr.kind != "point" && sr.kind != "holonomic")
-        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point or holonomic (car and arm: not in the service yet)");
+      if (sr.kind != "point" && sr.kind != "holonomic" && sr.kind != "car")
+        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point, holonomic or car (arm: not in the service yet)");
     }
-    if (sr.kind == "holonomic") {
+    if (r["turning_radius"]) {
+      if (sr.kind != "car") c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
+      sr.turning_radius = c.number(r["turning_radius"], "robot.turning_radius (m)", 0.01, 1e3);
+    }
+    if (sr.has_heading()) {
       sr.model.A = 50;  // sub-critical with 26 neighbours (A = 10 saturates); a model.A overrides it
       if (r["footprint"]) {
         const auto f = c.numbers(r["footprint"], "robot.footprint [length, width]", 2);
@@ -224,7 +229,7 @@ Scenario load_scenario(const std::string& file) {
       }
       if (r["headings"]) sr.headings = static_cast<int>(c.number(r["headings"], "robot.headings", 4, 360));
     } else if (r["footprint"] || r["headings"]) {
-      c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots");
+      c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots and cars");
     }
     if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
     const auto st_node = c.required(r, "start", "robot");

@@ -18,14 +18,14 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     bd.type = b2_dynamicBody;
     bd.position = v2(r.start.x, r.start.y);
     bd.angle = static_cast<float>(r.start_heading);
-    bd.fixedRotation = r.kind != "holonomic";
+    bd.fixedRotation = !r.has_heading();
     b2Body* b = world_.CreateBody(&bd);
     b2CircleShape c;
     c.m_radius = static_cast<float>(r.radius);
     b2PolygonShape box;
     box.SetAsBox(static_cast<float>(r.length / 2), static_cast<float>(r.width / 2));
     b2FixtureDef fd;
-    fd.shape = r.kind == "holonomic" ? static_cast<const b2Shape*>(&box) : &c;
+    fd.shape = r.has_heading() ? static_cast<const b2Shape*>(&box) : &c;
     fd.density = 1.0f;
     fd.friction = 0.0f;
     fd.userData.pointer = names_.size();
@@ -34,6 +34,7 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     bodies_.push_back(b);
     goal_.push_back(r.start);
     goal_heading_.push_back(r.start_heading);
+    primitive_.push_back({});
   }
   b2BodyDef sd;  // one static body carries every fixed obstacle and the world's walls
   b2Body* statics = world_.CreateBody(&sd);
@@ -93,13 +94,40 @@ lattice::Vec2 Simulation::position(std::size_t i) const {
 
 std::vector<Contact> Simulation::step(double dt) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const auto& r = sc_.robots[i];
     const lattice::Vec2 p = position(i);
     const double dx = goal_[i].x - p.x, dy = goal_[i].y - p.y, d = std::hypot(dx, dy);
-    const double v = std::min(sc_.robots[i].speed, d / dt);  // arrive, do not overshoot
+    if (r.kind == "car") {
+      // Only along its heading (no sideways velocity), one whole motion primitive at a time:
+      // the commanded configuration picks forward or backward (the goal ahead or behind) and
+      // straight or turning at the minimum radius toward the goal heading; the body then drives
+      // that arc for one primitive's length (R·2π/bins, thesis eq. 5.5) from wherever it is —
+      // steering, not snapping to cell centres — and takes the next command after it.
+      Primitive& pr = primitive_[i];
+      if (pr.left <= 1e-9) {
+        const double th = heading(i), dth = std::remainder(goal_heading_[i] - th, 2 * std::numbers::pi);
+        const double along = dx * std::cos(th) + dy * std::sin(th);
+        const double half_bin = std::numbers::pi / r.headings;
+        const bool turn = std::abs(dth) > half_bin;
+        if (!turn && std::abs(along) < 0.5 * sc_.resolution) {
+          pr = {};  // there: stay
+        } else {
+          pr.dir = along >= 0 ? 1.0 : -1.0;
+          pr.curvature = turn ? std::copysign(1.0 / r.turning_radius, dth * pr.dir) : 0.0;
+          pr.left = r.turning_radius * 2 * std::numbers::pi / r.headings;
+        }
+      }
+      const double ds = std::min(r.speed * dt, pr.left), v = ds / dt, th = heading(i);
+      pr.left -= ds;
+      bodies_[i]->SetLinearVelocity(v2(pr.dir * v * std::cos(th), pr.dir * v * std::sin(th)));
+      bodies_[i]->SetAngularVelocity(static_cast<float>(pr.dir * v * pr.curvature));
+      continue;
+    }
+    const double v = std::min(r.speed, d / dt);  // arrive, do not overshoot
     bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
-    if (sc_.robots[i].kind == "holonomic") {
+    if (r.kind == "holonomic") {
       const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * std::numbers::pi);
-      const double w_max = sc_.robots[i].speed / std::max(1e-6, reach(sc_.robots[i]));
+      const double w_max = r.speed / std::max(1e-6, reach(r));
       bodies_[i]->SetAngularVelocity(static_cast<float>(std::clamp(dth / dt, -w_max, w_max)));
     }
   }

@@ -46,10 +46,13 @@ struct ScenarioTarget {
 
 struct ScenarioRobot {
   std::string id;
-  std::string kind{"point"};  ///< point (a disc of `radius`) or holonomic (a `footprint` rectangle)
+  std::string kind{"point"};  ///< point (a disc of `radius`), holonomic or car (a `footprint` rectangle)
   double radius{0.25};
   double length{1.0}, width{0.5};  ///< holonomic: the footprint, centred on the base point, heading +x
-  int headings{24};                ///< holonomic: heading bins of its lattice
+  int headings{24};                ///< holonomic, car: heading bins of its lattice
+  double turning_radius{1.9};      ///< car: minimum turning radius, m (thesis ch. 5)
+  /// Robots with a footprint plan on an x, y, θ lattice and must arrive facing the target.
+  bool has_heading() const { return kind != "point"; }
   lattice::Vec2 start;
   double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
   std::string target;

@@ -50,6 +50,10 @@ class Simulation : public b2ContactListener {
     b2Body* body;
   };
   std::vector<Mover> movers_;  // moving obstacles: kinematic bodies
+  struct Primitive {           // a car's motion primitive under way
+    double dir{0}, curvature{0}, left{0};  // ±1, signed 1/m, arc length still to drive (m)
+  };
+  std::vector<Primitive> primitive_;
   double t_{0.0};              // simulated time of the next step's start
 };
 
