@@ -1,6 +1,7 @@
 # binn_add_idl(TARGET IDL): generate C++ type support for IDL with fastddsgen at build time
 # (with -typeobject, so the types are visible to introspection tools and content filters)
 # into the build tree, and build it as a static library. Generated code is never committed.
+# The generated constructors' TypeObject registration is made once-only (once_register.cmake).
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 function(binn_add_idl target idl)
@@ -12,7 +13,8 @@ function(binn_add_idl target idl)
     OUTPUT ${srcs} ${hdrs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
     COMMAND ${FASTDDSGEN} -typeobject -replace -d ${out} ${idl}
-    DEPENDS ${idl}
+    COMMAND ${CMAKE_COMMAND} -DFILE=${out}/${name}.cxx -DNAME=${name} -P ${PROJECT_SOURCE_DIR}/cmake/once_register.cmake
+    DEPENDS ${idl} ${PROJECT_SOURCE_DIR}/cmake/once_register.cmake
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   add_library(${target} STATIC ${srcs} ${hdrs})
