@@ -64,7 +64,7 @@ gtest_discover_tests(binn_launch_tests PROPERTIES LABELS "dds;scenario" DISCOVER
 # Kill -9 of a robot: the world reports it and it rejoins (domain 93); the launcher with a
 # crashed child (domain 96). One at a time: both count zombie shared-memory segments.
 add_executable(binn_robustness_tests dds/robustness_test.cpp)
-target_link_libraries(binn_robustness_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(binn_robustness_tests PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
                            BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")

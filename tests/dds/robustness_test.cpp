@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "binn/dds/participant.hpp"
+
 extern char** environ;
 
 namespace {
@@ -256,6 +258,65 @@ TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollisi
   }
   for (const char* id : {"r1", "r2", "r3", "r4"}) EXPECT_EQ(final_tick[id], last_tick) << id;
   std::printf("30 %% DATA loss: %zu collision events and all four final states (tick %d) delivered\n", got.size(), last_tick);
+}
+
+// Bad samples from a rogue participant during a run (domain 90): a command for an unknown
+// robot, a state of an unknown robot (with no footprint), a moving obstacle with a malformed
+// shape. Each is dropped with one log line naming it; nothing crashes and the run succeeds.
+TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
+  namespace m = binn::msg;
+  const int domain = 90;
+  const std::string d = std::to_string(domain);
+  const fs::path out = fs::temp_directory_path() / "binn-rogue";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
+  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
+    text.replace(sp, 10, "speed: 0.25");
+  text.replace(text.find("max: 40"), 7, "max: 60");
+  const std::string scenario = (out / "slow-swap.yaml").string();
+  std::ofstream(scenario) << text;
+  const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--out", (out / "run").string()},
+                                    out / "launch.log");
+  ASSERT_GT(launch, 0);
+  {
+    binn::dds::Participant p(domain);
+    binn::dds::Reader<m::ClockTick> clock(p, "binn/clock");
+    binn::dds::Writer<m::Command> cmd(p, "binn/robot/command");
+    binn::dds::Writer<m::RobotState> state(p, "binn/robot/state");
+    binn::dds::Writer<m::Obstacle> obstacle(p, "binn/world/obstacles");
+    ASSERT_TRUE(clock.wait(std::chrono::seconds(60))) << "the run did not start\n" << slurp(out / "launch.log");
+    ASSERT_TRUE(cmd.wait_for_readers(1, std::chrono::seconds(10)));
+    ASSERT_TRUE(obstacle.wait_for_readers(2, std::chrono::seconds(10)));
+    m::Command ghost;
+    ghost.robot_id("ghost");
+    cmd.write(ghost);
+    m::RobotState intruder;
+    intruder.robot_id("intruder");
+    state.write(intruder);
+    m::Obstacle rogue;
+    rogue.id("rogue");
+    rogue.shape().kind(m::SHAPE_POLYGON);  // no vertices: not a shape
+    for (int i = 0; i < 3; ++i) obstacle.write(rogue);
+    cmd.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
+    obstacle.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
+    state.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
+  }
+  EXPECT_EQ(wait_exit(launch, std::chrono::seconds(120)), 0) << slurp(out / "launch.log");
+  const std::string log = slurp(out / "launch.log");
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("dropped a command from 'ghost' (unknown robot or non-finite)"), 1u) << log;
+  // (A NaN command for a robot that is running cannot be tested this way: commands are
+  // keep-last-1 per robot, so the robot's own next command replaces it before the world reads
+  // it. Wire samples with NaN/inf are rejected by the conversions: DdsConvert.*.)
+  EXPECT_EQ(count("dropped a state of unknown robot 'intruder'"), 1u) << log;
+  EXPECT_EQ(count("robot r1: dropped a malformed shape of obstacle 'rogue'"), 1u) << "once, not per tick\n" << log;
+  EXPECT_EQ(count("robot r2: dropped a malformed shape of obstacle 'rogue'"), 1u) << log;
+  EXPECT_EQ(count("robot r1: dropped a malformed footprint of intruder"), 1u) << log;
 }
 
 }  // namespace
