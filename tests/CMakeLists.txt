@@ -18,7 +18,7 @@ target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::to
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 binn_set_warnings(binn_unit_tests)
-gtest_discover_tests(binn_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(binn_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The CLI as a user runs it: a real process, exit codes and messages.
 add_executable(binn_cli_tests unit/cli_test.cpp)
@@ -26,7 +26,7 @@ target_link_libraries(binn_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nl
 target_compile_definitions(binn_cli_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_DATA_DIR="${BINN_DATA_DIR}")
 add_dependencies(binn_cli_tests binn)
 binn_set_warnings(binn_cli_tests)
-gtest_discover_tests(binn_cli_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(binn_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Reach: every row of every shipped MovingAI scenario file is reached with the defaults.
 file(GLOB BINN_SCEN_FILES CONFIGURE_DEPENDS ${BINN_DATA_DIR}/*.scen)
@@ -42,7 +42,7 @@ endforeach()
 add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
 target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
 binn_set_warnings(binn_claims_tests)
-gtest_discover_tests(binn_claims_tests PROPERTIES LABELS "unit;claims" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(binn_claims_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;claims")
 
 # binn::dds on this host (real Fast DDS participants; each test on its own domain id).
 add_executable(binn_dds_tests dds/dds_test.cpp)
@@ -50,7 +50,7 @@ target_link_libraries(binn_dds_tests PRIVATE binn::dds GTest::gtest_main)
 target_compile_definitions(binn_dds_tests PRIVATE BINN_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds" BINN_EXE="$<TARGET_FILE:binn>")
 add_dependencies(binn_dds_tests binn)
 binn_set_warnings(binn_dds_tests)
-gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 
 # The services as separate processes, started by `binn launch`.
 add_executable(binn_launch_tests dds/launch_test.cpp)
@@ -59,10 +59,12 @@ target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:bin
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
-gtest_discover_tests(binn_launch_tests PROPERTIES LABELS "dds;scenario" DISCOVERY_TIMEOUT 60 TIMEOUT 180)
+gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;scenario" TIMEOUT 180)
 
 # Kill -9 of a robot: the world reports it and it rejoins (domain 93); the launcher with a
-# crashed child (domain 96). One at a time: both count zombie shared-memory segments.
+# crashed child (domain 96); 30 % packet loss (91); rogue samples (90). Each runs alone
+# (RUN_SERIAL): two count zombie shared-memory segments, one times liveliness loss.
+# (DISCOVERY_TIMEOUT goes before PROPERTIES: after it, it would end the property list.)
 add_executable(binn_robustness_tests dds/robustness_test.cpp)
 target_link_libraries(binn_robustness_tests PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
@@ -70,4 +72,4 @@ target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_robustness_tests binn binn-world binn-robot)
 binn_set_warnings(binn_robustness_tests)
-gtest_discover_tests(binn_robustness_tests PROPERTIES LABELS dds DISCOVERY_TIMEOUT 60 TIMEOUT 180 RESOURCE_LOCK shm_zombies)
+gtest_discover_tests(binn_robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE)

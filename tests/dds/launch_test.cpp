@@ -1,5 +1,4 @@
-// `binn launch` end to end: binn-world and two binn-robot processes over DDS (domain 94)
-// swap ends of a room; each robot treats the other as a moving obstacle.
+// `binn launch` end to end over DDS; every test on its own domain id (86-88, 92, 94-99).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -161,7 +160,7 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
 TEST(Launch, RobotSwervesAroundAMovingObstacle) {
   const auto out = std::filesystem::temp_directory_path() / "binn-launch-mover";
   std::filesystem::remove_all(out);
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain 92 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain 88 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream f(out / "summary.json");
   const auto j = nlohmann::json::parse(f);
@@ -184,7 +183,7 @@ TEST(Launch, RobotSwervesAroundAMovingObstacle) {
 TEST(Launch, RobotCatchesATargetOnARoute) {
   const auto out = std::filesystem::temp_directory_path() / "binn-launch-runner";
   std::filesystem::remove_all(out);
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain 92 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain 87 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream f(out / "summary.json");
   const auto j = nlohmann::json::parse(f);
@@ -201,7 +200,7 @@ TEST(Launch, RobotCatchesATargetOnARoute) {
 TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
   const auto out = std::filesystem::temp_directory_path() / "binn-launch-car";
   std::filesystem::remove_all(out);
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain 92 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain 86 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream f(out / "summary.json");
   const auto j = nlohmann::json::parse(f);
