@@ -33,6 +33,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(idl)
 add_subdirectory(services/lattice)
+add_subdirectory(services/control)
 add_subdirectory(services/common)
 add_subdirectory(world)
 add_subdirectory(services/robot)

@@ -44,6 +44,12 @@ target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
 binn_set_warnings(binn_claims_tests)
 gtest_discover_tests(binn_claims_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;claims")
 
+# The thesis' ch. 6 claims on binn::control (the NN + PD controller on the two-link plant).
+add_executable(binn_control_tests claims/control_claims_test.cpp)
+target_link_libraries(binn_control_tests PRIVATE binn::control GTest::gtest_main)
+binn_set_warnings(binn_control_tests)
+gtest_discover_tests(binn_control_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;claims")
+
 # binn::dds on this host (real Fast DDS participants; each test on its own domain id).
 add_executable(binn_dds_tests dds/dds_test.cpp)
 target_link_libraries(binn_dds_tests PRIVATE binn::dds GTest::gtest_main)
