@@ -5,10 +5,12 @@ add_library(binn_tools_core
   plan_command.cpp
   echo_command.cpp
   launch_command.cpp
+  track_command.cpp
+  plot.cpp
 )
 add_library(binn::tools_core ALIAS binn_tools_core)
 target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(binn_tools_core PUBLIC binn::lattice binn::dds binn::world CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(binn_tools_core PUBLIC binn::lattice binn::control binn::dds binn::world CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::CAIRO spdlog::spdlog)
 target_compile_definitions(binn_tools_core PRIVATE BINN_WORLD_EXE="$<TARGET_FILE:binn-world>"
                            BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>")

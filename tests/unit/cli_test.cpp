@@ -205,4 +205,26 @@ TEST(Cli, UnreachableGoalExitsOne) {
   EXPECT_NE(r.out.find("no path exists"), std::string::npos) << r.out;
 }
 
+// `binn track` (thesis ch. 6): figures and a summary in the run folder; a diverging run exits 1
+// and says where; a bad law is a usage error.
+TEST(Cli, TrackWritesTheFiguresAndReportsDivergence) {
+  const auto out = std::filesystem::temp_directory_path() / "binn-track";
+  std::filesystem::remove_all(out);
+  Result r = run("track --law b --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"tracking", "joint_error", "torque_joint1", "torque_joint2"})
+    for (const char* ext : {".svg", ".png"}) EXPECT_GT(std::filesystem::file_size(out / (std::string(f) + ext)), 1000u) << f << ext;
+  std::ifstream js(out / "summary.json");
+  const auto j = nlohmann::json::parse(js);
+  ASSERT_EQ(j.at("lap_rms_rad").size(), 2u);
+  EXPECT_LT(j.at("lap_rms_rad")[1].get<double>(), j.at("lap_rms_rad")[0].get<double>());
+  EXPECT_FALSE(j.at("diverged").get<bool>());
+  r = run("track --nn-only --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("DIVERGED at step"), std::string::npos) << r.out;
+  r = run("track --law c");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--law: c not in {a,b}"), std::string::npos) << r.out;
+}
+
 }  // namespace
