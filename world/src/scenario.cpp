@@ -111,6 +111,12 @@ double reach(const ScenarioRobot& r) {
   return r.has_heading() ? 0.5 * std::hypot(r.length, r.width) : r.radius;
 }
 
+namespace {
+
+Scenario parse_scenario(const std::string& file, const YAML::Node& root);
+
+}  // namespace
+
 Scenario load_scenario(const std::string& file) {
   if (!std::filesystem::exists(file)) throw ScenarioError(file + ": no such file");
   YAML::Node root;
@@ -120,6 +126,18 @@ Scenario load_scenario(const std::string& file) {
     throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                         ": not valid YAML: " + e.msg);
   }
+  try {
+    return parse_scenario(file, root);
+  } catch (const YAML::Exception& e) {
+    // A node of the wrong kind where the checks above did not look (found by the fuzz test).
+    const auto where = e.mark.is_null() ? std::string() : ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    throw ScenarioError(file + where + ": unexpected value (" + e.msg + ")");
+  }
+}
+
+namespace {
+
+Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   const Ctx c{file};
   Scenario s;
   s.file = file;
@@ -264,5 +282,7 @@ Scenario load_scenario(const std::string& file) {
   }
   return s;
 }
+
+}  // namespace
 
 }  // namespace binn::world
