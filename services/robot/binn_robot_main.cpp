@@ -264,11 +264,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
   }
-  if (!answer_ms.empty()) {
-    std::sort(answer_ms.begin(), answer_ms.end());
+  if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
-                 answer_ms.size(), answer_ms[answer_ms.size() / 2], answer_ms[answer_ms.size() * 99 / 100]);
-  }
+                 answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));
   // The last state reaches its readers before this writer goes away (lossy links included).
   // Not when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.
   if (!g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));

@@ -32,6 +32,14 @@ TrackOptions thesis(Law law = Law::A) {
   return o;
 }
 
+// m2 becomes new_m2 a quarter into lap 2 (figs. 6.7-6.8).
+TrackOptions load_change(double new_m2) {
+  TrackOptions o = thesis();
+  o.change_at = kLap + kLap / 4;
+  o.new_m2 = new_m2;
+  return o;
+}
+
 double max_error(const TrackRun& r, std::size_t a, std::size_t b) {
   double m = 0;
   for (std::size_t k = a; k < std::min(b, r.samples.size()); ++k) m = std::max(m, r.samples[k].e.norm());
@@ -122,9 +130,7 @@ TEST(Control, NetworkAloneDivergesAndTheRunSaysSo) {
 
 // Fig. 6.7: picking up 1 kg a quarter into lap 2 (m2 1 -> 2 kg): the error spikes and comes back.
 TEST(Control, Fig6_7_LoadPickedUpErrorSpikesAndRecovers) {
-  TrackOptions o = thesis();
-  o.change_at = kLap + kLap / 4;
-  o.new_m2 = 2.0;
+  const TrackOptions o = load_change(2.0);
   const TrackRun r = track_ellipse(o);
   ASSERT_FALSE(r.diverged);
   const double before = max_error(r, kLap, o.change_at), before_rms = rms_error(r, kLap, o.change_at);
@@ -139,9 +145,7 @@ TEST(Control, Fig6_7_LoadPickedUpErrorSpikesAndRecovers) {
 // Fig. 6.8: dropping 0.5 kg (m2 1 -> 0.5 kg): the PD share of joint 2's torque spikes, then
 // the network takes over again.
 TEST(Control, Fig6_8_LoadDroppedPdShareSpikesThenDecays) {
-  TrackOptions o = thesis();
-  o.change_at = kLap + kLap / 4;
-  o.new_m2 = 0.5;
+  const TrackOptions o = load_change(0.5);
   const TrackRun r = track_ellipse(o);
   ASSERT_FALSE(r.diverged);
   auto pd_share = [&](std::size_t a, std::size_t b) {

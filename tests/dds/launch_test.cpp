@@ -9,32 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "processes.hpp"
+
 namespace {
 
-struct Result {
-  int code{-1};
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool services_left(int domain) {
-  const std::string cmd = "pgrep -f 'binn-(world|robot) .*--domain " + std::to_string(domain) + "( |$)' > /dev/null";
-  return std::system(cmd.c_str()) == 0;
-}
+using namespace binn_test;
 
 TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-swap";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-swap");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 94 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("every robot reached its target without collision"), std::string::npos) << r.out;
@@ -61,12 +43,10 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
 TEST(Launch, LockstepRunsAreReproducible) {
   nlohmann::json runs[2];
   for (int i = 0; i < 2; ++i) {
-    const auto out = std::filesystem::temp_directory_path() / ("binn-launch-det" + std::to_string(i));
-    std::filesystem::remove_all(out);
+    const auto out = fresh_dir("binn-launch-det" + std::to_string(i));
     const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 97 --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.out;
-    std::ifstream f(out / "summary.json");
-    runs[i] = nlohmann::json::parse(f);
+    runs[i] = read_json(out / "summary.json");
   }
   EXPECT_EQ(runs[0].at("late_ticks"), 0);
   EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
@@ -77,13 +57,11 @@ TEST(Launch, LockstepRunsAreReproducible) {
 // robot treating the other three as moving obstacles: all four arrive, facing their target
 // headings, with zero collisions, and they did have to avoid each other in the middle.
 TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-fig4_6";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-fig4_6");
   const Result r =
       run("launch " + std::string(BINN_SCENARIOS) + "/fig4_6_four_robots.yaml --domain 99 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream f(out / "summary.json");
-  const auto j = nlohmann::json::parse(f);
+  const auto j = read_json(out / "summary.json");
   EXPECT_TRUE(j.at("success").get<bool>());
   EXPECT_EQ(j.at("collisions").size(), 0u);
   EXPECT_EQ(j.at("reached").size(), 4u);
@@ -104,14 +82,12 @@ TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
 // Real-time mode: the world paces the ticks on the wall clock (here 4x), so a run can never
 // take less wall time than its simulated time / 4; the robots keep up and still arrive.
 TEST(Launch, RealTimeModePacesTicksOnTheWallClock) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-realtime";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-realtime");
   const Result r =
       run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 98 --real-time 4 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("real-time mode, 4x the wall clock"), std::string::npos) << r.out;
-  std::ifstream f(out / "summary.json");
-  const auto j = nlohmann::json::parse(f);
+  const auto j = read_json(out / "summary.json");
   EXPECT_EQ(j.at("mode"), "real-time");
   EXPECT_TRUE(j.at("success").get<bool>());
   const double sim = j.at("time").get<double>(), wall = j.at("wall_s").get<double>();
@@ -158,12 +134,10 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
 // A box sweeping back and forth across the robot's way (binn/world/obstacles, a kinematic
 // body in Box2D): the robot swerves off its straight line around it and arrives, no collision.
 TEST(Launch, RobotSwervesAroundAMovingObstacle) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-mover";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-mover");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain 88 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream f(out / "summary.json");
-  const auto j = nlohmann::json::parse(f);
+  const auto j = read_json(out / "summary.json");
   EXPECT_EQ(j.at("collisions").size(), 0u);
   double swerve = 0, closest = 1e9;
   for (const auto& p : j.at("trajectories").at("r1")) {
@@ -181,12 +155,10 @@ TEST(Launch, RobotSwervesAroundAMovingObstacle) {
 
 // A target on a route (binn/world/targets every tick): the robot catches it where it has gone.
 TEST(Launch, RobotCatchesATargetOnARoute) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-runner";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-runner");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain 87 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream f(out / "summary.json");
-  const auto j = nlohmann::json::parse(f);
+  const auto j = read_json(out / "summary.json");
   const auto& last = j.at("trajectories").at("r1").back();
   const double t = last[0].get<double>(), target_y = 1.0 + 0.3 * t;  // (8, 1) -> (8, 5) at 0.3 m/s
   EXPECT_GT(target_y, 2.5) << "the target had moved well away from its start when caught";
@@ -198,12 +170,10 @@ TEST(Launch, RobotCatchesATargetOnARoute) {
 // arrives facing north. Its motion is a car's: never sideways, never tighter than its
 // minimum turning radius (1.9 m).
 TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
-  const auto out = std::filesystem::temp_directory_path() / "binn-launch-car";
-  std::filesystem::remove_all(out);
+  const auto out = fresh_dir("binn-launch-car");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain 86 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream f(out / "summary.json");
-  const auto j = nlohmann::json::parse(f);
+  const auto j = read_json(out / "summary.json");
   EXPECT_EQ(j.at("collisions").size(), 0u);
   const auto& t = j.at("trajectories").at("car");
   double sideways = 0, tightest = 1e9, travelled = 0;

@@ -4,65 +4,23 @@
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
 // world's pose and the run still succeeds.
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <algorithm>
-#include <nlohmann/json.hpp>
-#include <sstream>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "binn/dds/participant.hpp"
-
-extern char** environ;
+#include "processes.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using namespace binn_test;
 
 constexpr double kLeaseSeconds = 2.0;  // binn/robot/state liveliness lease (services/common/src/topics.cpp)
-
-pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// Waits (polling the log, at most `limit`) for `text`; returns the seconds it took or -1.
-double wait_for_log(const fs::path& log, const std::string& text, std::chrono::seconds limit) {
-  const auto t0 = Clock::now();
-  while (Clock::now() - t0 < limit) {
-    if (slurp(log).find(text) != std::string::npos) return std::chrono::duration<double>(Clock::now() - t0).count();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return -1;
-}
 
 // `binn echo binn/clock --count N`: returns once N more ticks have been published (a real
 // DDS subscriber; the world is live and not stuck waiting).
@@ -72,29 +30,10 @@ int ticks_pass(int domain, int n) {
   return std::system(cmd.c_str());
 }
 
-int wait_exit(pid_t pid, std::chrono::seconds limit) {
-  const auto t0 = Clock::now();
-  int st = 0;
-  while (Clock::now() - t0 < limit) {
-    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &st, 0);
-  return -1;
-}
-
-bool services_left(int domain) {
-  const std::string cmd = "pgrep -f 'binn-(world|robot) .*--domain " + std::to_string(domain) + "( |$)' > /dev/null";
-  return std::system(cmd.c_str()) == 0;
-}
-
 TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
   const int domain = 93;
   const std::string d = std::to_string(domain);
-  const fs::path out = fs::temp_directory_path() / "binn-robustness";
-  fs::remove_all(out);
-  fs::create_directories(out);
+  const fs::path out = fresh_dir("binn-robustness");
   // swap.yaml with room for a restart: in lockstep the world runs as fast as its live robots
   // answer, so without r2 it races through simulated time; the run ends when both arrive.
   std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
@@ -195,9 +134,7 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
 TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollision) {
   const int domain = 91;
   const std::string d = std::to_string(domain);
-  const fs::path out = fs::temp_directory_path() / "binn-lossy";
-  fs::remove_all(out);
-  fs::create_directories(out);
+  const fs::path out = fresh_dir("binn-lossy");
   // Four blind robots cross a 6 m room to the opposite corners: they pile up in the middle.
   const std::string scenario = (out / "blind-cross.yaml").string();
   std::ofstream(scenario) << "name: blind-cross\n"
@@ -267,9 +204,7 @@ TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
   namespace m = binn::msg;
   const int domain = 90;
   const std::string d = std::to_string(domain);
-  const fs::path out = fs::temp_directory_path() / "binn-rogue";
-  fs::remove_all(out);
-  fs::create_directories(out);
+  const fs::path out = fresh_dir("binn-rogue");
   std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
   for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
     text.replace(sp, 10, "speed: 0.25");

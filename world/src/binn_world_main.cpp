@@ -15,7 +15,6 @@
 #include <map>
 #include <numbers>
 #include <optional>
-#include <set>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -69,22 +68,6 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   std::vector<std::optional<binn::dds::WriterKey>> writer_of(sc.robots.size());
   std::vector<bool> alive(sc.robots.size(), true);
   spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
-  // A robot is ready when it says so (a state sample), which it does once its clock and pose
-  // readers have matched this world: tick 0 is then not lost to a half-finished discovery.
-  std::set<std::string> ready;
-  if (!binn::dds::wait_until([&] {
-        for (const auto& [st, w] : state_r.take_with_writer()) {
-          const auto it = index.find(st.robot_id());
-          if (it == index.end()) continue;
-          writer_of[it->second] = w;
-          ready.insert(st.robot_id());
-        }
-        return static_cast<int>(ready.size()) >= n && cmd_r.matched() >= n && clock_w.matched() >= n &&
-               pose_w.matched() >= n;
-      }, 30s) || g_stop) {
-    spdlog::error("world: only {} of {} robots ready within 30 s", ready.size(), n);
-    return 3;
-  }
   binn::world::Simulation sim(sc);
   std::vector<bool> reached(sc.robots.size(), false);
   std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
@@ -122,6 +105,18 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     }
   };
   auto live_count = [&] { return static_cast<int>(std::count(alive.begin(), alive.end(), true)); };
+  // A robot is ready when it says so (a state sample), which it does once its clock and pose
+  // readers have matched this world: tick 0 is then not lost to a half-finished discovery.
+  auto ready = [&] {
+    return static_cast<int>(std::count_if(writer_of.begin(), writer_of.end(), [](const auto& w) { return w.has_value(); }));
+  };
+  if (!binn::dds::wait_until([&] {
+        follow_robots(0, 0.0);
+        return ready() >= n && cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n;
+      }, 30s) || g_stop) {
+    spdlog::error("world: only {} of {} robots ready within 30 s", ready(), n);
+    return 3;
+  }
   auto last_progress = std::chrono::steady_clock::now();
   auto last_late_log = last_progress - 1h;
   const auto run_start = std::chrono::steady_clock::now();
@@ -253,11 +248,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
                      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
-    std::sort(round_trip_ms.begin(), round_trip_ms.end());
-    auto pct = [&](double q) {
-      return round_trip_ms.empty() ? 0.0 : round_trip_ms[std::min(round_trip_ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(round_trip_ms.size())))];
-    };
-    j["round_trip_ms"] = {{"median", pct(0.5)}, {"p99", pct(0.99)}, {"max", round_trip_ms.empty() ? 0.0 : round_trip_ms.back()},
+    j["round_trip_ms"] = {{"median", binn::world::percentile(round_trip_ms, 50)},
+                          {"p99", binn::world::percentile(round_trip_ms, 99)},
+                          {"max", binn::world::percentile(round_trip_ms, 100)},
                           {"ticks", round_trip_ms.size()}};
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];

@@ -553,105 +553,103 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
   const std::int64_t plane = has_z ? s2 : static_cast<std::int64_t>(pix_.total());
   const bool wrap_x = shape_.axis(0).periodic;
   const int units = has_z ? n2 : n1;  // 3-D: blocks of θ-planes per thread; 2-D: blocks of rows
-  {
-    const FlushSubnormals flush;
-    const int ua = static_cast<int>(static_cast<std::int64_t>(units) * t / nt);
-    const int ub = static_cast<int>(static_cast<std::int64_t>(units) * (t + 1) / nt);
-    const int za = has_z ? ua : 0, zb = has_z ? ub : 1;
-    const int ya = has_z ? 0 : ua, yb = has_z ? n1 : ub;
-    // Flat range of a plane's rows [ya, yb): from (x=0, y=ya) to (x=n0−1, y=yb−1), padded.
-    const std::int64_t f0 = (ya + 1) * s1 + 1, fn = (yb - ya - 1) * s1 + n0;
-    // 3-D: V in three rolling slots, the in-plane part L in two; kept between steps (a
-    // fresh allocation per step costs page faults that were a third of the step time).
-    Scratch& sc = scratch_[static_cast<std::size_t>(t)];
-    if (has_z && sc.v.size() != 3 * static_cast<std::size_t>(plane)) {
-      sc.v.assign(3 * static_cast<std::size_t>(plane), T(0));
-      sc.l.assign(2 * static_cast<std::size_t>(plane), T(0));
-    }
-    std::vector<T>& vbuf = sc.v;
-    std::vector<T>& lbuf = sc.l;
-    // Rows per chunk: about 4096 neurons, at least one row.
-    const int chunk_rows = std::max(1, static_cast<int>(4096 / s1));
-    if (sc.acc.size() < static_cast<std::size_t>(chunk_rows * s1)) sc.acc.assign(static_cast<std::size_t>(chunk_rows * s1), T(0));
-    std::vector<T>& acc = sc.acc;
-    const T wx = wx_, wy = wy_, wz = wz_, wxy = wxy_, wxz = wxz_, wyz = wyz_, wxyz = wxyz_;
-    std::int64_t changed = 0;
-    // Both plane stencils of padded plane zp from one read of its 3×3 windows: V into slot
-    // zp % 3 and, when the plane is one this thread updates, L into slot zp % 2.
-    auto stencils = [&](int zp, bool with_l) {
-      const T* __restrict p = pos_.data() + zp * s2 + f0;
-      T* __restrict ov = vbuf.data() + (zp % 3) * plane + f0;
-      if (!with_l) {
-#pragma omp simd
-        for (std::int64_t i = 0; i < fn; ++i)
-          ov[i] = wz * p[i] + wxz * (p[i - 1] + p[i + 1]) + wyz * (p[i - s1] + p[i + s1]) +
-                  wxyz * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
-        return;
-      }
-      T* __restrict ol = lbuf.data() + (zp % 2) * plane + f0;
-#pragma omp simd
-      for (std::int64_t i = 0; i < fn; ++i) {
-        const T ax = p[i - 1] + p[i + 1], ay = p[i - s1] + p[i + s1];
-        const T axy = (p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]);
-        ov[i] = wz * p[i] + wxz * ax + wyz * ay + wxyz * axy;
-        ol[i] = wx * ax + wy * ay + wxy * axy;
-      }
-    };
-    if (za < zb && ya < yb) {
-      if (has_z) {
-        stencils(za, false);  // padded plane of interior z = za − 1 (a neighbour's plane)
-        stencils(za + 1, true);
-      }
-      for (int z = za; z < zb; ++z) {
-        const int zp = z + (has_z ? 1 : 0);
-        if (has_z) stencils(zp + 1, z + 1 < zb);
-        const T* __restrict pz = pos_.data() + zp * s2;  // plane starts
-        const T* __restrict lz = has_z ? lbuf.data() + (zp % 2) * plane : nullptr;
-        const T* __restrict vmz = has_z ? vbuf.data() + ((zp + 2) % 3) * plane : nullptr;
-        const T* __restrict vpz = has_z ? vbuf.data() + ((zp + 1) % 3) * plane : nullptr;
-        // Chunks of rows: a chunk without masked connections fuses the lateral sum into the
-        // update; the others write it to a buffer, patch the masked cells, then update.
-        for (int cy = ya; cy < yb; cy += chunk_rows) {
-          const int cyb = std::min(yb, cy + chunk_rows);
-          const std::int64_t fs = (cy + 1) * s1 + 1, fl = (cyb - cy - 1) * s1 + n0;
-          const std::int64_t base = zp * s2 + fs;
-          const std::uint32_t e0 = row_irr_[static_cast<std::int64_t>(z) * n1 + cy];
-          const std::uint32_t e1 = row_irr_[static_cast<std::int64_t>(z) * n1 + cyb];
-          auto run = [&](auto lateral) {
-            if (e0 == e1) return update(steady, count, base, fl, lateral, h, tol);
-            T* __restrict a = acc.data();
-#pragma omp simd
-            for (std::int64_t i = 0; i < fl; ++i) a[i] = lateral(i);
-            for (auto e = e0; e < e1; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
-            return update(steady, count, base, fl, [a](std::int64_t i) { return a[i]; }, h, tol);
-          };
-          if (has_z) {
-            const T* __restrict l = lz + fs;
-            const T* __restrict vm = vmz + fs;
-            const T* __restrict vp = vpz + fs;
-            changed += static_cast<std::int64_t>(run([=](std::int64_t i) { return l[i] + (vm[i] + vp[i]); }));
-          } else {
-            const T* __restrict p = pz + fs;
-            changed += static_cast<std::int64_t>(run([=](std::int64_t i) {
-              return wx * (p[i - 1] + p[i + 1]) + wy * (p[i - s1] + p[i + s1]) +
-                     wxy * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
-            }));
-          }
-        }
-        // Ghost columns between the rows were computed too: their activity is kept at 0
-        // (periodic x ghosts are refreshed after the step), so they never count as changed.
-        for (int y = ya; y + 1 < yb; ++y) {
-          for (const std::int64_t g : {(y + 1) * s1 + n0 + 1, (y + 2) * s1}) {
-            const std::int64_t gi = zp * s2 + g;
-            if (count && changed_by(xi_[gi], T(0), tol)) --changed;
-            xi_[gi] = 0;
-            if (!wrap_x) pos_next_[gi] = 0;
-          }
-        }
-      }
-    }
-    return static_cast<std::size_t>(changed);
+  const FlushSubnormals flush;
+  const int ua = static_cast<int>(static_cast<std::int64_t>(units) * t / nt);
+  const int ub = static_cast<int>(static_cast<std::int64_t>(units) * (t + 1) / nt);
+  const int za = has_z ? ua : 0, zb = has_z ? ub : 1;
+  const int ya = has_z ? 0 : ua, yb = has_z ? n1 : ub;
+  // Flat range of a plane's rows [ya, yb): from (x=0, y=ya) to (x=n0−1, y=yb−1), padded.
+  const std::int64_t f0 = (ya + 1) * s1 + 1, fn = (yb - ya - 1) * s1 + n0;
+  // 3-D: V in three rolling slots, the in-plane part L in two; kept between steps (a
+  // fresh allocation per step costs page faults that were a third of the step time).
+  Scratch& sc = scratch_[static_cast<std::size_t>(t)];
+  if (has_z && sc.v.size() != 3 * static_cast<std::size_t>(plane)) {
+    sc.v.assign(3 * static_cast<std::size_t>(plane), T(0));
+    sc.l.assign(2 * static_cast<std::size_t>(plane), T(0));
   }
+  std::vector<T>& vbuf = sc.v;
+  std::vector<T>& lbuf = sc.l;
+  // Rows per chunk: about 4096 neurons, at least one row.
+  const int chunk_rows = std::max(1, static_cast<int>(4096 / s1));
+  if (sc.acc.size() < static_cast<std::size_t>(chunk_rows * s1)) sc.acc.assign(static_cast<std::size_t>(chunk_rows * s1), T(0));
+  std::vector<T>& acc = sc.acc;
+  const T wx = wx_, wy = wy_, wz = wz_, wxy = wxy_, wxz = wxz_, wyz = wyz_, wxyz = wxyz_;
+  std::int64_t changed = 0;
+  // Both plane stencils of padded plane zp from one read of its 3×3 windows: V into slot
+  // zp % 3 and, when the plane is one this thread updates, L into slot zp % 2.
+  auto stencils = [&](int zp, bool with_l) {
+    const T* __restrict p = pos_.data() + zp * s2 + f0;
+    T* __restrict ov = vbuf.data() + (zp % 3) * plane + f0;
+    if (!with_l) {
+#pragma omp simd
+      for (std::int64_t i = 0; i < fn; ++i)
+        ov[i] = wz * p[i] + wxz * (p[i - 1] + p[i + 1]) + wyz * (p[i - s1] + p[i + s1]) +
+                wxyz * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
+      return;
+    }
+    T* __restrict ol = lbuf.data() + (zp % 2) * plane + f0;
+#pragma omp simd
+    for (std::int64_t i = 0; i < fn; ++i) {
+      const T ax = p[i - 1] + p[i + 1], ay = p[i - s1] + p[i + s1];
+      const T axy = (p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]);
+      ov[i] = wz * p[i] + wxz * ax + wyz * ay + wxyz * axy;
+      ol[i] = wx * ax + wy * ay + wxy * axy;
+    }
+  };
+  if (za < zb && ya < yb) {
+    if (has_z) {
+      stencils(za, false);  // padded plane of interior z = za − 1 (a neighbour's plane)
+      stencils(za + 1, true);
+    }
+    for (int z = za; z < zb; ++z) {
+      const int zp = z + (has_z ? 1 : 0);
+      if (has_z) stencils(zp + 1, z + 1 < zb);
+      const T* __restrict pz = pos_.data() + zp * s2;  // plane starts
+      const T* __restrict lz = has_z ? lbuf.data() + (zp % 2) * plane : nullptr;
+      const T* __restrict vmz = has_z ? vbuf.data() + ((zp + 2) % 3) * plane : nullptr;
+      const T* __restrict vpz = has_z ? vbuf.data() + ((zp + 1) % 3) * plane : nullptr;
+      // Chunks of rows: a chunk without masked connections fuses the lateral sum into the
+      // update; the others write it to a buffer, patch the masked cells, then update.
+      for (int cy = ya; cy < yb; cy += chunk_rows) {
+        const int cyb = std::min(yb, cy + chunk_rows);
+        const std::int64_t fs = (cy + 1) * s1 + 1, fl = (cyb - cy - 1) * s1 + n0;
+        const std::int64_t base = zp * s2 + fs;
+        const std::uint32_t e0 = row_irr_[static_cast<std::int64_t>(z) * n1 + cy];
+        const std::uint32_t e1 = row_irr_[static_cast<std::int64_t>(z) * n1 + cyb];
+        auto run = [&](auto lateral) {
+          if (e0 == e1) return update(steady, count, base, fl, lateral, h, tol);
+          T* __restrict a = acc.data();
+#pragma omp simd
+          for (std::int64_t i = 0; i < fl; ++i) a[i] = lateral(i);
+          for (auto e = e0; e < e1; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
+          return update(steady, count, base, fl, [a](std::int64_t i) { return a[i]; }, h, tol);
+        };
+        if (has_z) {
+          const T* __restrict l = lz + fs;
+          const T* __restrict vm = vmz + fs;
+          const T* __restrict vp = vpz + fs;
+          changed += static_cast<std::int64_t>(run([=](std::int64_t i) { return l[i] + (vm[i] + vp[i]); }));
+        } else {
+          const T* __restrict p = pz + fs;
+          changed += static_cast<std::int64_t>(run([=](std::int64_t i) {
+            return wx * (p[i - 1] + p[i + 1]) + wy * (p[i - s1] + p[i + s1]) +
+                   wxy * ((p[i - s1 - 1] + p[i - s1 + 1]) + (p[i + s1 - 1] + p[i + s1 + 1]));
+          }));
+        }
+      }
+      // Ghost columns between the rows were computed too: their activity is kept at 0
+      // (periodic x ghosts are refreshed after the step), so they never count as changed.
+      for (int y = ya; y + 1 < yb; ++y) {
+        for (const std::int64_t g : {(y + 1) * s1 + n0 + 1, (y + 2) * s1}) {
+          const std::int64_t gi = zp * s2 + g;
+          if (count && changed_by(xi_[gi], T(0), tol)) --changed;
+          xi_[gi] = 0;
+          if (!wrap_x) pos_next_[gi] = 0;
+        }
+      }
+    }
+  }
+  return static_cast<std::size_t>(changed);
 }
 
 template <class T>

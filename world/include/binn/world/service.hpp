@@ -1,20 +1,29 @@
 #pragma once
 /// What binn-world and binn-robot share around their run loop: the command line, a stop flag
-/// set by SIGINT/SIGTERM, loading the scenario, and one mapping of failures to exit codes
-/// (usage or bad input 2, DDS 3). Header-only; its users link binn::dds.
+/// set by SIGINT/SIGTERM, loading the scenario, one mapping of failures to exit codes
+/// (usage or bad input 2, DDS 3), and the percentile their latency reports use. Header-only; its users link binn::dds.
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <string>
+#include <vector>
 
 #include "binn/dds/error.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/world/scenario.hpp"
 
 namespace binn::world {
+
+/// The pct-th percentile (nearest rank below) of latency samples; 0 for none.
+inline double percentile(std::vector<double> v, int pct) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, v.size() * static_cast<std::size_t>(pct) / 100)];
+}
 
 /// True once SIGINT or SIGTERM arrived (after service_main installed the handlers).
 inline std::atomic<bool>& stop_requested() {

@@ -182,19 +182,13 @@ class Reader {
   /// Every sample received since the last call (valid data only).
   std::vector<T> take() {
     std::vector<T> out;
-    T sample;
-    fdds::SampleInfo info;
-    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
-      if (info.valid_data) out.push_back(sample);
+    drain([&](const T& sample, const fdds::SampleInfo&) { out.push_back(sample); });
     return out;
   }
   /// Every sample since the last call with the writer that sent it.
   std::vector<std::pair<T, WriterKey>> take_with_writer() {
     std::vector<std::pair<T, WriterKey>> out;
-    T sample;
-    fdds::SampleInfo info;
-    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
-      if (info.valid_data) out.emplace_back(sample, writer_key(info.publication_handle));
+    drain([&](const T& sample, const fdds::SampleInfo& info) { out.emplace_back(sample, writer_key(info.publication_handle)); });
     return out;
   }
   /// The liveliness changes since the last call (empty unless constructed watching them).
@@ -215,6 +209,15 @@ class Reader {
   fdds::DataReader* get() const { return r_; }
 
  private:
+  // Takes every unread sample, calling f(sample, info) for those with valid data.
+  template <class F>
+  void drain(F&& f) {
+    T sample;
+    fdds::SampleInfo info;
+    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
+      if (info.valid_data) f(sample, info);
+  }
+
   Participant& p_;
   const TopicSpec& spec_;
   std::unique_ptr<LivelinessQueue> liveliness_;
