@@ -51,16 +51,20 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   wm.resolution(sc.resolution);
   for (const auto& o : sc.obstacles)
     if (!o.moving()) wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
-  map_w.write(wm);
-  for (const auto& t : sc.targets) {
-    m::Target mt;
-    mt.id(t.id);
-    mt.pose().x(t.at.x);
-    mt.pose().y(t.at.y);
-    mt.pose().theta(t.heading);
-    mt.present(true);
-    target_w.write(mt);
-  }
+  // The map and the targets at tick 0 (transient-local: late joiners get them too).
+  auto announce = [&] {
+    map_w.write(wm);
+    for (const auto& t : sc.targets) {
+      m::Target mt;
+      mt.id(t.id);
+      mt.pose().x(t.at.x);
+      mt.pose().y(t.at.y);
+      mt.pose().theta(t.heading);
+      mt.present(true);
+      target_w.write(mt);
+    }
+  };
+  announce();
   const int n = static_cast<int>(sc.robots.size());
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < sc.robots.size(); ++i) index[sc.robots[i].id] = i;
@@ -107,11 +111,19 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   auto live_count = [&] { return static_cast<int>(std::count(alive.begin(), alive.end(), true)); };
   // A robot is ready when it says so (a state sample), which it does once its clock and pose
   // readers have matched this world: tick 0 is then not lost to a half-finished discovery.
+  auto last_announce = std::chrono::steady_clock::now();
   auto ready = [&] {
     return static_cast<int>(std::count_if(writer_of.begin(), writer_of.end(), [](const auto& w) { return w.has_value(); }));
   };
   if (!binn::dds::wait_until([&] {
         follow_robots(0, 0.0);
+        // Announced again every second until the run starts: on a lossy link (the 30 %-loss
+        // test) a late-joining robot was seen to wait 30 s for the transient-local targets'
+        // repair; a fresh sample reaches it at once. Robots keep only the latest sample.
+        if (std::chrono::steady_clock::now() - last_announce > 1s) {
+          announce();
+          last_announce = std::chrono::steady_clock::now();
+        }
         return ready() >= n && cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n;
       }, 30s) || g_stop) {
     spdlog::error("world: only {} of {} robots ready within 30 s", ready(), n);
