@@ -84,6 +84,43 @@ TEST(Network, SmallStepFollowsTheNaiveDerivative) {
     EXPECT_NEAR((xi1[i] - xi0[i]) / h, f[i], 1e-4 * (1.0 + std::abs(f[i]))) << "cell " << i;
 }
 
+// One finite step of the 3-D kernel, cell by cell, against the linearly-implicit update
+// built from the naive right-hand side: f_i = (B − ξ_i)(I⁺ + e_i) − (D + ξ_i) I⁻ − A ξ_i gives
+// the lateral sum e_i of the old activity, and the step must be
+// (ξ_i + h b_i)/(1 + h a_i) with a_i = A + I⁺ + e_i + I⁻, b_i = B (I⁺ + e_i) − D I⁻.
+// A kernel that read an already-updated neighbour (the in-place 3-D kernel's planes, the
+// thread boundaries, the masked cells' sums, the periodic θ ghosts) fails here, although it
+// would reach the same fixed point.
+TEST(Network, OneFiniteStepIsAJacobiStepOfTheNaiveEquationIn3D) {
+  const Shape s({Axis{13, 1.0, false}, Axis{11, 1.0, false}, Axis{7, 0.9, true}});
+  const ModelParams p = cube_params();
+  const auto blocked = random_occupancy(s, 0.15, 31);
+  const Cell target{6, 5, 0};
+  const Indexer ix(s);
+  for (int threads : {1, 2, 3}) {
+    Network<double> net(s, p);
+    net.set_threads(threads);
+    net.set_obstacles(blocked);
+    net.set_obstacle(target, false);
+    net.set_target(target, true);
+    const auto xi0 = random_activity(s, p, 41);
+    net.set_activity(xi0);
+    std::vector<double> f(xi0.size());
+    net.derivative(xi0, f);
+    const double h = 0.05;
+    net.step(h);
+    const auto xi1 = net.activity();
+    for (std::size_t i = 0; i < xi0.size(); ++i) {
+      const Cell c = ix.cell(static_cast<std::int64_t>(i));
+      const bool is_target = c == target, is_blocked = !is_target && blocked[i];
+      const double ip = is_target ? p.E : 0.0, im = is_blocked ? p.E : 0.0, x = xi0[i];
+      const double e = (f[i] + p.A * x + (p.D + x) * im) / (p.B - x) - ip;
+      const double a = p.A + ip + e + im, b = p.B * (ip + e) - p.D * im;
+      ASSERT_NEAR(xi1[i], (x + h * b) / (1.0 + h * a), 1e-11) << "threads " << threads << " cell " << i;
+    }
+  }
+}
+
 TEST(Network, ActivityStaysInBoundsForAnyStep) {
   for (double h : {1e-4, 0.05, 1.0, 1e3, 1e9, kSteadyStep}) {
     Network<double> net(kCube, cube_params());

@@ -58,6 +58,7 @@ void Network<T>::init() {
     neg_next_.assign(n, T(0));
   }
   input_.assign(n, T(0));
+  sign_.assign(n, 0);
   target_.assign(n, 0);
   blocked_.assign(n, 1);  // ghosts of non-periodic axes count as blocked
   for (std::size_t i = 0; i < dix_.total(); ++i) blocked_[padded(i)] = 0;
@@ -67,6 +68,11 @@ void Network<T>::init() {
   const int F = shape_.axes();
   box_ = m == Model::Shunting && !nb_.is_car() && ((F == 2 && nb_.size() == 8 && reach[0] == 1 && reach[1] == 1) ||
          (F == 3 && nb_.size() == 26 && reach[0] == 1 && reach[1] == 1 && reach[2] == 1));
+  inplace_ = box_ && F == 3;
+  if (inplace_) {  // [ξ]^+ is not stored
+    std::vector<T>().swap(pos_);
+    std::vector<T>().swap(pos_next_);
+  }
   if (box_) {
     auto w = [&](int bx, int by, int bz) {
       for (std::size_t k = 0; k < nb_.size(); ++k)
@@ -109,7 +115,7 @@ void Network<T>::set_obstacles(std::span<const std::uint8_t> blocked) {
   for (std::size_t i = 0; i < blocked.size(); ++i) {
     const auto p = padded(i);
     blocked_[p] = blocked[i] ? 1 : 0;
-    input_[p] = target_[p] ? T(params_.E) : (blocked_[p] ? T(-params_.E) : T(0));  // eq. (2.4)
+    set_input(p);
   }
   irregular_dirty_ = true;
   full_masks_ = true;
@@ -122,7 +128,7 @@ void Network<T>::set_obstacle(const Cell& c, bool b) {
   const auto p = pix_.index(c);
   if ((blocked_[p] != 0) == b) return;
   blocked_[p] = b ? 1 : 0;
-  input_[p] = target_[p] ? T(params_.E) : (b ? T(-params_.E) : T(0));  // eq. (2.4)
+  set_input(p);
   irregular_dirty_ = true;
   if (use_masks_ && !full_masks_) dirty_.push_back(c);
 }
@@ -132,7 +138,16 @@ void Network<T>::set_target(const Cell& c, bool t) {
   if (!shape_.contains(c)) throw ParameterError("target cell outside the lattice");
   const auto p = pix_.index(c);
   target_[p] = t ? 1 : 0;
-  input_[p] = t ? T(params_.E) : (blocked_[p] ? T(-params_.E) : T(0));  // eq. (2.4)
+  set_input(p);
+}
+
+// eq. (2.4): I = E at a target, −E at an obstacle, 0 elsewhere; the box kernels read its
+// sign (one byte instead of a T per neuron: 7 of the 24 bytes of traffic per update in double).
+template <class T>
+void Network<T>::set_input(std::int64_t p) {
+  const std::int8_t sign = target_[p] ? 1 : (blocked_[p] ? -1 : 0);
+  input_[p] = T(sign) * T(params_.E);
+  sign_[p] = sign;
 }
 
 template <class T>
@@ -368,16 +383,16 @@ template <class T>
 inline bool changed_by(T v, T old, T tol) { return std::abs(v - old) > tol * std::abs(v); }
 
 // A run of n neurons: lateral(i) gives Σ w [ξ_j]^+ for the i-th.
-template <class T, bool Steady, bool Count, class Lateral>
-std::size_t update_run(std::int64_t n, Lateral&& lateral, const T* __restrict in, T* __restrict xi,
+template <class T, bool Steady, bool Count, bool WritePos, class Lateral>
+std::size_t update_run(std::int64_t n, Lateral&& lateral, const std::int8_t* __restrict in, T E, T* __restrict xi,
                        T* __restrict pos, T A, T B, T D, T h, T tol) {
   std::size_t changed = 0;
 #pragma omp simd reduction(+ : changed)
   for (std::int64_t i = 0; i < n; ++i) {
-    const T v = neuron<T, Steady>(in[i], lateral(i), xi[i], A, B, D, h);
+    const T v = neuron<T, Steady>(E * T(in[i]), lateral(i), xi[i], A, B, D, h);
     if constexpr (Count) changed += changed_by(v, xi[i], tol) ? 1u : 0u;
     xi[i] = v;
-    pos[i] = std::max(v, T(0));
+    if constexpr (WritePos) pos[i] = std::max(v, T(0));
   }
   return changed;
 }
@@ -388,15 +403,22 @@ template <class T>
 template <class Lateral>
 std::size_t Network<T>::update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lat, T h,
                                T tol) {
-  const T A = T(params_.A), B = T(params_.B), D = T(params_.D);
-  const T* in = input_.data() + base;
+  const T A = T(params_.A), B = T(params_.B), D = T(params_.D), E = T(params_.E);
+  const std::int8_t* in = sign_.data() + base;
   T* xi = xi_.data() + base;
+  if (inplace_) {  // 3-D box kernel: ξ only, [ξ]^+ taken where it is read
+    if (steady)
+      return count ? update_run<T, true, true, false>(n, lat, in, E, xi, nullptr, A, B, D, h, tol)
+                   : update_run<T, true, false, false>(n, lat, in, E, xi, nullptr, A, B, D, h, tol);
+    return count ? update_run<T, false, true, false>(n, lat, in, E, xi, nullptr, A, B, D, h, tol)
+                 : update_run<T, false, false, false>(n, lat, in, E, xi, nullptr, A, B, D, h, tol);
+  }
   T* pn = pos_next_.data() + base;
   if (steady)
-    return count ? update_run<T, true, true>(n, lat, in, xi, pn, A, B, D, h, tol)
-                 : update_run<T, true, false>(n, lat, in, xi, pn, A, B, D, h, tol);
-  return count ? update_run<T, false, true>(n, lat, in, xi, pn, A, B, D, h, tol)
-               : update_run<T, false, false>(n, lat, in, xi, pn, A, B, D, h, tol);
+    return count ? update_run<T, true, true, true>(n, lat, in, E, xi, pn, A, B, D, h, tol)
+                 : update_run<T, true, false, true>(n, lat, in, E, xi, pn, A, B, D, h, tol);
+  return count ? update_run<T, false, true, true>(n, lat, in, E, xi, pn, A, B, D, h, tol)
+               : update_run<T, false, false, true>(n, lat, in, E, xi, pn, A, B, D, h, tol);
 }
 
 template <class T>
@@ -404,6 +426,18 @@ T Network<T>::masked_lateral(std::uint32_t e) const {
   const std::int64_t c = irr_cell_[e];
   T s = 0;
   for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q) s += w_[irr_k_[q]] * pos_[c + off_[irr_k_[q]]];
+  return s;
+}
+
+// masked_lateral() from ξ: Σ w [ξ_j]^+ over the legal connections of irregular cell e. (Not
+// the full stencil minus the masked share: across a wall corner that difference cancels
+// catastrophically where the legal neighbours are many orders below the masked one.)
+template <class T>
+T Network<T>::masked_lateral_xi(std::uint32_t e) const {
+  const std::int64_t c = irr_cell_[e];
+  T s = 0;
+  for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q)
+    s += w_[irr_k_[q]] * std::max(xi_[c + off_[irr_k_[q]]], T(0));
   return s;
 }
 
@@ -560,12 +594,14 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
   const int ya = has_z ? 0 : ua, yb = has_z ? n1 : ub;
   // Flat range of a plane's rows [ya, yb): from (x=0, y=ya) to (x=n0−1, y=yb−1), padded.
   const std::int64_t f0 = (ya + 1) * s1 + 1, fn = (yb - ya - 1) * s1 + n0;
-  // 3-D: V in three rolling slots, the in-plane part L in two; kept between steps (a
-  // fresh allocation per step costs page faults that were a third of the step time).
+  // 3-D: V in three rolling slots and a fourth for the next thread's first plane, the
+  // in-plane part L in two; kept between steps (a fresh allocation per step costs page
+  // faults that were a third of the step time).
   Scratch& sc = scratch_[static_cast<std::size_t>(t)];
-  if (has_z && sc.v.size() != 3 * static_cast<std::size_t>(plane)) {
-    sc.v.assign(3 * static_cast<std::size_t>(plane), T(0));
+  if (has_z && sc.v.size() != 4 * static_cast<std::size_t>(plane)) {
+    sc.v.assign(4 * static_cast<std::size_t>(plane), T(0));
     sc.l.assign(2 * static_cast<std::size_t>(plane), T(0));
+    sc.p.assign(static_cast<std::size_t>(plane), T(0));
   }
   std::vector<T>& vbuf = sc.v;
   std::vector<T>& lbuf = sc.l;
@@ -575,11 +611,21 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
   std::vector<T>& acc = sc.acc;
   const T wx = wx_, wy = wy_, wz = wz_, wxy = wxy_, wxz = wxz_, wyz = wyz_, wxyz = wxyz_;
   std::int64_t changed = 0;
-  // Both plane stencils of padded plane zp from one read of its 3×3 windows: V into slot
-  // zp % 3 and, when the plane is one this thread updates, L into slot zp % 2.
-  auto stencils = [&](int zp, bool with_l) {
-    const T* __restrict p = pos_.data() + zp * s2 + f0;
-    T* __restrict ov = vbuf.data() + (zp % 3) * plane + f0;
+  // 3-D: ξ is updated in place and [ξ]^+ = max(ξ, 0) is taken where it is read. Plane z is
+  // updated only after every stencil and masked sum that reads it: V and L of plane z + 1
+  // are computed before plane z is updated, so each reads old values (a Jacobi step, as
+  // with the double-buffered [ξ]^+). Both plane stencils of padded plane zp come from one
+  // read of its 3×3 windows: V into `vslot` and, when asked, L into slot zp % 2.
+  auto stencils = [&](int zp, bool with_l, int vslot) {
+    {  // [ξ]^+ of the plane and its ghost rows, once
+      const T* __restrict x = xi_.data() + zp * s2;
+      T* __restrict q = sc.p.data();
+      const T zero = T(0);
+#pragma omp simd
+      for (std::int64_t i = f0 - s1 - 1; i < f0 + fn + s1 + 1; ++i) q[i] = std::max(x[i], zero);
+    }
+    const T* __restrict p = sc.p.data() + f0;
+    T* __restrict ov = vbuf.data() + vslot * plane + f0;
     if (!with_l) {
 #pragma omp simd
       for (std::int64_t i = 0; i < fn; ++i)
@@ -596,18 +642,40 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
       ol[i] = wx * ax + wy * ay + wxy * axy;
     }
   };
+  // The masked cells' lateral sums of interior plane z, from old ξ (irr_val_).
+  auto masked_plane = [&](int z) {
+    const auto e1 = row_irr_[static_cast<std::int64_t>(z + 1) * n1];
+    for (auto e = row_irr_[static_cast<std::int64_t>(z) * n1]; e < e1; ++e) irr_val_[e] = masked_lateral_xi(e);
+  };
+  // Ghost columns between the rows of padded plane zp (flat runs compute them too).
+  auto ghost_columns = [&](int zp, auto&& f) {
+    for (int y = ya; y + 1 < yb; ++y)
+      for (const std::int64_t g : {(y + 1) * s1 + n0 + 1, (y + 2) * s1}) f(zp * s2 + g);
+  };
+  if (has_z && za < zb) {
+    // Before the barrier, what reads the neighbouring threads' planes za − 1 and zb, which
+    // they update in place after it: V of both, the masked sums of planes za and zb − 1.
+    stencils(za, false, za % 3);
+    stencils(zb + 1, false, 3);
+    masked_plane(za);
+    if (zb - 1 > za) masked_plane(zb - 1);
+  }
+  if (has_z && nt > 1) {
+#pragma omp barrier
+  }
   if (za < zb && ya < yb) {
-    if (has_z) {
-      stencils(za, false);  // padded plane of interior z = za − 1 (a neighbour's plane)
-      stencils(za + 1, true);
-    }
+    if (has_z) stencils(za + 1, true, (za + 1) % 3);
     for (int z = za; z < zb; ++z) {
       const int zp = z + (has_z ? 1 : 0);
-      if (has_z) stencils(zp + 1, z + 1 < zb);
-      const T* __restrict pz = pos_.data() + zp * s2;  // plane starts
+      if (has_z) {
+        if (z + 1 < zb) stencils(zp + 1, true, (zp + 1) % 3);
+        if (z + 1 < zb - 1) masked_plane(z + 1);
+        ghost_columns(zp, [&](std::int64_t gi) { xi_[gi] = 0; });  // read by now; see below
+      }
+      const T* __restrict pz = pos_.data() + zp * s2;  // plane starts (2-D)
       const T* __restrict lz = has_z ? lbuf.data() + (zp % 2) * plane : nullptr;
       const T* __restrict vmz = has_z ? vbuf.data() + ((zp + 2) % 3) * plane : nullptr;
-      const T* __restrict vpz = has_z ? vbuf.data() + ((zp + 1) % 3) * plane : nullptr;
+      const T* __restrict vpz = has_z ? vbuf.data() + (z + 1 < zb ? (zp + 1) % 3 : 3) * plane : nullptr;
       // Chunks of rows: a chunk without masked connections fuses the lateral sum into the
       // update; the others write it to a buffer, patch the masked cells, then update.
       for (int cy = ya; cy < yb; cy += chunk_rows) {
@@ -621,7 +689,7 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
           T* __restrict a = acc.data();
 #pragma omp simd
           for (std::int64_t i = 0; i < fl; ++i) a[i] = lateral(i);
-          for (auto e = e0; e < e1; ++e) a[irr_cell_[e] - base] = masked_lateral(e);
+          for (auto e = e0; e < e1; ++e) a[irr_cell_[e] - base] = has_z ? irr_val_[e] : masked_lateral(e);
           return update(steady, count, base, fl, [a](std::int64_t i) { return a[i]; }, h, tol);
         };
         if (has_z) {
@@ -638,15 +706,13 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
         }
       }
       // Ghost columns between the rows were computed too: their activity is kept at 0
-      // (periodic x ghosts are refreshed after the step), so they never count as changed.
-      for (int y = ya; y + 1 < yb; ++y) {
-        for (const std::int64_t g : {(y + 1) * s1 + n0 + 1, (y + 2) * s1}) {
-          const std::int64_t gi = zp * s2 + g;
-          if (count && changed_by(xi_[gi], T(0), tol)) --changed;
-          xi_[gi] = 0;
-          if (!wrap_x) pos_next_[gi] = 0;
-        }
-      }
+      // (periodic x ghosts are refreshed after the step), so they never count as changed
+      // (3-D: zeroed before the update, so the update counted them against 0 as well).
+      ghost_columns(zp, [&](std::int64_t gi) {
+        if (count && changed_by(xi_[gi], T(0), tol)) --changed;
+        xi_[gi] = 0;
+        if (!has_z && !wrap_x) pos_next_[gi] = 0;
+      });
     }
   }
   return static_cast<std::size_t>(changed);
@@ -660,7 +726,12 @@ std::size_t Network<T>::step(double h, double rel_tol) {
   const T hh = steady ? T(0) : T(h);
   const T tol = T(std::max(rel_tol, 0.0));
   const bool count = rel_tol >= 0.0;
+  if (inplace_ && irr_val_.size() < irr_cell_.size()) irr_val_.resize(irr_cell_.size());
   const std::size_t changed = box_ ? step_box(steady, count, hh, tol) : step_models(steady, count, hh, tol);
+  if (inplace_) {
+    refresh_ghosts(xi_);
+    return changed;
+  }
   refresh_ghosts(pos_next_);
   pos_.swap(pos_next_);
   if (has_neg_) {
@@ -757,9 +828,9 @@ void Network<T>::set_activity(std::span<const double> xi) {
   for (std::size_t i = 0; i < xi.size(); ++i) {
     const T v = T(clamp ? std::clamp(xi[i], -params_.D, params_.B) : xi[i]);
     xi_[padded(i)] = v;
-    pos_[padded(i)] = std::max(v, T(0));
+    if (!inplace_) pos_[padded(i)] = std::max(v, T(0));
   }
-  refresh_ghosts(pos_);
+  refresh_ghosts(inplace_ ? xi_ : pos_);
   if (has_neg_) init_neg();
 }
 

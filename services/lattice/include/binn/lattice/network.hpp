@@ -91,6 +91,7 @@ class Network {
   std::size_t step_box(bool steady, bool count, T h, T tol);
   std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
   T masked_lateral(std::uint32_t e) const;
+  T masked_lateral_xi(std::uint32_t e) const;
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
   template <class V>
@@ -114,11 +115,13 @@ class Network {
   std::vector<std::int64_t> off_;
   std::vector<T> w_;                // μ/d per offset, eq. (2.6)
   std::vector<T> xi_;               // activity ξ
-  std::vector<T> pos_, pos_next_;   // [ξ]^+ (read by the lateral sum), double-buffered
+  std::vector<T> pos_, pos_next_;   // [ξ]^+ (read by the lateral sum), double-buffered; empty when inplace_
   std::vector<T> neg_, neg_next_;   // [ξ − σ]^− (inhibitory channel), double-buffered; empty if unused
   bool has_pos_{true}, has_neg_{false};
   T neg_threshold_{0};              // σ of eq. (3.4); 0 for the inhibitory variants
   std::vector<T> input_;            // I of eq. (2.4)
+  std::vector<std::int8_t> sign_;   // I / E ∈ {−1, 0, 1}, read by the box kernels
+  void set_input(std::int64_t p);
   std::vector<std::uint8_t> blocked_, target_;  // padded; non-periodic ghosts are blocked
   // Cells whose connections are not all legal (corner cutting): CSR of legal offsets,
   // indexed per row so the row kernel can patch them.
@@ -136,11 +139,15 @@ class Network {
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
   int threads_{1};
   struct Scratch {
-    std::vector<T> v, l, acc;
+    std::vector<T> v, l, acc, p;
   };
   std::vector<Scratch> scratch_;  // per-thread planes of step_box
   // Box neighbourhood (all 3^F − 1 offsets, |d_a| <= 1): the separable kernel applies.
   bool box_{false};
+  // 3-D box kernel: ξ updated in place, [ξ]^+ taken where the stencils read it (no pos_
+  // arrays: 24 instead of 40 bytes of memory traffic per update in double).
+  bool inplace_{false};
+  std::vector<T> irr_val_;  // 3-D box kernel: lateral sums of the masked cells, taken from old ξ
   T wx_{0}, wy_{0}, wz_{0}, wxy_{0}, wxz_{0}, wyz_{0}, wxyz_{0};  // μ/d per set of moved axes
 };
 
