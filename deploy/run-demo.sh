@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: set up, build, and run the thesis' fig. 4.6 — four robot processes and a Box2D
 # world over DDS (on this host only), each robot treating the others as moving obstacles —
-# writing the run folder out/fig4_6 (summary.json: trajectories, collisions). Then the
+# writing the run folder out/fig4_6 (summary.json: trajectories, collisions; trajectories.png
+# and the robots' landscape snapshots, whose paths it prints). Then the
 # offline planner across the Boston map, with a picture of the path in out/plan.png.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

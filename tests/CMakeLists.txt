@@ -13,6 +13,7 @@ add_executable(binn_unit_tests
   unit/holonomic_test.cpp
   unit/car_test.cpp
   unit/scenario_test.cpp
+  unit/run_pictures_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::tools_core GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <csignal>
 #include <map>
@@ -20,6 +21,7 @@
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/scene.hpp"
+#include "binn/world/landscape.hpp"
 #include "binn/world/scenario.hpp"
 
 namespace {
@@ -38,9 +40,15 @@ lat::Polygon grown(binn::world::ScenarioRobot r, double by) {
   return binn::world::footprint(r);
 }
 
+struct Snapshots {
+  std::string dir;  // empty: none
+  int every{0};     // ticks
+};
+
 // landscape_every > 0: a landscape slice (best effort) every that many ticks; 0: none.
+// Snapshots: the whole landscape (max over θ) into a file every that many ticks.
 int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-        int landscape_every) {
+        int landscape_every, const Snapshots& snap) {
   const auto& me = sc.robot(id);
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
@@ -263,6 +271,25 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       land_w.write(ls);
     }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
+    // After the answer: a landscape snapshot for the run folder's pictures (binn render).
+    if (!snap.dir.empty() && snap.every > 0 && tick.tick() % static_cast<std::uint64_t>(snap.every) == 0) {
+      const auto act = planner.network().activity();
+      binn::world::Landscape l;
+      l.robot = id;
+      l.tick = static_cast<long long>(tick.tick());
+      l.width = shape.size(0);
+      l.height = shape.size(1);
+      l.resolution = res;
+      const std::size_t plane = static_cast<std::size_t>(l.width) * static_cast<std::size_t>(l.height);
+      l.activity.assign(act.begin(), act.begin() + static_cast<std::ptrdiff_t>(plane));
+      for (int z = 1; z < (shape.axes() == 3 ? shape.size(2) : 1); ++z)  // max over θ
+        for (std::size_t i = 0; i < plane; ++i) l.activity[i] = std::max(l.activity[i], act[z * plane + i]);
+      try {
+        binn::world::write_landscape(snap.dir + "/" + binn::world::landscape_file_name(id, l.tick), l);
+      } catch (const binn::world::LandscapeError& e) {
+        spdlog::warn("robot {}: {}", id, e.what());
+      }
+    }
   }
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
@@ -289,7 +316,14 @@ int main(int argc, char** argv) {
                  "publish a landscape slice (binn/robot/landscape, best effort) every N ticks; 0: never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  Snapshots snap;
+  app.add_option("--snapshot-dir", snap.dir,
+                 "write landscape snapshots (landscape-ID-TICK.csv, max over heading) into this folder");
+  app.add_option("--snapshot-every", snap.every, "ticks between landscape snapshots (with --snapshot-dir)")
+      ->check(CLI::PositiveNumber);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
-    return run(sc, id, domain, profile, landscape_every);
+    if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
+    if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
+    return run(sc, id, domain, profile, landscape_every, snap);
   });
 }

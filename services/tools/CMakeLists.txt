@@ -7,6 +7,7 @@ add_library(binn_tools_core
   launch_command.cpp
   track_command.cpp
   plot.cpp
+  run_pictures.cpp
 )
 add_library(binn::tools_core ALIAS binn_tools_core)
 target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,12 +7,14 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "binn/world/scenario.hpp"
+#include "run_pictures.hpp"
 
 namespace binn::tools {
 namespace {
@@ -24,6 +26,7 @@ struct LaunchArgs {
   std::string scenario, profile, out;
   int domain{0};
   double real_time{0.0};  // > 0: binn-world --real-time FACTOR
+  int snapshot_every{100};  // ticks between landscape snapshots in the run folder; 0: none
 };
 
 std::string exe(const char* env, const char* built) {
@@ -99,6 +102,8 @@ int run(const LaunchArgs& a) {
   for (const auto& r : sc.robots) {
     std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
+    if (!a.out.empty() && a.snapshot_every > 0)
+      argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
     robots.push_back(spawn(argv));
   }
   pid_t world = spawn(w);
@@ -135,7 +140,19 @@ int run(const LaunchArgs& a) {
   std::vector<pid_t> all = robots;
   all.push_back(world);
   if (stop_all(all) || signalled) clean_shared_memory();
-  if (!a.out.empty()) std::printf("binn launch: run folder %s\n", a.out.c_str());
+  if (!a.out.empty()) {
+    std::printf("binn launch: run folder %s\n", a.out.c_str());
+    // Pictures of the run (the world wrote summary.json unless it failed before the end).
+    if (std::filesystem::exists(std::filesystem::path(a.out) / "summary.json")) {
+      try {
+        const RunPictures p = render_run(a.out);
+        std::printf("binn launch: pictures: %s (and .svg), %zu landscape snapshot(s) landscape-*.png; redraw with binn render %s\n",
+                    p.files[1].c_str(), p.files.size() - 2, a.out.c_str());
+      } catch (const std::exception& e) {
+        spdlog::warn("launch: could not draw the run's pictures: {}", e.what());
+      }
+    }
+  }
   std::printf("binn launch: %s\n", code == 0 ? "success" : "FAILED");
   return code;
 }
@@ -152,7 +169,13 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
-  cmd->add_option("--out", args->out, "run folder (summary.json with trajectories and collisions)");
+  cmd->add_option("--out", args->out,
+                  "run folder: scenario.yaml, summary.json (trajectories, collisions), trajectories.svg/.png, "
+                  "landscape snapshots (landscape-ROBOT-TICK.csv/.png)");
+  cmd->add_option("--snapshot-every", args->snapshot_every,
+                  "ticks between the robots' landscape snapshots in the run folder; 0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--real-time", args->real_time,
                   "run in real time at FACTOR x the wall clock instead of lockstep (1 = the clock itself)")
       ->check(CLI::PositiveNumber);

@@ -8,6 +8,7 @@
 #include "echo_command.hpp"
 #include "launch_command.hpp"
 #include "plan_command.hpp"
+#include "run_pictures.hpp"
 #include "track_command.hpp"
 
 int main(int argc, char** argv) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   binn::tools::add_echo_command(app, &code);
   binn::tools::add_launch_command(app, &code);
   binn::tools::add_track_command(app, &code);
+  binn::tools::add_render_command(app, &code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -91,21 +91,25 @@ void draw(cairo_t* c, const PlotSpec& spec, const std::vector<Series>& series) {
 
 }  // namespace
 
-void write_plot(const std::string& base, const PlotSpec& spec, const std::vector<Series>& series) {
+void write_svg_png(const std::string& base, double w, double h, const std::function<void(cairo_t*)>& paint) {
   {
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> svg(
-        cairo_svg_surface_create((base + ".svg").c_str(), kW, kH), &cairo_surface_destroy);
+        cairo_svg_surface_create((base + ".svg").c_str(), w, h), &cairo_surface_destroy);
     std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(svg.get()), &cairo_destroy);
-    draw(cr.get(), spec, series);
+    paint(cr.get());
     cairo_surface_finish(svg.get());
     if (cairo_surface_status(svg.get()) != CAIRO_STATUS_SUCCESS) throw InputError(base + ".svg: cannot write SVG");
   }
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> png(
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(kW), static_cast<int>(kH)), &cairo_surface_destroy);
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(w), static_cast<int>(h)), &cairo_surface_destroy);
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(png.get()), &cairo_destroy);
-  draw(cr.get(), spec, series);
+  paint(cr.get());
   if (cairo_surface_write_to_png(png.get(), (base + ".png").c_str()) != CAIRO_STATUS_SUCCESS)
     throw InputError(base + ".png: cannot write PNG");
+}
+
+void write_plot(const std::string& base, const PlotSpec& spec, const std::vector<Series>& series) {
+  write_svg_png(base, kW, kH, [&](cairo_t* c) { draw(c, spec, series); });
 }
 
 }  // namespace binn::tools

@@ -76,6 +76,19 @@ TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
     }
   EXPECT_LT(closest, 6.0) << "the robots met (their straight lines cross in the middle)";
   EXPECT_GT(closest, 0.8) << "2 x 0.8 m bodies never overlapped";
+  // The run folder's pictures: the trajectories, and each robot's landscape every 100 ticks.
+  EXPECT_TRUE(std::filesystem::exists(out / "scenario.yaml"));
+  EXPECT_GT(std::filesystem::file_size(out / "trajectories.png"), 10000u);
+  EXPECT_GT(std::filesystem::file_size(out / "trajectories.svg"), 10000u);
+  const auto ticks = j.at("ticks").get<long long>();
+  for (const char* id : {"r1", "r2", "r3", "r4"})
+    for (long long k = 0; k < ticks; k += 100) {
+      char name[64];
+      std::snprintf(name, sizeof name, "landscape-%s-%06lld", id, k);
+      EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".csv"))) << name;
+      EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".png"))) << name;
+    }
+  EXPECT_NE(r.out.find("binn launch: pictures: " + (out / "trajectories.png").string()), std::string::npos) << r.out;
   EXPECT_FALSE(services_left(99));
 }
 

@@ -33,6 +33,13 @@ namespace m = binn::msg;
 // real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
         double late_timeout, double real_time) {
+  // The run folder holds its own copy of the scenario (binn render draws from it).
+  if (!out_dir.empty()) {
+    namespace fs = std::filesystem;
+    fs::create_directories(out_dir);
+    const fs::path copy = fs::path(out_dir) / "scenario.yaml";
+    if (!fs::exists(copy) || !fs::equivalent(sc.file, copy)) fs::copy_file(sc.file, copy, fs::copy_options::overwrite_existing);
+  }
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");

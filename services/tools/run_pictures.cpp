@@ -1,0 +1,419 @@
+#include "run_pictures.hpp"
+
+#include <cairo.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "binn/world/landscape.hpp"
+#include "binn/world/scenario.hpp"
+#include "movingai.hpp"  // InputError
+#include "plot.hpp"
+
+namespace binn::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using lattice::Vec2;
+
+struct Sample {
+  double t, x, y, heading;
+};
+
+struct Collision {
+  long long tick;
+  double time;
+  std::string robot, other;
+};
+
+struct Run {
+  world::Scenario sc;
+  std::string detail;
+  bool success{false};
+  std::vector<std::vector<Sample>> traj;  // per scenario robot
+  std::vector<Collision> collisions;
+};
+
+// Colours of the robots, in scenario order.
+constexpr std::array<std::array<double, 3>, 8> kPalette{{{0.85, 0.15, 0.10},
+                                                         {0.10, 0.35, 0.85},
+                                                         {0.10, 0.60, 0.20},
+                                                         {0.60, 0.20, 0.70},
+                                                         {0.90, 0.50, 0.00},
+                                                         {0.00, 0.60, 0.65},
+                                                         {0.55, 0.35, 0.15},
+                                                         {0.85, 0.20, 0.55}}};
+
+Run read_run(const std::string& dir) {
+  Run r;
+  r.sc = world::load_scenario((fs::path(dir) / "scenario.yaml").string());
+  const std::string sf = (fs::path(dir) / "summary.json").string();
+  std::ifstream in(sf);
+  if (!in) throw InputError(sf + ": cannot open (is " + dir + " a run folder of binn launch --out?)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(sf + ": not JSON: " + e.what());
+  }
+  try {
+    r.detail = j.at("detail").get<std::string>();
+    r.success = j.at("success").get<bool>();
+    const auto& tr = j.at("trajectories");
+    for (const auto& rb : r.sc.robots) {
+      std::vector<Sample> s;
+      if (tr.contains(rb.id))
+        for (const auto& p : tr.at(rb.id)) {
+          if (!p.is_array() || p.size() != 4)
+            throw InputError(sf + ": trajectories." + rb.id + ": expected [t, x, y, heading] samples");
+          s.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>(), p[3].get<double>()});
+        }
+      r.traj.push_back(std::move(s));
+    }
+    for (const auto& c : j.at("collisions"))
+      r.collisions.push_back({c.at("tick").get<long long>(), c.at("time").get<double>(), c.at("robot").get<std::string>(),
+                              c.at("other").get<std::string>()});
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(sf + ": " + e.what() + " (expected the summary binn-world writes)");
+  }
+  return r;
+}
+
+// Where a robot was at time t (the last sample at or before it).
+const Sample* sample_at(const std::vector<Sample>& s, double t) {
+  if (s.empty()) return nullptr;
+  auto it = std::upper_bound(s.begin(), s.end(), t + 1e-9, [](double v, const Sample& q) { return v < q.t; });
+  return it == s.begin() ? &s.front() : &*(it - 1);
+}
+
+bool inside(const lattice::Obstacle& o, Vec2 p) {
+  if (const auto* c = std::get_if<lattice::Circle>(&o)) return std::hypot(p.x - c->c.x, p.y - c->c.y) <= c->r;
+  const auto& v = std::get<lattice::Polygon>(o).v;  // convex, counter-clockwise
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % v.size()];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < -1e-12) return false;
+  }
+  return true;
+}
+
+// World metres → picture pixels (y up).
+struct Frame {
+  double s, left, top, h;
+  double X(double x) const { return left + x * s; }
+  double Y(double y) const { return top + (h - y) * s; }
+};
+
+void shape_path(cairo_t* c, const Frame& f, const lattice::Obstacle& o) {
+  if (const auto* ci = std::get_if<lattice::Circle>(&o)) {
+    cairo_new_sub_path(c);
+    cairo_arc(c, f.X(ci->c.x), f.Y(ci->c.y), ci->r * f.s, 0, 2 * std::numbers::pi);
+    return;
+  }
+  const auto& v = std::get<lattice::Polygon>(o).v;
+  for (std::size_t i = 0; i < v.size(); ++i) (i ? cairo_line_to : cairo_move_to)(c, f.X(v[i].x), f.Y(v[i].y));
+  cairo_close_path(c);
+}
+
+void triangle(cairo_t* c, double x, double y, double r) {
+  cairo_move_to(c, x, y - r);
+  cairo_line_to(c, x + 0.87 * r, y + 0.5 * r);
+  cairo_line_to(c, x - 0.87 * r, y + 0.5 * r);
+  cairo_close_path(c);
+}
+
+void text(cairo_t* c, double x, double y, double size, const std::string& s) {
+  cairo_set_font_size(c, size);
+  cairo_move_to(c, x, y);
+  cairo_show_text(c, s.c_str());
+}
+
+constexpr double kMargin = 40, kLegend = 170, kTitle = 40;
+
+Frame frame_for(const world::Scenario& sc) {
+  const double s = std::clamp(860.0 / std::max(sc.width, sc.height), 2.0, 200.0);
+  return {s, kMargin, kTitle + 10, sc.height};
+}
+
+// Static obstacles as the lattice cells they cover (centres inside), as in the thesis'
+// figures; the exact outlines on top.
+int draw_static(cairo_t* c, const Frame& f, const world::Scenario& sc) {
+  const double res = sc.resolution;
+  const int nx = static_cast<int>(std::lround(sc.width / res)), ny = static_cast<int>(std::lround(sc.height / res));
+  int cells = 0;
+  cairo_set_source_rgb(c, 0.25, 0.25, 0.28);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const Vec2 p{i * res, j * res};
+      const bool hit = std::any_of(sc.obstacles.begin(), sc.obstacles.end(),
+                                   [&](const world::ScenarioObstacle& o) { return !o.moving() && inside(o.shape, p); });
+      if (!hit) continue;
+      ++cells;
+      cairo_rectangle(c, f.X(p.x - 0.5 * res) + 0.5, f.Y(p.y + 0.5 * res) + 0.5, res * f.s - 1, res * f.s - 1);
+    }
+  cairo_fill(c);
+  cairo_set_line_width(c, 1);
+  cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
+  for (const auto& o : sc.obstacles)
+    if (!o.moving()) shape_path(c, f, o.shape);
+  cairo_stroke(c);
+  return cells;
+}
+
+void draw_border(cairo_t* c, const Frame& f, const world::Scenario& sc) {
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_set_line_width(c, 2);
+  cairo_rectangle(c, f.X(0), f.Y(sc.height), sc.width * f.s, sc.height * f.s);
+  cairo_stroke(c);
+}
+
+RunPictures draw_trajectories(cairo_t* c, const Run& run, bool count) {
+  const auto& sc = run.sc;
+  const Frame f = frame_for(sc);
+  RunPictures n;
+  cairo_set_source_rgb(c, 1, 1, 1);
+  cairo_paint(c);
+  cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_source_rgb(c, 0, 0, 0);
+  text(c, kMargin, 28, 16, sc.name + " — " + run.detail);
+  double t_end = 0;
+  for (const auto& s : run.traj)
+    if (!s.empty()) t_end = std::max(t_end, s.back().t);
+  n.obstacle_cells = draw_static(c, f, sc);
+  // Moving obstacles: their path dashed, their shape at eight instants.
+  for (const auto& o : sc.obstacles) {
+    if (!o.moving()) continue;
+    cairo_set_source_rgb(c, 0.75, 0.45, 0.1);
+    cairo_set_line_width(c, 1);
+    const double dash[] = {4.0, 3.0};
+    cairo_set_dash(c, dash, 2, 0);
+    for (int k = 0; k <= 40; ++k) {
+      const auto p = o.motion->at(t_end * k / 40.0);
+      (k ? cairo_line_to : cairo_move_to)(c, f.X(p[0]), f.Y(p[1]));
+    }
+    cairo_stroke(c);
+    cairo_set_dash(c, dash, 0, 0);
+    for (int k = 0; k <= 8; ++k) {
+      cairo_set_source_rgba(c, 0.75, 0.45, 0.1, 0.25 + 0.6 * k / 8.0);
+      shape_path(c, f, o.at(t_end * k / 8.0));
+      cairo_stroke(c);
+    }
+  }
+  draw_border(c, f, sc);
+  // Targets: static ones a triangle at their place; moving ones a triangle at 30 instants.
+  const double tri = std::clamp(0.3 * sc.resolution * f.s, 5.0, 10.0);
+  for (const auto& tg : sc.targets) {
+    cairo_set_source_rgb(c, 0.2, 0.2, 0.2);
+    const int marks = tg.moving() ? 30 : 1;
+    for (int k = 0; k < marks; ++k) {
+      const Vec2 p = tg.position(marks == 1 ? 0.0 : t_end * k / (marks - 1));
+      triangle(c, f.X(p.x), f.Y(p.y), tri);
+      if (k + 1 == marks) cairo_fill(c);
+      else cairo_stroke(c);
+      ++n.target_marks;
+    }
+    const Vec2 p = tg.position(0.0);
+    text(c, f.X(p.x) + tri, f.Y(p.y) - tri, 11, tg.id);
+  }
+  // Robots: a circle every few samples (at most 80 per robot), the footprint at ten instants.
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const auto& rb = sc.robots[i];
+    const auto& s = run.traj[i];
+    const auto& col = kPalette[i % kPalette.size()];
+    if (s.empty()) continue;
+    const std::size_t every = std::max<std::size_t>(1, (s.size() + 79) / 80);
+    const double rad = std::clamp(0.22 * sc.resolution * f.s, 2.0, 6.0);
+    cairo_set_line_width(c, 1.2);
+    cairo_set_source_rgb(c, col[0], col[1], col[2]);
+    for (std::size_t k = 0; k < s.size(); k += every) {
+      cairo_new_sub_path(c);
+      cairo_arc(c, f.X(s[k].x), f.Y(s[k].y), rad, 0, 2 * std::numbers::pi);
+      ++n.path_marks;
+    }
+    cairo_stroke(c);
+    if (rb.has_heading()) {
+      const std::size_t fe = std::max<std::size_t>(1, (s.size() + 9) / 10);
+      const lattice::Polygon body = world::footprint(rb);
+      cairo_set_source_rgba(c, col[0], col[1], col[2], 0.6);
+      for (std::size_t k = 0; k < s.size(); k += fe) {
+        shape_path(c, f, lattice::placed(body, s[k].x, s[k].y, s[k].heading));
+        ++n.footprints;
+      }
+      shape_path(c, f, lattice::placed(body, s.back().x, s.back().y, s.back().heading));
+      ++n.footprints;
+      cairo_stroke(c);
+    }
+    // Start: a filled square.
+    cairo_set_source_rgb(c, col[0], col[1], col[2]);
+    cairo_rectangle(c, f.X(s.front().x) - rad * 1.5, f.Y(s.front().y) - rad * 1.5, 3 * rad, 3 * rad);
+    cairo_fill(c);
+  }
+  // Collisions: a red cross where the robot was.
+  cairo_set_source_rgb(c, 0.9, 0.0, 0.0);
+  cairo_set_line_width(c, 2.5);
+  for (const auto& co : run.collisions) {
+    for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+      if (sc.robots[i].id != co.robot) continue;
+      if (const Sample* p = sample_at(run.traj[i], co.time)) {
+        const double x = f.X(p->x), y = f.Y(p->y), r = std::clamp(0.5 * sc.resolution * f.s, 6.0, 12.0);
+        cairo_move_to(c, x - r, y - r);
+        cairo_line_to(c, x + r, y + r);
+        cairo_move_to(c, x + r, y - r);
+        cairo_line_to(c, x - r, y + r);
+        ++n.collision_marks;
+      }
+    }
+  }
+  cairo_stroke(c);
+  // Legend.
+  const double lx = f.X(sc.width) + 20;
+  double ly = f.Y(sc.height) + 10;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const auto& col = kPalette[i % kPalette.size()];
+    cairo_set_source_rgb(c, col[0], col[1], col[2]);
+    cairo_arc(c, lx + 6, ly, 5, 0, 2 * std::numbers::pi);
+    cairo_fill(c);
+    cairo_set_source_rgb(c, 0, 0, 0);
+    text(c, lx + 18, ly + 4, 12, sc.robots[i].id + " (" + sc.robots[i].kind + ")");
+    ly += 20;
+  }
+  cairo_set_source_rgb(c, 0, 0, 0);
+  for (const char* line : {"○  path (every few ticks)", "■  start", "▲  target (route: outlines)", "✕  collision",
+                           "dark cells: obstacles"}) {
+    text(c, lx, ly + 4, 11, line);
+    ly += 16;
+  }
+  if (!count) n = {};
+  return n;
+}
+
+void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::size_t robot) {
+  const auto& sc = run.sc;
+  const Frame f = frame_for(sc);
+  cairo_set_source_rgb(c, 1, 1, 1);
+  cairo_paint(c);
+  cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_source_rgb(c, 0, 0, 0);
+  const double t = static_cast<double>(l.tick) * sc.dt;
+  char title[160];
+  std::snprintf(title, sizeof title, "%s — robot %s, tick %lld (t = %.2f s): activity%s, log scale", sc.name.c_str(),
+                l.robot.c_str(), l.tick, t, sc.robots[robot].has_heading() ? " (max over heading)" : "");
+  text(c, kMargin, 28, 14, title);
+  double mx = 0, mn = 1e300;
+  for (double v : l.activity)
+    if (v > 0) mx = std::max(mx, v), mn = std::min(mn, v);
+  const double hi = mx > 0 ? std::log(mx) : 0, lo = mx > 0 ? std::max(std::log(mn), hi - 60.0) : 0;
+  const double res = l.resolution;
+  cairo_save(c);
+  cairo_rectangle(c, f.X(0), f.Y(sc.height), sc.width * f.s, sc.height * f.s);  // edge cells overhang the world by half
+  cairo_clip(c);
+  for (int j = 0; j < l.height; ++j)
+    for (int i = 0; i < l.width; ++i) {
+      const double v = l.activity[static_cast<std::size_t>(j) * l.width + i];
+      if (v < 0) {
+        cairo_set_source_rgb(c, 0.12, 0.12, 0.15);  // inhibited: obstacles (and peers) in its lattice
+      } else if (v > 0 && hi > lo) {
+        const double u = std::clamp((std::log(v) - lo) / (hi - lo), 0.0, 1.0);  // 0 far .. 1 at the target
+        cairo_set_source_rgb(c, 0.15 + 0.85 * u, 0.25 + 0.65 * u * u, 0.55 * (1 - u) + 0.1);
+      } else {
+        cairo_set_source_rgb(c, 0.93, 0.93, 0.93);  // zero: not reached (yet)
+      }
+      cairo_rectangle(c, f.X((i - 0.5) * res), f.Y((j + 0.5) * res), res * f.s + 0.5, res * f.s + 0.5);
+      cairo_fill(c);
+    }
+  cairo_restore(c);
+  draw_border(c, f, sc);
+  if (const Sample* p = sample_at(run.traj[robot], t)) {
+    const auto& col = kPalette[robot % kPalette.size()];
+    cairo_set_source_rgb(c, 1, 1, 1);
+    cairo_arc(c, f.X(p->x), f.Y(p->y), std::max(4.0, 0.4 * res * f.s), 0, 2 * std::numbers::pi);
+    cairo_fill_preserve(c);
+    cairo_set_source_rgb(c, col[0], col[1], col[2]);
+    cairo_set_line_width(c, 2);
+    cairo_stroke(c);
+  }
+  const Vec2 tp = sc.target(sc.robots[robot].target).position(t);
+  cairo_set_source_rgb(c, 1, 1, 1);
+  triangle(c, f.X(tp.x), f.Y(tp.y), std::max(6.0, 0.5 * res * f.s));
+  cairo_fill(c);
+  const double lx = f.X(sc.width) + 20, ly = f.Y(sc.height) + 10;
+  cairo_set_source_rgb(c, 0, 0, 0);
+  int k = 0;
+  for (const char* line : {"bright: high activity", "dark blue: low", "grey: zero", "black: inhibited", "○  the robot",
+                           "▲  its target"})
+    text(c, lx, ly + 16 * k++, 11, line);
+}
+
+double picture_width(const world::Scenario& sc) { return frame_for(sc).X(sc.width) + kLegend; }
+double picture_height(const world::Scenario& sc) { return frame_for(sc).Y(0) + kMargin; }
+
+}  // namespace
+
+RunPictures render_run(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory (expected a run folder of binn launch --out)");
+  const Run run = read_run(dir);
+  const double W = picture_width(run.sc), H = picture_height(run.sc);
+  RunPictures out;
+  const std::string base = (fs::path(dir) / "trajectories").string();
+  int passes = 0;
+  write_svg_png(base, W, H, [&](cairo_t* c) {
+    const RunPictures n = draw_trajectories(c, run, passes++ == 0);
+    if (passes == 1) out = n;
+  });
+  out.files = {base + ".svg", base + ".png"};
+  std::vector<fs::path> snaps;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".csv" && e.path().filename().string().rfind("landscape-", 0) == 0) snaps.push_back(e.path());
+  std::sort(snaps.begin(), snaps.end());
+  for (const auto& p : snaps) {
+    world::Landscape l;
+    try {
+      l = world::read_landscape(p.string());
+    } catch (const world::LandscapeError& e) {
+      throw InputError(e.what());
+    }
+    std::size_t robot = run.sc.robots.size();
+    for (std::size_t i = 0; i < run.sc.robots.size(); ++i)
+      if (run.sc.robots[i].id == l.robot) robot = i;
+    if (robot == run.sc.robots.size()) throw InputError(p.string() + ": robot '" + l.robot + "' is not in the scenario");
+    const std::string png = (fs::path(p).replace_extension(".png")).string();
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(W), static_cast<int>(H)), &cairo_surface_destroy);
+    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
+    draw_landscape(cr.get(), run, l, robot);
+    if (cairo_surface_write_to_png(surface.get(), png.c_str()) != CAIRO_STATUS_SUCCESS)
+      throw InputError(png + ": cannot write PNG");
+    out.files.push_back(png);
+  }
+  return out;
+}
+
+void add_render_command(CLI::App& app, int* exit_code) {
+  auto* cmd = app.add_subcommand("render",
+                                 "Redraw a run folder's pictures: trajectories.svg/.png (obstacles as filled cells, "
+                                 "paths as circles, footprints, targets as triangles, collisions as red crosses) and "
+                                 "one PNG per landscape snapshot (landscape-ROBOT-TICK.csv).\n"
+                                 "Exit codes: 0 drawn, 2 not a run folder or a bad file in it.");
+  auto dir = std::make_shared<std::string>();
+  cmd->add_option("run_dir", *dir, "run folder written by binn launch --out (scenario.yaml, summary.json)")->required();
+  cmd->callback([dir, exit_code]() {
+    try {
+      const RunPictures p = render_run(*dir);
+      for (const auto& f : p.files) std::printf("%s\n", f.c_str());
+      *exit_code = 0;
+    } catch (const InputError& e) {
+      spdlog::error("{}", e.what());
+      *exit_code = 2;
+    } catch (const world::ScenarioError& e) {
+      spdlog::error("{}", e.what());
+      *exit_code = 2;
+    }
+  });
+}
+
+}  // namespace binn::tools

@@ -1,0 +1,29 @@
+#pragma once
+/// Pictures of a run folder (`binn launch --out DIR`, `binn render DIR`): trajectories.svg and
+/// .png in the manner of the thesis' figures, and one PNG per landscape snapshot.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace binn::tools {
+
+/// What render_run() drew, for the user and the tests.
+struct RunPictures {
+  std::vector<std::string> files;  ///< written, in order: trajectories.svg, trajectories.png, landscapes
+  int path_marks{0};               ///< robot positions drawn (circles), all robots
+  int footprints{0};               ///< footprints drawn (robots with a shape)
+  int target_marks{0};             ///< target positions drawn (triangles)
+  int collision_marks{0};          ///< collisions marked
+  int obstacle_cells{0};           ///< static obstacle cells filled
+};
+
+/// Reads DIR/scenario.yaml and DIR/summary.json (and DIR/landscape-*.csv) and writes the
+/// pictures into DIR. @throws InputError naming the file and what is wrong with it;
+/// world::ScenarioError for a bad scenario.yaml.
+RunPictures render_run(const std::string& dir);
+
+/// `binn render RUN_DIR`.
+void add_render_command(CLI::App& app, int* exit_code);
+
+}  // namespace binn::tools

@@ -1,0 +1,153 @@
+// binn render: the pictures of a run folder, drawn from a synthetic run whose content is known.
+#include "run_pictures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "binn/world/landscape.hpp"
+#include "binn/world/scenario.hpp"
+#include "movingai.hpp"
+
+namespace binn::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool is_png(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  char b[8] = {};
+  f.read(b, 8);
+  return f && std::string(b + 1, 3) == "PNG";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+// A 10 m × 8 m world (1 m cells): one static rectangle over cell centres x ∈ {2, 3, 4},
+// y ∈ {2, 3} (6 cells), a box on a route, a point robot and a holonomic one, a target on a route.
+void write_run(const fs::path& d, int samples) {
+  std::ofstream(d / "scenario.yaml") << R"(name: pictures
+world: {width: 10, height: 8, resolution: 1.0}
+time: {dt: 0.1, max: 20}
+obstacles:
+  - {id: wall, rect: [1.6, 1.6, 4.4, 3.4]}
+  - {id: box, rect: [7, 1, 8, 2], path: [[7.5, 1.5], [7.5, 6.5]], speed: 1, mode: back-and-forth}
+targets:
+  - {id: t1, at: [9, 7]}
+  - {id: t2, at: [1, 7], path: [[1, 7], [5, 7]], speed: 0.5}
+robots:
+  - {id: a, kind: point, radius: 0.3, start: [1, 1], target: t1, speed: 1}
+  - {id: b, kind: holonomic, footprint: [1.0, 0.5], start: [9, 1, 90], target: t2, speed: 1}
+)";
+  nlohmann::json tr;
+  for (int k = 0; k < samples; ++k) {
+    const double t = 0.1 * k;
+    tr["a"].push_back({t, 1 + 0.1 * k, 1 + 0.1 * k, 0.0});
+    tr["b"].push_back({t, 9 - 0.1 * k, 1 + 0.1 * k, 1.57});
+  }
+  nlohmann::json j{{"detail", "2/2 reached, 1 collision(s)"},
+                   {"success", false},
+                   {"trajectories", tr},
+                   {"collisions", {{{"tick", 10}, {"time", 1.0}, {"robot", "a"}, {"other", "b"}}}}};
+  std::ofstream(d / "summary.json") << j.dump();
+}
+
+TEST(RunPictures, DrawsEveryElementOfTheRun) {
+  const auto d = fresh("binn-pictures-run");
+  write_run(d, 50);
+  world::Landscape l;
+  l.robot = "b";
+  l.tick = 20;
+  l.width = 11;
+  l.height = 9;
+  l.activity.assign(99, 0.0);
+  for (int i = 0; i < 99; ++i) l.activity[i] = i % 7 == 0 ? -0.5 : std::exp(-0.3 * i);
+  world::write_landscape((d / world::landscape_file_name("b", 20)).string(), l);
+  const RunPictures p = render_run(d.string());
+  ASSERT_EQ(p.files.size(), 3u);
+  EXPECT_TRUE(is_png(d / "trajectories.png"));
+  EXPECT_TRUE(is_png(d / "landscape-b-000020.png"));
+  EXPECT_NE(slurp(d / "trajectories.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(p.obstacle_cells, 6);
+  EXPECT_EQ(p.path_marks, 100);  // 50 samples per robot, all drawn (at most 80 each)
+  EXPECT_EQ(p.footprints, 11);   // the holonomic robot: every 5th sample and the last
+  EXPECT_EQ(p.target_marks, 31); // a static target once, the moving one at 30 instants
+  EXPECT_EQ(p.collision_marks, 1);
+}
+
+TEST(RunPictures, LongRunsAreThinnedToEightyMarksPerRobot) {
+  const auto d = fresh("binn-pictures-long");
+  write_run(d, 400);
+  EXPECT_EQ(render_run(d.string()).path_marks, 2 * 80);
+}
+
+TEST(RunPictures, RefusesWhatIsNotARunFolder) {
+  const auto d = fresh("binn-pictures-bad");
+  try {
+    render_run((d / "nope").string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a directory"), std::string::npos) << e.what();
+  }
+  write_run(d, 5);
+  fs::remove(d / "summary.json");
+  try {
+    render_run(d.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json: cannot open"), std::string::npos) << e.what();
+  }
+  write_run(d, 5);
+  std::ofstream(d / "landscape-a-000001.csv") << "# binn landscape robot=a tick=1 width=2 height=2 resolution=1\n0,1\n0,x\n";
+  try {
+    render_run(d.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("landscape-a-000001.csv:3: value 2: expected a finite number, got 'x'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Landscape, RoundTripsThroughItsFile) {
+  const auto d = fresh("binn-landscape");
+  world::Landscape l{"r1", 42, 3, 2, 0.5, {1e-30, 0.25, -1, 0, 0.5, 1}};
+  const auto f = (d / world::landscape_file_name("r1", 42)).string();
+  EXPECT_EQ(fs::path(f).filename(), "landscape-r1-000042.csv");
+  world::write_landscape(f, l);
+  const auto r = world::read_landscape(f);
+  EXPECT_EQ(r.robot, "r1");
+  EXPECT_EQ(r.tick, 42);
+  EXPECT_EQ(r.width, 3);
+  EXPECT_EQ(r.height, 2);
+  EXPECT_DOUBLE_EQ(r.resolution, 0.5);
+  ASSERT_EQ(r.activity.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(r.activity[i], l.activity[i], 1e-6 * std::abs(l.activity[i]));
+  std::ofstream(f) << "# binn landscape robot=r1 tick=1 width=3 height=2 resolution=1\n1,2,3\n";
+  EXPECT_THROW(
+      {
+        try {
+          world::read_landscape(f);
+        } catch (const world::LandscapeError& e) {
+          EXPECT_NE(std::string(e.what()).find(":3: expected 2 rows of values, file ends"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      world::LandscapeError);
+}
+
+}  // namespace
+}  // namespace binn::tools
