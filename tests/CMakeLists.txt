@@ -39,6 +39,21 @@ foreach(scen ${BINN_SCEN_FILES})
   set_tests_properties(reach.${name} PROPERTIES LABELS "unit;reach" TIMEOUT 1200)
 endforeach()
 
+# The scenario library: every shipped scenario through `binn launch` (separate processes over
+# DDS, lockstep), asserting its own success criteria and expectations (the thesis' claim for
+# it). Domains 110 and up, one per file.
+file(GLOB BINN_SCENARIO_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/scenarios/*.yaml)
+set(binn_scenario_domain 110)
+foreach(scenario ${BINN_SCENARIO_FILES})
+  get_filename_component(name ${scenario} NAME_WE)
+  add_test(NAME scenario.${name}
+           COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DSCENARIO=${scenario} -DDOMAIN=${binn_scenario_domain}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-runs/${name}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario_check.cmake)
+  set_tests_properties(scenario.${name} PROPERTIES LABELS "dds;scenario" TIMEOUT 300)
+  math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+endforeach()
+
 # The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
 add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
 target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
@@ -66,7 +81,7 @@ target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:bin
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
-gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;scenario" TIMEOUT 180)
+gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;launch" TIMEOUT 180)
 
 # Kill -9 of a robot: the world reports it and it rejoins (domain 93); the launcher with a
 # crashed child (domain 96); 30 % packet loss (91); rogue samples (90). Each runs alone

@@ -165,7 +165,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         if (it == poses.end() || it->second.tick() < tick.tick()) return false;
       }
       for (const auto& o : sc.obstacles) {
-        if (!o.moving()) continue;
+        if (!o.dynamic()) continue;
         const auto it = moving.find(o.id);
         if (it == moving.end() || it->second.tick() < tick.tick()) return false;
       }
@@ -179,8 +179,16 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       complete = inputs_of_tick();
     }
     if (my_target) target_cell = my_target->present() ? binn::dds::to_cell(shape, my_target->pose()) : std::nullopt;
-    // Moving obstacles into the C-space (a malformed shape: dropped, one line, the last stands).
+    // Dynamic obstacles into the C-space (a malformed shape: dropped, one line, the last
+    // stands); one that is not present (a scenario event removed it, or not yet added) out.
     for (const auto& [oid, o] : moving) {
+      if (!o.present()) {
+        if (const auto it = obstacle_ids.find(oid); it != obstacle_ids.end()) {
+          cs.remove(it->second);
+          obstacle_ids.erase(it);
+        }
+        continue;
+      }
       const auto ob = binn::dds::to_obstacle(o.shape());
       if (!ob) {
         if (bad_shapes.insert(oid).second) spdlog::warn("robot {}: dropped a malformed shape of obstacle '{}'", id, oid);

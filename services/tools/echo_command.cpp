@@ -49,7 +49,7 @@ json j(const m::WorldMap& x) {
           {"static_obstacles", obs}};
 }
 json j(const m::Obstacle& x) {
-  return {{"id", x.id()}, {"tick", x.tick()}, {"shape", j(x.shape())}, {"velocity", j(x.velocity())}};
+  return {{"id", x.id()}, {"tick", x.tick()}, {"shape", j(x.shape())}, {"velocity", j(x.velocity())}, {"present", x.present()}};
 }
 json j(const m::Target& x) { return {{"id", x.id()}, {"tick", x.tick()}, {"pose", j(x.pose())}, {"present", x.present()}}; }
 json j(const m::ClockTick& x) { return {{"tick", x.tick()}, {"time", x.time()}, {"dt", x.dt()}}; }

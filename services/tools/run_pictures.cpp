@@ -127,6 +127,15 @@ void triangle(cairo_t* c, double x, double y, double r) {
   cairo_close_path(c);
 }
 
+// Lattice cell centred on p (side res), cut to the world (edge cells overhang it by half),
+// shrunk by `inset` pixels on each side (negative: grown, so neighbours overlap).
+void cell_rect(cairo_t* c, const Frame& f, const world::Scenario& sc, Vec2 p, double res, double inset) {
+  const double x0 = std::max(0.0, p.x - 0.5 * res), x1 = std::min(sc.width, p.x + 0.5 * res);
+  const double y0 = std::max(0.0, p.y - 0.5 * res), y1 = std::min(sc.height, p.y + 0.5 * res);
+  if (x1 <= x0 || y1 <= y0) return;
+  cairo_rectangle(c, f.X(x0) + inset, f.Y(y1) + inset, (x1 - x0) * f.s - 2 * inset, (y1 - y0) * f.s - 2 * inset);
+}
+
 void text(cairo_t* c, double x, double y, double size, const std::string& s) {
   cairo_set_font_size(c, size);
   cairo_move_to(c, x, y);
@@ -151,17 +160,32 @@ int draw_static(cairo_t* c, const Frame& f, const world::Scenario& sc) {
     for (int i = 0; i <= nx; ++i) {
       const Vec2 p{i * res, j * res};
       const bool hit = std::any_of(sc.obstacles.begin(), sc.obstacles.end(),
-                                   [&](const world::ScenarioObstacle& o) { return !o.moving() && inside(o.shape, p); });
+                                   [&](const world::ScenarioObstacle& o) { return !o.dynamic() && inside(o.shape, p); });
       if (!hit) continue;
       ++cells;
-      cairo_rectangle(c, f.X(p.x - 0.5 * res) + 0.5, f.Y(p.y + 0.5 * res) + 0.5, res * f.s - 1, res * f.s - 1);
+      cell_rect(c, f, sc, p, res, 0.5);
     }
   cairo_fill(c);
   cairo_set_line_width(c, 1);
   cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
   for (const auto& o : sc.obstacles)
-    if (!o.moving()) shape_path(c, f, o.shape);
+    if (!o.dynamic()) shape_path(c, f, o.shape);
   cairo_stroke(c);
+  // Obstacles that scenario events add or remove (doors): a light fill, a dashed outline, the id.
+  const double dash[] = {5.0, 3.0};
+  for (const auto& o : sc.obstacles) {
+    if (!o.switched) continue;
+    cairo_set_source_rgba(c, 0.45, 0.2, 0.6, 0.18);
+    shape_path(c, f, o.shape);
+    cairo_fill(c);
+    cairo_set_source_rgb(c, 0.45, 0.2, 0.6);
+    cairo_set_dash(c, dash, 2, 0);
+    shape_path(c, f, o.shape);
+    cairo_stroke(c);
+    cairo_set_dash(c, dash, 0, 0);
+    const auto m = o.centre();
+    text(c, f.X(m.x) + 3, f.Y(m.y) - 3, 10, o.id);
+  }
   return cells;
 }
 
@@ -284,7 +308,7 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run, bool count) {
   }
   cairo_set_source_rgb(c, 0, 0, 0);
   for (const char* line : {"○  path (every few ticks)", "■  start", "▲  target (route: outlines)", "✕  collision",
-                           "dark cells: obstacles"}) {
+                           "dark cells: obstacles", "dashed: added/removed by events"}) {
     text(c, lx, ly + 4, 11, line);
     ly += 16;
   }
@@ -307,11 +331,8 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
   double mx = 0, mn = 1e300;
   for (double v : l.activity)
     if (v > 0) mx = std::max(mx, v), mn = std::min(mn, v);
-  const double hi = mx > 0 ? std::log(mx) : 0, lo = mx > 0 ? std::max(std::log(mn), hi - 60.0) : 0;
+  const double hi = mx > 0 ? std::log(mx) : 0, lo = mx > 0 ? std::log(mn) : 0;  // the whole range: where activity has spread
   const double res = l.resolution;
-  cairo_save(c);
-  cairo_rectangle(c, f.X(0), f.Y(sc.height), sc.width * f.s, sc.height * f.s);  // edge cells overhang the world by half
-  cairo_clip(c);
   for (int j = 0; j < l.height; ++j)
     for (int i = 0; i < l.width; ++i) {
       const double v = l.activity[static_cast<std::size_t>(j) * l.width + i];
@@ -323,10 +344,9 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
       } else {
         cairo_set_source_rgb(c, 0.93, 0.93, 0.93);  // zero: not reached (yet)
       }
-      cairo_rectangle(c, f.X((i - 0.5) * res), f.Y((j + 0.5) * res), res * f.s + 0.5, res * f.s + 0.5);
+      cell_rect(c, f, sc, {i * res, j * res}, res, -0.25);
       cairo_fill(c);
     }
-  cairo_restore(c);
   draw_border(c, f, sc);
   if (const Sample* p = sample_at(run.traj[robot], t)) {
     const auto& col = kPalette[robot % kPalette.size()];

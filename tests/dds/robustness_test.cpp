@@ -232,6 +232,7 @@ TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
     m::Obstacle rogue;
     rogue.id("rogue");
     rogue.shape().kind(m::SHAPE_POLYGON);  // no vertices: not a shape
+    rogue.present(true);
     for (int i = 0; i < 3; ++i) obstacle.write(rogue);
     cmd.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
     obstacle.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));

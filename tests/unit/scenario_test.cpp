@@ -92,6 +92,122 @@ TEST(Scenario, MovingObstaclesAndTargetsFollowTheirPaths) {
 // lines duplicated, swapped, dropped; truncation), fixed seed: the loader never crashes and
 // never throws anything but a ScenarioError that names the file (and, for content, line and
 // column).
+const std::string kV1 = kHead +
+                        "obstacles:\n"
+                        "  - {id: door, rect: [2, 0, 2.5, 1]}\n"
+                        "  - {id: v, rect: [4, 2, 4.5, 3], present: false}\n"
+                        "  - {id: box, rect: [1, 3, 1.5, 3.5], path: [[2, 3.2]], speed: 1}\n"
+                        "robots:\n"
+                        "  - {id: r1, start: [0.5, 0.5], target: g}\n"
+                        "  - {id: r2, start: [5, 3], target: g}\n";
+
+TEST(Scenario, EventsSuccessCriteriaAndExpectationsAreRead) {
+  const std::string f = write("v1.yaml", kV1 +
+                                             "events:\n"
+                                             "  - {at: 1.5, open: door}\n"
+                                             "  - {when: {robot: r1, enters: [3, 0, 6, 4]}, add: v}\n"
+                                             "success: {reach: [r1], by: 20, max_collisions: 1}\n"
+                                             "expect:\n"
+                                             "  - {robot: r1, passes: [1.5, 0, 3, 1]}\n"
+                                             "  - {robot: r2, avoids: [0, 0, 1, 1]}\n"
+                                             "  - {robot: r1, path_longer_than: 3}\n"
+                                             "  - {robot: r1, path_shorter_than: 9}\n"
+                                             "  - {robot: r2, reaches: false}\n");
+  const Scenario s = load_scenario(f);
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(*s.events[0].at, 1.5);
+  EXPECT_FALSE(s.events[0].add);  // open = remove
+  EXPECT_EQ(s.events[0].obstacle, "door");
+  EXPECT_EQ(s.events[1].robot, "r1");
+  EXPECT_EQ(s.events[1].enters->x0, 3.0);
+  EXPECT_TRUE(s.events[1].add);
+  EXPECT_EQ(s.events[1].text, "when r1 enters [3, 0, 6, 4]: add v");
+  EXPECT_TRUE(s.obstacles[0].switched && s.obstacles[0].present && s.obstacles[0].dynamic());
+  EXPECT_TRUE(s.obstacles[1].switched && !s.obstacles[1].present);
+  EXPECT_TRUE(s.obstacles[2].dynamic() && !s.obstacles[2].switched);
+  EXPECT_EQ(s.success.reach, SuccessCriteria::Reach::Listed);
+  EXPECT_EQ(s.success.robots, std::vector<std::string>{"r1"});
+  EXPECT_EQ(*s.success.by, 20.0);
+  EXPECT_EQ(s.success.max_collisions, 1);
+  ASSERT_EQ(s.expect.size(), 5u);
+  EXPECT_EQ(s.expect[0].kind, Expectation::Kind::Passes);
+  EXPECT_EQ(s.expect[1].text, "r2 never enters [0, 0, 1, 1]");
+  EXPECT_EQ(s.expect[3].value, 9.0);
+  EXPECT_EQ(s.expect[4].kind, Expectation::Kind::DoesNotReach);
+}
+
+TEST(Scenario, BadEventsCriteriaAndExpectationsNameTheirPlace) {
+  auto err = [&](const std::string& name, const std::string& tail) { return error_of(write(name, kV1 + tail)); };
+  EXPECT_NE(err("e1.yaml", "events:\n  - {at: 1, when: {robot: r1, enters: [0, 0, 1, 1]}, add: v}\n")
+                .find("e1.yaml:13:5: event: give 'at' (a time) or 'when'"),
+            std::string::npos);
+  EXPECT_NE(err("e2.yaml", "events:\n  - {at: 1, add: v, remove: door}\n").find("e2.yaml:13:5: event: expected exactly one of add, remove, open, close"),
+            std::string::npos);
+  EXPECT_NE(err("e3.yaml", "events:\n  - {at: 1, add: wall}\n").find("e3.yaml:13:18: event.add: unknown obstacle 'wall'"),
+            std::string::npos);
+  EXPECT_NE(err("e4.yaml", "events:\n  - {at: 1, remove: box}\n").find("obstacle 'box' moves; events switch static obstacles"),
+            std::string::npos);
+  EXPECT_NE(err("e5.yaml", "events:\n  - {when: {robot: r9, enters: [0, 0, 1, 1]}, add: v}\n")
+                .find("event.when.robot: unknown robot 'r9'; robots: r1, r2"),
+            std::string::npos);
+  EXPECT_NE(err("e6.yaml", "events:\n  - {when: {robot: r1, enters: [2, 0, 1, 1]}, add: v}\n")
+                .find("event.when.enters: expected x0 < x1 and y0 < y1"),
+            std::string::npos);
+  EXPECT_NE(err("e7.yaml", "success: {reach: most}\n").find("e7.yaml:12:18: success.reach 'most': expected all, none or a list of robot ids"),
+            std::string::npos);
+  EXPECT_NE(err("e8.yaml", "expect:\n  - {robot: r1, passes: [0, 0, 1, 1], avoids: [2, 2, 3, 3]}\n")
+                .find("expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches"),
+            std::string::npos);
+  EXPECT_NE(err("e9.yaml", "expect:\n  - {robot: r1, reaches: maybe}\n").find("expect.reaches = maybe: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(error_of(write("e11.yaml", kHead + "obstacles:\n  - {id: wall, rect: [0, 0, 2, 2]}\nrobots:\n  - {id: r1, start: [1, 2.1], target: g, radius: 0.25}\n"))
+                .find("e11.yaml:8:21: robot 'r1': starts inside obstacle 'wall' (its footprint at the start overlaps it)"),
+            std::string::npos);
+  EXPECT_EQ(error_of(write("e12.yaml", kHead + "obstacles:\n  - {id: wall, rect: [0, 0, 2, 2]}\nrobots:\n  - {id: r1, start: [1, 2.3], target: g, radius: 0.25}\n")),
+            "accepted");  // 0.3 m from the wall, radius 0.25
+  EXPECT_NE(err("e10.yaml", "expect:\n  - {robot: r1, crosses: [0, 0, 1, 1]}\n").find("expect: unknown key 'crosses'; allowed:"),
+            std::string::npos);
+}
+
+// The verdict on a run: every success criterion and expectation, each with what was measured.
+TEST(Judge, ChecksCriteriaAndExpectationsAgainstTheRun) {
+  Scenario s = load_scenario(write("j1.yaml", kV1 +
+                                                  "success: {by: 10}\n"
+                                                  "expect:\n"
+                                                  "  - {robot: r1, passes: [1.5, 0, 3, 1]}\n"
+                                                  "  - {robot: r1, avoids: [0, 3, 1, 4]}\n"
+                                                  "  - {robot: r1, path_longer_than: 2.5}\n"
+                                                  "  - {robot: r2, path_shorter_than: 0.5}\n"));
+  RunRecord run;
+  run.trajectories = {{{0, 0.5, 0.5, 0}, {1, 1.5, 0.5, 0}, {2, 2.5, 0.5, 0}, {3, 3.5, 0.5, 0}},  // 3 m through [1.5, 3]
+                      {{0, 5, 3, 0}, {1, 5, 3, 0}}};
+  run.reached_at = {3.0, 8.0};
+  Verdict v = judge(s, run);
+  ASSERT_EQ(v.checks.size(), 7u);  // 2 robots reach, collisions, 4 expectations
+  EXPECT_TRUE(v.success);
+  EXPECT_EQ(v.checks[0].what, "r1 reaches its target by 10 s");
+  EXPECT_EQ(v.checks[0].detail, "reached at 3.00 s");
+  EXPECT_EQ(v.checks[5].detail, "path 3.00 m");
+  run.reached_at[1] = 12.0;  // too late
+  v = judge(s, run);
+  EXPECT_FALSE(v.success);
+  EXPECT_FALSE(v.checks[1].passed);
+  run.reached_at[1] = 8.0;
+  run.collisions = 1;  // default: none allowed
+  EXPECT_FALSE(judge(s, run).success);
+  run.collisions = 0;
+  run.trajectories[0][2] = {2, 0.5, 3.5, 0};  // through the avoided region, not the passed one
+  v = judge(s, run);
+  EXPECT_FALSE(v.checks[4].passed);
+  EXPECT_EQ(v.checks[4].detail, "it did enter");
+  s.success.reach = SuccessCriteria::Reach::None;
+  s.expect.clear();
+  run.reached_at = {-1.0, -1.0};
+  v = judge(s, run);
+  EXPECT_TRUE(v.success);  // a stall scenario: nobody has to arrive
+  EXPECT_EQ(v.checks.size(), 1u);
+}
+
 TEST(Scenario, FuzzedFilesAreRejectedWithAMessageNeverACrash) {
   std::vector<std::string> seeds;
   for (const auto& e : std::filesystem::directory_iterator(BINN_SCENARIOS)) {

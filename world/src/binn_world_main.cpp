@@ -57,7 +57,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   wm.height(sc.height);
   wm.resolution(sc.resolution);
   for (const auto& o : sc.obstacles)
-    if (!o.moving()) wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
+    if (!o.dynamic()) wm.static_obstacles().push_back(std::visit([](const auto& s) { return binn::dds::to_wire(s); }, o.shape));
   // The map and the targets at tick 0 (transient-local: late joiners get them too).
   auto announce = [&] {
     map_w.write(wm);
@@ -81,6 +81,13 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
   binn::world::Simulation sim(sc);
   std::vector<bool> reached(sc.robots.size(), false);
+  std::vector<double> reached_at(sc.robots.size(), -1.0);
+  // Scenario events: each fires once, at its time or when its robot enters its region.
+  std::map<std::string, bool> present;  // switched obstacles
+  for (const auto& o : sc.obstacles)
+    if (o.switched) present[o.id] = o.present;
+  std::vector<bool> fired(sc.events.size(), false);
+  nlohmann::json events_fired = nlohmann::json::array();
   std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
   nlohmann::json collisions = nlohmann::json::array(), lost = nlohmann::json::array(), rejoined = nlohmann::json::array();
   int late = 0;
@@ -142,16 +149,31 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   if (real_time > 0) spdlog::info("world: real-time mode, {}x the wall clock", real_time);
   for (;; ++k) {
     const double t = static_cast<double>(k) * sc.dt;
-    // Moving obstacles and targets of tick k, before its poses and the tick itself.
+    for (std::size_t e = 0; e < sc.events.size(); ++e) {
+      const auto& ev = sc.events[e];
+      if (fired[e]) continue;
+      const bool due = ev.at ? t + 1e-9 >= *ev.at : ev.enters->contains(sim.position(index.at(ev.robot)));
+      if (!due) continue;
+      fired[e] = true;
+      present[ev.obstacle] = ev.add;
+      sim.set_present(ev.obstacle, ev.add);
+      events_fired.push_back({{"event", ev.text}, {"tick", k}, {"time", t}});
+      spdlog::info("world: tick {} (t = {:.2f} s): event {}", k, t, ev.text);
+    }
+    // Dynamic obstacles (moving, switched) and moving targets of tick k, before its poses and
+    // the tick itself.
     for (const auto& o : sc.obstacles) {
-      if (!o.moving()) continue;
-      const auto a = o.motion->at(t), b = o.motion->at(t + sc.dt);
+      if (!o.dynamic()) continue;
       m::Obstacle mo;
       mo.id(o.id);
       mo.tick(k);
       mo.shape(std::visit([](const auto& x) { return binn::dds::to_wire(x); }, o.at(t)));
-      mo.velocity().x((b[0] - a[0]) / sc.dt);
-      mo.velocity().y((b[1] - a[1]) / sc.dt);
+      if (o.moving()) {
+        const auto a = o.motion->at(t), b = o.motion->at(t + sc.dt);
+        mo.velocity().x((b[0] - a[0]) / sc.dt);
+        mo.velocity().y((b[1] - a[1]) / sc.dt);
+      }
+      mo.present(o.moving() || present.at(o.id));
       obst_w.write(mo);
     }
     for (const auto& tg : sc.targets) {
@@ -183,7 +205,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
                                                                     (rb.has_heading() ? 0.0 : rb.radius);
       const bool facing = !rb.has_heading() ||
                           std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
-      if (near && facing) reached[i] = true;
+      if (near && facing && !reached[i]) reached[i] = true, reached_at[i] = t;
     }
     const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
     if (done == n || t >= sc.max_time || g_stop) break;
@@ -248,7 +270,23 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     }
   }
   const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
-  const bool success = done == n && collisions.empty();
+  binn::world::RunRecord record;
+  for (const auto& tr : traj) {
+    record.trajectories.emplace_back();
+    for (const auto& q : tr) record.trajectories.back().push_back({q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>()});
+  }
+  record.reached_at = reached_at;
+  record.collisions = collisions.size();
+  const auto verdict = binn::world::judge(sc, record);
+  const bool success = verdict.success;
+  nlohmann::json checks = nlohmann::json::array();
+  std::string failed;
+  for (const auto& c : verdict.checks) {
+    checks.push_back({{"check", c.what}, {"passed", c.passed}, {"measured", c.detail}});
+    if (c.passed) spdlog::info("world: check passed: {} ({})", c.what, c.detail);
+    else spdlog::warn("world: check FAILED: {} ({})", c.what, c.detail);
+    if (!c.passed) failed += (failed.empty() ? "" : "; ") + c.what + " (" + c.detail + ")";
+  }
   m::RunSummary s;
   s.scenario(sc.name);
   s.ticks(k);
@@ -257,9 +295,11 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     if (reached[i]) s.reached().push_back(sc.robots[i].id);
   s.collisions(static_cast<std::uint32_t>(collisions.size()));
   s.success(success);
-  s.detail(success ? "every robot reached its target without collision"
-                   : std::to_string(done) + "/" + std::to_string(n) + " reached, " +
-                         std::to_string(collisions.size()) + " collision(s)");
+  const std::string tally = std::to_string(done) + "/" + std::to_string(n) + " reached, " +
+                            std::to_string(collisions.size()) + " collision(s)";
+  s.detail(success ? (done == n && collisions.empty() ? std::string("every robot reached its target without collision")
+                                                      : tally + "; every check passed")
+                   : tally + "; failed: " + failed);
   sum_w.write(s);
   spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
   if (!out_dir.empty()) {
@@ -274,6 +314,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
     j["trajectories"] = robots;
+    j["checks"] = checks;
+    j["events"] = events_fired;
     std::ofstream(out_dir + "/summary.json") << j.dump(2) << "\n";
   }
   // Every collision event and the summary reach the readers before this writer goes away

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -39,6 +40,13 @@ struct Ctx {
     if (!std::isfinite(v) || v < lo || v > hi)
       fail(n, what + " = " + n.as<std::string>() + ": expected a number in [" + fmt(lo) + ", " + fmt(hi) + "]");
     return v;
+  }
+  bool boolean(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, what + ": expected true or false");
+    const auto v = n.as<std::string>();
+    if (v == "true") return true;
+    if (v == "false") return false;
+    fail(n, what + " = " + v + ": expected true or false");
   }
   std::string text(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, what + ": expected a string");
@@ -87,6 +95,71 @@ lattice::Vec2 ScenarioTarget::position(double t) const {
   return {p[0], p[1]};
 }
 
+std::string Region::str() const {
+  char b[128];
+  std::snprintf(b, sizeof b, "[%g, %g, %g, %g]", x0, y0, x1, y1);
+  return b;
+}
+
+Verdict judge(const Scenario& s, const RunRecord& run) {
+  Verdict v;
+  auto idx = [&](const std::string& id) {
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+      if (s.robots[i].id == id) return i;
+    return s.robots.size();
+  };
+  auto reached = [&](std::size_t i) {
+    const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
+    return t >= 0.0 && (!s.success.by || t <= *s.success.by);
+  };
+  auto time_of = [&](std::size_t i) {
+    const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
+    char b[64];
+    if (t < 0) return std::string("never reached");
+    std::snprintf(b, sizeof b, "reached at %.2f s", t);
+    return std::string(b);
+  };
+  const std::string by = s.success.by ? " by " + Ctx::fmt(*s.success.by) + " s" : "";
+  switch (s.success.reach) {
+    case SuccessCriteria::Reach::All:
+      for (std::size_t i = 0; i < s.robots.size(); ++i)
+        v.checks.push_back({s.robots[i].id + " reaches its target" + by, reached(i), time_of(i)});
+      break;
+    case SuccessCriteria::Reach::Listed:
+      for (const auto& id : s.success.robots)
+        v.checks.push_back({id + " reaches its target" + by, reached(idx(id)), time_of(idx(id))});
+      break;
+    case SuccessCriteria::Reach::None: break;
+  }
+  v.checks.push_back({"at most " + std::to_string(s.success.max_collisions) + " collision(s)",
+                      run.collisions <= static_cast<std::size_t>(s.success.max_collisions),
+                      std::to_string(run.collisions) + " collision(s)"});
+  for (const auto& x : s.expect) {
+    const std::size_t i = idx(x.robot);
+    const auto& tr = i < run.trajectories.size() ? run.trajectories[i] : std::vector<std::array<double, 4>>{};
+    double length = 0.0;
+    bool inside = false;
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      if (k) length += std::hypot(tr[k][1] - tr[k - 1][1], tr[k][2] - tr[k - 1][2]);
+      inside = inside || x.region.contains({tr[k][1], tr[k][2]});
+    }
+    char len[64];
+    std::snprintf(len, sizeof len, "path %.2f m", length);
+    Check ch{x.text, false, ""};
+    switch (x.kind) {
+      case Expectation::Kind::Passes: ch.passed = inside, ch.detail = inside ? "it did" : "it never did"; break;
+      case Expectation::Kind::Avoids: ch.passed = !inside, ch.detail = inside ? "it did enter" : "it never did"; break;
+      case Expectation::Kind::PathLongerThan: ch.passed = length > x.value, ch.detail = len; break;
+      case Expectation::Kind::PathShorterThan: ch.passed = length < x.value, ch.detail = len; break;
+      case Expectation::Kind::Reaches: ch.passed = i < run.reached_at.size() && run.reached_at[i] >= 0, ch.detail = time_of(i); break;
+      case Expectation::Kind::DoesNotReach: ch.passed = !(i < run.reached_at.size() && run.reached_at[i] >= 0), ch.detail = time_of(i); break;
+    }
+    v.checks.push_back(ch);
+  }
+  v.success = std::all_of(v.checks.begin(), v.checks.end(), [](const Check& c) { return c.passed; });
+  return v;
+}
+
 const ScenarioRobot& Scenario::robot(const std::string& id) const {
   for (const auto& r : robots)
     if (r.id == id) return r;
@@ -114,6 +187,7 @@ double reach(const ScenarioRobot& r) {
 namespace {
 
 Scenario parse_scenario(const std::string& file, const YAML::Node& root);
+void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s);
 
 }  // namespace
 
@@ -141,7 +215,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   const Ctx c{file};
   Scenario s;
   s.file = file;
-  c.keys(root, "scenario", {"name", "world", "time", "obstacles", "targets", "robots"});
+  c.keys(root, "scenario", {"name", "world", "time", "obstacles", "targets", "robots", "events", "success", "expect"});
   s.name = c.text(c.required(root, "name", "scenario"), "name");
   const auto w = c.required(root, "world", "scenario");
   c.keys(w, "world", {"width", "height", "resolution"});
@@ -188,7 +262,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) c.fail(root["obstacles"], "obstacles: expected a list");
     for (const auto& o : root["obstacles"]) {
-      c.keys(o, "obstacle", {"id", "rect", "circle", "path", "speed", "delay", "mode"});
+      c.keys(o, "obstacle", {"id", "rect", "circle", "path", "speed", "delay", "mode", "present"});
       ScenarioObstacle so;
       so.id = c.text(c.required(o, "id", "obstacle"), "obstacle.id");
       unique(o["id"], so.id);
@@ -205,6 +279,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
         c.fail(o, "obstacle '" + so.id + "': expected rect or circle");
       }
       so.motion = motion(o, "obstacle '" + so.id + "'", so.centre());
+      if (o["present"]) {
+        so.present = c.boolean(o["present"], "obstacle.present");
+        so.switched = !so.present;
+      }
       s.obstacles.push_back(so);
     }
   }
@@ -280,7 +358,143 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       c.fail(r["start"], "robot '" + sr.id + "': start is outside the world");
     s.robots.push_back(sr);
   }
+  parse_v1_extras(c, root, s);
   return s;
+}
+
+// Whether two convex shapes overlap (touching is not overlapping): separating axes for two
+// polygons; for a circle, the distance from its centre to the polygon.
+bool overlap(const lattice::Polygon& a, const lattice::Obstacle& o) {
+  auto inside = [](const lattice::Polygon& p, lattice::Vec2 q) {
+    for (std::size_t i = 0; i < p.v.size(); ++i) {
+      const auto u = p.v[i], w = p.v[(i + 1) % p.v.size()];
+      if ((w.x - u.x) * (q.y - u.y) - (w.y - u.y) * (q.x - u.x) < 0) return false;
+    }
+    return true;
+  };
+  if (const auto* c = std::get_if<lattice::Circle>(&o)) {
+    if (inside(a, c->c)) return true;
+    for (std::size_t i = 0; i < a.v.size(); ++i)
+      if (lattice::segment_distance(c->c, a.v[i], a.v[(i + 1) % a.v.size()]) < c->r - 1e-9) return true;
+    return false;
+  }
+  const auto& b = std::get<lattice::Polygon>(o);
+  for (const auto* p : {&a, &b})
+    for (std::size_t i = 0; i < p->v.size(); ++i) {
+      const auto u = p->v[i], w = p->v[(i + 1) % p->v.size()];
+      const double nx = -(w.y - u.y), ny = w.x - u.x;
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& q : a.v) amin = std::min(amin, nx * q.x + ny * q.y), amax = std::max(amax, nx * q.x + ny * q.y);
+      for (const auto& q : b.v) bmin = std::min(bmin, nx * q.x + ny * q.y), bmax = std::max(bmax, nx * q.x + ny * q.y);
+      const double eps = 1e-9 * std::hypot(nx, ny);
+      if (amax <= bmin + eps || bmax <= amin + eps) return false;
+    }
+  return true;
+}
+
+void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
+  // A robot may not start inside an obstacle that is there at time 0.
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    const auto body = lattice::convex_hull(lattice::placed(footprint(r), r.start.x, r.start.y, r.start_heading).v);
+    for (const auto& o : s.obstacles)
+      if (o.present && overlap(body, o.at(0.0)))
+        c.fail(root["robots"][i]["start"], "robot '" + r.id + "': starts inside obstacle '" + o.id +
+                                               "' (its footprint at the start overlaps it); expected a free start");
+  }
+  auto robot_id = [&](const YAML::Node& n, const std::string& what) {
+    const auto id = c.text(n, what);
+    std::string all;
+    for (const auto& r : s.robots) {
+      if (r.id == id) return id;
+      all += (all.empty() ? "" : ", ") + r.id;
+    }
+    c.fail(n, what + ": unknown robot '" + id + "'; robots: " + all);
+  };
+  auto region = [&](const YAML::Node& n, const std::string& what) {
+    const auto v = c.numbers(n, what + " [x0, y0, x1, y1]", 4);
+    if (!(v[0] < v[2] && v[1] < v[3])) c.fail(n, what + ": expected x0 < x1 and y0 < y1");
+    return Region{v[0], v[1], v[2], v[3]};
+  };
+  if (root["events"]) {
+    if (!root["events"].IsSequence()) c.fail(root["events"], "events: expected a list");
+    for (const auto& e : root["events"]) {
+      c.keys(e, "event", {"at", "when", "add", "remove", "open", "close"});
+      ScenarioEvent ev;
+      if (e["at"] && e["when"]) c.fail(e, "event: give 'at' (a time) or 'when' (a robot entering a region), not both");
+      if (e["at"]) {
+        ev.at = c.number(e["at"], "event.at (s)", 0, 1e6);
+        ev.text = "at " + Ctx::fmt(*ev.at) + " s";
+      } else if (e["when"]) {
+        const auto w = e["when"];
+        c.keys(w, "event.when", {"robot", "enters"});
+        ev.robot = robot_id(c.required(w, "robot", "event.when"), "event.when.robot");
+        ev.enters = region(c.required(w, "enters", "event.when"), "event.when.enters");
+        ev.text = "when " + ev.robot + " enters " + ev.enters->str();
+      } else {
+        c.fail(e, "event: missing 'at' (a time, s) or 'when' ({robot, enters: [x0, y0, x1, y1]})");
+      }
+      int actions = 0;
+      for (const char* k : {"add", "remove", "open", "close"}) {
+        if (!e[k]) continue;
+        ++actions;
+        ev.add = std::string(k) == "add" || std::string(k) == "close";
+        ev.obstacle = c.text(e[k], std::string("event.") + k);
+        auto it = std::find_if(s.obstacles.begin(), s.obstacles.end(), [&](const auto& o) { return o.id == ev.obstacle; });
+        if (it == s.obstacles.end()) c.fail(e[k], std::string("event.") + k + ": unknown obstacle '" + ev.obstacle + "'");
+        if (it->moving()) c.fail(e[k], std::string("event.") + k + ": obstacle '" + ev.obstacle + "' moves; events switch static obstacles");
+        it->switched = true;
+        ev.text += std::string(": ") + k + " " + ev.obstacle;
+      }
+      if (actions != 1) c.fail(e, "event: expected exactly one of add, remove, open, close (an obstacle id)");
+      s.events.push_back(ev);
+    }
+  }
+  if (root["success"]) {
+    const auto n = root["success"];
+    c.keys(n, "success", {"reach", "by", "max_collisions"});
+    if (n["reach"]) {
+      const auto r = n["reach"];
+      if (r.IsSequence()) {
+        s.success.reach = SuccessCriteria::Reach::Listed;
+        for (const auto& id : r) s.success.robots.push_back(robot_id(id, "success.reach"));
+      } else {
+        const auto v = c.text(r, "success.reach");
+        if (v == "all") s.success.reach = SuccessCriteria::Reach::All;
+        else if (v == "none") s.success.reach = SuccessCriteria::Reach::None;
+        else c.fail(r, "success.reach '" + v + "': expected all, none or a list of robot ids");
+      }
+    }
+    if (n["by"]) s.success.by = c.number(n["by"], "success.by (s)", 0, 1e6);
+    if (n["max_collisions"]) s.success.max_collisions = static_cast<int>(c.number(n["max_collisions"], "success.max_collisions", 0, 1e6));
+  }
+  if (root["expect"]) {
+    if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
+    for (const auto& e : root["expect"]) {
+      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches"});
+      Expectation x;
+      x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
+      int claims = 0;
+      if (e["passes"]) ++claims, x.kind = Expectation::Kind::Passes, x.region = region(e["passes"], "expect.passes"),
+                       x.text = x.robot + " passes through " + x.region.str();
+      if (e["avoids"]) ++claims, x.kind = Expectation::Kind::Avoids, x.region = region(e["avoids"], "expect.avoids"),
+                       x.text = x.robot + " never enters " + x.region.str();
+      if (e["path_longer_than"]) ++claims, x.kind = Expectation::Kind::PathLongerThan,
+                                 x.value = c.number(e["path_longer_than"], "expect.path_longer_than (m)", 0, 1e9),
+                                 x.text = x.robot + "'s path is longer than " + Ctx::fmt(x.value) + " m";
+      if (e["path_shorter_than"]) ++claims, x.kind = Expectation::Kind::PathShorterThan,
+                                  x.value = c.number(e["path_shorter_than"], "expect.path_shorter_than (m)", 0, 1e9),
+                                  x.text = x.robot + "'s path is shorter than " + Ctx::fmt(x.value) + " m";
+      if (e["reaches"]) {
+        ++claims;
+        x.kind = c.boolean(e["reaches"], "expect.reaches") ? Expectation::Kind::Reaches : Expectation::Kind::DoesNotReach;
+        x.text = x.robot + (x.kind == Expectation::Kind::Reaches ? " reaches " : " does not reach ") + "its target";
+      }
+      if (claims != 1)
+        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches");
+      s.expect.push_back(x);
+    }
+  }
 }
 
 }  // namespace

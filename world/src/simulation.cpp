@@ -50,6 +50,11 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
       kd.position = v2(at.x, at.y);
       body = world_.CreateBody(&kd);
       movers_.push_back({&o, body});
+    } else if (o.switched) {
+      b2BodyDef sd1;
+      body = world_.CreateBody(&sd1);
+      body->SetEnabled(o.present);
+      switched_.push_back({&o, body});
     }
     b2FixtureDef fd;
     fd.userData.pointer = names_.size();
@@ -140,6 +145,11 @@ std::vector<Contact> Simulation::step(double dt) {
   world_.Step(static_cast<float>(dt), 8, 3);
   t_ += dt;
   return pending_;
+}
+
+void Simulation::set_present(const std::string& id, bool present) {
+  for (auto& m : switched_)
+    if (m.obstacle->id == id) m.body->SetEnabled(present);
 }
 
 void Simulation::BeginContact(b2Contact* contact) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <array>
 #include <optional>
 
 #include "binn/lattice/cspace.hpp"
@@ -30,7 +31,11 @@ struct ScenarioObstacle {
   std::string id;
   lattice::Obstacle shape;         ///< at time 0
   std::optional<Motion> motion;    ///< moving obstacles: the path of the shape's centre
+  bool present{true};              ///< at time 0 (`present: false`: it appears by an event)
+  bool switched{false};            ///< an event adds or removes it (or it starts absent)
   bool moving() const { return motion.has_value(); }
+  /// Not on the static map: published every tick on binn/world/obstacles (with its presence).
+  bool dynamic() const { return moving() || switched; }
   lattice::Vec2 centre() const;    ///< of the shape at time 0
   lattice::Obstacle at(double t) const;  ///< the shape at time t
 };
@@ -61,6 +66,42 @@ struct ScenarioRobot {
   lattice::ModelParams model{};
 };
 
+/// An axis-aligned region [x0, x1] × [y0, y1], metres.
+struct Region {
+  double x0{0}, y0{0}, x1{0}, y1{0};
+  bool contains(const lattice::Vec2& p) const { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
+  std::string str() const;  ///< "[x0, y0, x1, y1]"
+};
+
+/// `events`: at a time, or when a robot's base point enters a region, an obstacle is added
+/// or removed (a door closes or opens). Each event fires once.
+struct ScenarioEvent {
+  std::optional<double> at;        ///< s
+  std::string robot;               ///< with `enters`
+  std::optional<Region> enters;
+  bool add{true};                  ///< add / close: true; remove / open: false
+  std::string obstacle;
+  std::string text;                ///< as written, e.g. "at 2 s: open door"
+};
+
+/// `success`: who must reach their target (all, none, or the ids listed), by when, and the
+/// most collisions allowed. Default: every robot, by time.max, no collision.
+struct SuccessCriteria {
+  enum class Reach { All, None, Listed } reach{Reach::All};
+  std::vector<std::string> robots;  ///< Listed
+  std::optional<double> by;         ///< s
+  int max_collisions{0};
+};
+
+/// `expect`: claims about one robot's run, checked by the world at the end.
+struct Expectation {
+  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach } kind{Kind::Passes};
+  std::string robot;
+  Region region;      ///< passes, avoids
+  double value{0.0};  ///< path_longer_than, path_shorter_than (m)
+  std::string text;   ///< as written, e.g. "r1 passes [0, 0, 4, 4]"
+};
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -69,6 +110,9 @@ struct Scenario {
   std::vector<ScenarioObstacle> obstacles;
   std::vector<ScenarioTarget> targets;
   std::vector<ScenarioRobot> robots;
+  std::vector<ScenarioEvent> events;
+  SuccessCriteria success;
+  std::vector<Expectation> expect;
 
   const ScenarioRobot& robot(const std::string& id) const;
   const ScenarioTarget& target(const std::string& id) const;
@@ -82,5 +126,27 @@ double reach(const ScenarioRobot& r);
 
 /// @throws ScenarioError naming the file, line, column and what was expected.
 Scenario load_scenario(const std::string& file);
+
+/// What a run did, for the verdict: per robot its samples (t, x, y, heading) and the time it
+/// reached its target (negative: never), and the number of collisions.
+struct RunRecord {
+  std::vector<std::vector<std::array<double, 4>>> trajectories;
+  std::vector<double> reached_at;
+  std::size_t collisions{0};
+};
+
+struct Check {
+  std::string what;
+  bool passed{false};
+  std::string detail;  ///< what was measured
+};
+
+struct Verdict {
+  bool success{false};
+  std::vector<Check> checks;  ///< the success criteria first, then every expectation
+};
+
+/// The scenario's success criteria and expectations against a run.
+Verdict judge(const Scenario& s, const RunRecord& run);
 
 }  // namespace binn::world

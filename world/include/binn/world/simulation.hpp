@@ -32,6 +32,8 @@ class Simulation : public b2ContactListener {
     goal_[i] = p;
     goal_heading_[i] = heading;
   }
+  /// Scenario event: obstacle `id` (a switched one) there or not from now on.
+  void set_present(const std::string& id, bool present);
   /// One step of dt; returns the contacts that began during it.
   std::vector<Contact> step(double dt);
 
@@ -50,6 +52,7 @@ class Simulation : public b2ContactListener {
     b2Body* body;
   };
   std::vector<Mover> movers_;  // moving obstacles: kinematic bodies
+  std::vector<Mover> switched_;  // obstacles switched by events: a static body each, enabled when present
   struct Primitive {           // a car's motion primitive under way
     double dir{0}, curvature{0}, left{0};  // ±1, signed 1/m, arc length still to drive (m)
   };
