@@ -97,7 +97,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, lat::Polygon> footprints;      // peers' footprints from their states
   std::optional<lat::Cell> target_cell;
   std::optional<m::Target> my_target;                  // latest sample of this robot's target
-  const bool target_moves = sc.target(me.target).moving();
+  const bool target_moves = sc.target(me.target).dynamic();  // published every tick
   std::map<std::string, m::Obstacle> moving;           // latest sample of every moving obstacle
   std::map<std::string, int> obstacle_ids;             // moving obstacle -> its obstacle in the C-space
   std::set<std::string> bad_shapes;
@@ -234,6 +234,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     if (target_cell) {
       const std::vector<lat::Cell> tc{*target_cell};
       planner.set_targets(tc);
+    } else {
+      planner.set_targets({});  // the target left the workspace: its excitation goes with it
     }
     planner.integrate(tick.dt(), 0.01);
     m::Command cmd;

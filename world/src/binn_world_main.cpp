@@ -177,7 +177,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       obst_w.write(mo);
     }
     for (const auto& tg : sc.targets) {
-      if (!tg.moving()) continue;
+      if (!tg.dynamic()) continue;
       const auto q = tg.position(t);
       m::Target mt;
       mt.id(tg.id);
@@ -185,7 +185,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       mt.pose().x(q.x);
       mt.pose().y(q.y);
       mt.pose().theta(tg.heading);
-      mt.present(true);
+      mt.present(tg.present(t));
       target_w.write(mt);
     }
     for (std::size_t i = 0; i < sc.robots.size(); ++i) {
@@ -205,7 +205,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
                                                                     (rb.has_heading() ? 0.0 : rb.radius);
       const bool facing = !rb.has_heading() ||
                           std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
-      if (near && facing && !reached[i]) reached[i] = true, reached_at[i] = t;
+      if (near && facing && tg.present(t) && !reached[i]) reached[i] = true, reached_at[i] = t;
     }
     const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
     if (done == n || t >= sc.max_time || g_stop) break;

@@ -153,6 +153,11 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
       case Expectation::Kind::PathShorterThan: ch.passed = length < x.value, ch.detail = len; break;
       case Expectation::Kind::Reaches: ch.passed = i < run.reached_at.size() && run.reached_at[i] >= 0, ch.detail = time_of(i); break;
       case Expectation::Kind::DoesNotReach: ch.passed = !(i < run.reached_at.size() && run.reached_at[i] >= 0), ch.detail = time_of(i); break;
+      case Expectation::Kind::ReachesWithin: {
+        const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
+        ch.passed = t >= x.value && t <= x.value2, ch.detail = time_of(i);
+        break;
+      }
     }
     v.checks.push_back(ch);
   }
@@ -288,7 +293,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   }
   if (!root["targets"] || !root["targets"].IsSequence()) c.fail(root, "scenario: missing 'targets' (a list)");
   for (const auto& t : root["targets"]) {
-    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode"});
+    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode", "until"});
     ScenarioTarget st;
     st.id = c.text(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
@@ -297,13 +302,14 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     st.at = {v[0], v[1]};
     if (v.size() == 3) st.heading = v[2] * std::numbers::pi / 180.0;
     st.motion = motion(t, "target '" + st.id + "'", st.at);
+    if (t["until"]) st.until = c.number(t["until"], "target.until (s)", 0, 1e6);
     s.targets.push_back(st);
   }
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
     c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "peer_horizon", "model"});
+                        "grid_speed", "peer_horizon", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
@@ -338,10 +344,14 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     for (const auto& t : s.targets) found = found || t.id == sr.target;
     if (!found) c.fail(r["target"], "robot '" + sr.id + "': unknown target '" + sr.target + "'");
     if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
+    if (r["grid_speed"]) {
+      sr.grid_speed = c.boolean(r["grid_speed"], "robot.grid_speed");
+      if (sr.grid_speed && sr.kind != "point") c.fail(r["grid_speed"], "robot '" + sr.id + "': grid_speed is for point robots");
+    }
     if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
     if (r["model"]) {
       const auto m = r["model"];
-      c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu"});
+      c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "allow_supercritical"});
       try {
         if (m["name"]) sr.model.model = lattice::model_from_string(c.text(m["name"], "model.name"));
         if (m["A"]) sr.model.A = c.number(m["A"], "model.A", 1e-6, 1e6);
@@ -349,6 +359,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
         if (m["D"]) sr.model.D = c.number(m["D"], "model.D", 1e-6, 1e6);
         if (m["E"]) sr.model.E = c.number(m["E"], "model.E", 1e-6, 1e9);
         if (m["mu"]) sr.model.mu = c.number(m["mu"], "model.mu", 1e-6, 1e6);
+        if (m["beta"]) sr.model.beta = c.number(m["beta"], "model.beta", 0, 1);
+        if (m["sigma"]) sr.model.sigma = c.number(m["sigma"], "model.sigma", -10, 0);
+        if (m["gamma"]) sr.model.gamma = c.number(m["gamma"], "model.gamma", 1e-6, 1);
+        if (m["allow_supercritical"]) sr.model.allow_supercritical = c.boolean(m["allow_supercritical"], "model.allow_supercritical");
         sr.model.validate();
       } catch (const lattice::ParameterError& e) {
         c.fail(m, std::string("robot '") + sr.id + "': " + e.what());
@@ -471,7 +485,7 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
   if (root["expect"]) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
     for (const auto& e : root["expect"]) {
-      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches"});
+      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within"});
       Expectation x;
       x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
       int claims = 0;
@@ -490,8 +504,15 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         x.kind = c.boolean(e["reaches"], "expect.reaches") ? Expectation::Kind::Reaches : Expectation::Kind::DoesNotReach;
         x.text = x.robot + (x.kind == Expectation::Kind::Reaches ? " reaches " : " does not reach ") + "its target";
       }
+      if (e["reaches_within"]) {
+        ++claims;
+        const auto w = c.numbers(e["reaches_within"], "expect.reaches_within [from, to] (s)", 2);
+        if (!(w[0] <= w[1])) c.fail(e["reaches_within"], "expect.reaches_within: expected from <= to");
+        x.kind = Expectation::Kind::ReachesWithin, x.value = w[0], x.value2 = w[1];
+        x.text = x.robot + " reaches its target between " + Ctx::fmt(w[0]) + " and " + Ctx::fmt(w[1]) + " s";
+      }
       if (claims != 1)
-        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches");
+        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within");
       s.expect.push_back(x);
     }
   }

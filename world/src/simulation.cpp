@@ -128,7 +128,11 @@ std::vector<Contact> Simulation::step(double dt) {
       bodies_[i]->SetAngularVelocity(static_cast<float>(pr.dir * v * pr.curvature));
       continue;
     }
-    const double v = std::min(r.speed, d / dt);  // arrive, do not overshoot
+    // grid_speed: `speed` counts lattice steps per second, a diagonal one as one (the thesis'
+    // blocks/min): the Euclidean speed is scaled by d / max(|dx|, |dy|), up to √2.
+    const double cheb = std::max(std::abs(dx), std::abs(dy));
+    const double speed = r.grid_speed && cheb > 1e-9 ? r.speed * d / cheb : r.speed;
+    const double v = std::min(speed, d / dt);  // arrive, do not overshoot
     bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
     if (r.kind == "holonomic") {
       const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * std::numbers::pi);

@@ -45,7 +45,11 @@ struct ScenarioTarget {
   lattice::Vec2 at;
   double heading{0.0};  ///< radians (holonomic robots must arrive facing it); `at: [x, y, deg]`
   std::optional<Motion> motion;  ///< targets on a route
+  std::optional<double> until;   ///< s: it leaves the workspace then (`until`)
   bool moving() const { return motion.has_value(); }
+  /// Published every tick (with its presence): moving, or leaving at `until`.
+  bool dynamic() const { return moving() || until.has_value(); }
+  bool present(double t) const { return !until || t < *until; }
   lattice::Vec2 position(double t) const;
 };
 
@@ -62,6 +66,7 @@ struct ScenarioRobot {
   double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
   std::string target;
   double speed{1.0};  ///< m/s
+  bool grid_speed{false};  ///< speed in lattice steps (cells) per second, a diagonal step as one (the thesis' blocks/min)
   double peer_horizon{2.0};  ///< m: peers nearer than this are obstacles in the robot's lattice
   lattice::ModelParams model{};
 };
@@ -95,10 +100,11 @@ struct SuccessCriteria {
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
 struct Expectation {
-  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach } kind{Kind::Passes};
+  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin } kind{Kind::Passes};
   std::string robot;
   Region region;      ///< passes, avoids
-  double value{0.0};  ///< path_longer_than, path_shorter_than (m)
+  double value{0.0};  ///< path_longer_than, path_shorter_than (m); reaches_within: from (s)
+  double value2{0.0}; ///< reaches_within: to (s)
   std::string text;   ///< as written, e.g. "r1 passes [0, 0, 4, 4]"
 };
 
