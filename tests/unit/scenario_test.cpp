@@ -117,7 +117,7 @@ TEST(Scenario, EventsSuccessCriteriaAndExpectationsAreRead) {
   ASSERT_EQ(s.events.size(), 2u);
   EXPECT_EQ(*s.events[0].at, 1.5);
   EXPECT_FALSE(s.events[0].add);  // open = remove
-  EXPECT_EQ(s.events[0].obstacle, "door");
+  EXPECT_EQ(s.events[0].obstacles, std::vector<std::string>{"door"});
   EXPECT_EQ(s.events[1].robot, "r1");
   EXPECT_EQ(s.events[1].enters->x0, 3.0);
   EXPECT_TRUE(s.events[1].add);

@@ -155,8 +155,10 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       const bool due = ev.at ? t + 1e-9 >= *ev.at : ev.enters->contains(sim.position(index.at(ev.robot)));
       if (!due) continue;
       fired[e] = true;
-      present[ev.obstacle] = ev.add;
-      sim.set_present(ev.obstacle, ev.add);
+      for (const auto& id : ev.obstacles) {
+        present[id] = ev.add;
+        sim.set_present(id, ev.add);
+      }
       events_fired.push_back({{"event", ev.text}, {"tick", k}, {"time", t}});
       spdlog::info("world: tick {} (t = {:.2f} s): event {}", k, t, ev.text);
     }

@@ -267,12 +267,28 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) c.fail(root["obstacles"], "obstacles: expected a list");
     for (const auto& o : root["obstacles"]) {
-      c.keys(o, "obstacle", {"id", "rect", "circle", "path", "speed", "delay", "mode", "present"});
+      c.keys(o, "obstacle", {"id", "rect", "circle", "polygon", "cell", "path", "speed", "delay", "mode", "present"});
       ScenarioObstacle so;
       so.id = c.text(c.required(o, "id", "obstacle"), "obstacle.id");
       unique(o["id"], so.id);
-      if (o["rect"] && o["circle"]) c.fail(o, "obstacle '" + so.id + "': give rect or circle, not both");
-      if (o["rect"]) {
+      if ((o["rect"] ? 1 : 0) + (o["circle"] ? 1 : 0) + (o["polygon"] ? 1 : 0) + (o["cell"] ? 1 : 0) > 1)
+        c.fail(o, "obstacle '" + so.id + "': give one of rect, circle, polygon, cell");
+      if (o["polygon"]) {
+        const auto pn = o["polygon"];
+        if (!pn.IsSequence() || pn.size() < 3) c.fail(pn, "obstacle.polygon: expected a list of at least 3 [x, y] vertices");
+        std::vector<lattice::Vec2> v;
+        for (const auto& q : pn) {
+          const auto xy = c.numbers(q, "obstacle.polygon vertex [x, y]", 2);
+          v.push_back({xy[0], xy[1]});
+        }
+        lattice::Polygon hull = lattice::convex_hull(v);
+        if (hull.v.size() != v.size()) c.fail(pn, "obstacle.polygon: expected a convex polygon without repeated or collinear vertices");
+        so.shape = hull;
+      } else if (o["cell"]) {
+        const auto ij = c.numbers(o["cell"], "obstacle.cell [i, j] (lattice cell, centred on (i, j) x resolution)", 2);
+        if (ij[0] != std::floor(ij[0]) || ij[1] != std::floor(ij[1])) c.fail(o["cell"], "obstacle.cell: expected whole cell indices");
+        so.shape = lattice::cell_square(static_cast<int>(ij[0]), static_cast<int>(ij[1]), s.resolution, s.resolution);
+      } else if (o["rect"]) {
         const auto v = c.numbers(o["rect"], "obstacle.rect [x0, y0, x1, y1]", 4);
         if (!(v[0] < v[2] && v[1] < v[3])) c.fail(o["rect"], "obstacle.rect: expected x0 < x1 and y0 < y1");
         so.shape = lattice::rectangle(v[0], v[1], v[2], v[3]);
@@ -281,7 +297,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
         if (!(v[2] > 0)) c.fail(o["circle"], "obstacle.circle: expected a radius > 0");
         so.shape = lattice::Circle{{v[0], v[1]}, v[2]};
       } else {
-        c.fail(o, "obstacle '" + so.id + "': expected rect or circle");
+        c.fail(o, "obstacle '" + so.id + "': expected rect, circle, polygon or cell");
       }
       so.motion = motion(o, "obstacle '" + so.id + "'", so.centre());
       if (o["present"]) {
@@ -453,12 +469,23 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         if (!e[k]) continue;
         ++actions;
         ev.add = std::string(k) == "add" || std::string(k) == "close";
-        ev.obstacle = c.text(e[k], std::string("event.") + k);
-        auto it = std::find_if(s.obstacles.begin(), s.obstacles.end(), [&](const auto& o) { return o.id == ev.obstacle; });
-        if (it == s.obstacles.end()) c.fail(e[k], std::string("event.") + k + ": unknown obstacle '" + ev.obstacle + "'");
-        if (it->moving()) c.fail(e[k], std::string("event.") + k + ": obstacle '" + ev.obstacle + "' moves; events switch static obstacles");
-        it->switched = true;
-        ev.text += std::string(": ") + k + " " + ev.obstacle;
+        std::vector<YAML::Node> items;
+        if (e[k].IsSequence()) {
+          if (e[k].size() == 0) c.fail(e[k], std::string("event.") + k + ": expected an obstacle id or a non-empty list of them");
+          for (const auto& x : e[k]) items.push_back(x);
+        } else {
+          items.push_back(e[k]);
+        }
+        ev.text += std::string(": ") + k;
+        for (const auto& item : items) {
+          const auto oid = c.text(item, std::string("event.") + k);
+          auto it = std::find_if(s.obstacles.begin(), s.obstacles.end(), [&](const auto& o) { return o.id == oid; });
+          if (it == s.obstacles.end()) c.fail(item, std::string("event.") + k + ": unknown obstacle '" + oid + "'");
+          if (it->moving()) c.fail(item, std::string("event.") + k + ": obstacle '" + oid + "' moves; events switch static obstacles");
+          it->switched = true;
+          ev.obstacles.push_back(oid);
+          ev.text += " " + oid;
+        }
       }
       if (actions != 1) c.fail(e, "event: expected exactly one of add, remove, open, close (an obstacle id)");
       s.events.push_back(ev);

@@ -85,7 +85,7 @@ struct ScenarioEvent {
   std::string robot;               ///< with `enters`
   std::optional<Region> enters;
   bool add{true};                  ///< add / close: true; remove / open: false
-  std::string obstacle;
+  std::vector<std::string> obstacles;  ///< one id or a list
   std::string text;                ///< as written, e.g. "at 2 s: open door"
 };
 
