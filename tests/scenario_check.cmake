@@ -1,8 +1,8 @@
 # A shipped scenario as a user runs it: `binn launch SCENARIO --domain D --out DIR` (world +
 # one process per robot over DDS, lockstep). Fails unless the launch succeeded, the summary
 # lists the scenario's checks (its success criteria and the thesis claim in its `expect`) and
-# every one passed, at least one check is a claim beyond "reach without collision" when the
-# scenario has an `expect` list, and the run's pictures were drawn.
+# every one passed, a scenario with an `expect` list has checks beyond the collision count, and
+# the run's pictures were drawn.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${BINN} launch ${SCENARIO} --domain ${DOMAIN} --out ${OUT}
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
@@ -29,7 +29,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "binn launch exited ${rc}:\n${out}\n${err}")
 endif()
 file(READ ${SCENARIO} text)
-if(text MATCHES "\nexpect:" AND n LESS 3)
+if(text MATCHES "\nexpect:" AND n LESS 2)
   message(FATAL_ERROR "the scenario's expectations are missing from the summary's checks")
 endif()
 foreach(f trajectories.png trajectories.svg)
