@@ -21,3 +21,4 @@ robots:
 expect:
   - {robot: r1, passes: [15.5, 12, 24.5, 19.4]}   # first toward the right channel
   - {robot: r1, passes: [5.5, 19.5, 14.5, 20.5]}  # then through the left one
+  - {robot: r1, passes: [13.7, 8.7, 16.3, 19.4]}  # it skirts the column closely (measured 0.31 m; fig. 3.2's safety model keeps 1.15)
