@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <set>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "binn/dds/convert.hpp"
@@ -215,6 +217,31 @@ TEST(DdsRoundTrip, LateJoinerGetsTheMap) {
   const auto got = r.take();
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].scenario(), "late");
+}
+
+// Keyed topics hold an instance per robot or obstacle: Fast DDS's default limit (10 per writer
+// and reader) rejected the 11th obstacle's write. 40 instances, all delivered.
+TEST(DdsRoundTrip, KeyedTopicsTakeManyInstances) {
+  Participant world(77);
+  Writer<binn::msg::Obstacle> w(world, "binn/world/obstacles");
+  Participant robot(77);
+  Reader<binn::msg::Obstacle> r(robot, "binn/world/obstacles");
+  ASSERT_TRUE(w.wait_for_readers(1, std::chrono::seconds(10)));
+  for (int i = 0; i < 40; ++i) {
+    binn::msg::Obstacle o;
+    std::string id = "o";
+    id += std::to_string(i);  // (not "o" + ...: a GCC 12 -Wrestrict false positive)
+    o.id(id);
+    o.present(true);
+    ASSERT_NO_THROW(w.write(o)) << i;
+  }
+  std::set<std::string> ids;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (ids.size() < 40 && std::chrono::steady_clock::now() < end) {
+    r.wait(std::chrono::milliseconds(100));
+    for (const auto& o : r.take()) ids.insert(o.id());
+  }
+  EXPECT_EQ(ids.size(), 40u);
 }
 
 // The writer half of BetweenProcesses, run as a fresh process (exec of this binary), so no

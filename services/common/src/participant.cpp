@@ -32,6 +32,8 @@ void load_profiles(const std::string& file) {
   loaded.insert(file);
 }
 
+constexpr int kMaxInstances = 4096;  // robots, obstacles or targets per keyed topic
+
 Duration ms(int v) { return Duration(static_cast<double>(v) / 1000.0); }
 
 template <class Q>
@@ -45,6 +47,14 @@ void apply(const TopicSpec& s, Q& q) {
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = s.depth;
+  }
+  // Keyed topics hold one instance per robot, obstacle or target: Fast DDS's default limit is
+  // 10 instances per writer and reader, and the 11th obstacle's write was rejected (a
+  // scenario with eleven switched obstacles; a fleet of eleven robots would lose states).
+  if (s.keyed) {
+    q.resource_limits().max_instances = kMaxInstances;
+    q.resource_limits().max_samples_per_instance = s.depth > 0 ? s.depth : 400;
+    q.resource_limits().max_samples = kMaxInstances * q.resource_limits().max_samples_per_instance;
   }
   if (s.deadline_ms > 0) q.deadline().period = ms(s.deadline_ms);
   if (s.liveliness_lease_ms > 0) {
