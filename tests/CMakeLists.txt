@@ -17,7 +17,7 @@ add_executable(binn_unit_tests
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::tools_core GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios" BINN_DOCS="${PROJECT_SOURCE_DIR}/docs")
 binn_set_warnings(binn_unit_tests)
 gtest_discover_tests(binn_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

@@ -208,6 +208,20 @@ TEST(Judge, ChecksCriteriaAndExpectationsAgainstTheRun) {
   EXPECT_EQ(v.checks.size(), 1u);
 }
 
+// docs/scenario-format.md's complete example is a valid scenario (the documentation stays true).
+TEST(Scenario, TheFormatDocumentsExampleLoads) {
+  std::ifstream doc(BINN_DOCS "/scenario-format.md");
+  const std::string text{std::istreambuf_iterator<char>(doc), std::istreambuf_iterator<char>()};
+  const auto a = text.find("```yaml\n");
+  ASSERT_NE(a, std::string::npos);
+  const auto b = text.find("```", a + 8);
+  const Scenario s = load_scenario(write("doc_example.yaml", text.substr(a + 8, b - a - 8)));
+  EXPECT_EQ(s.obstacles.size(), 7u);
+  EXPECT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(s.expect.size(), 4u);
+  EXPECT_TRUE(s.target("runner").until.has_value());
+}
+
 TEST(Scenario, FuzzedFilesAreRejectedWithAMessageNeverACrash) {
   std::vector<std::string> seeds;
   for (const auto& e : std::filesystem::directory_iterator(BINN_SCENARIOS)) {

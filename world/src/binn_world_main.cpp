@@ -340,7 +340,9 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario, "scenario file (YAML)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
-  app.add_option("--out", out, "run folder: summary.json with trajectories and collisions");
+  app.add_option("--out", out,
+                 "run folder: scenario.yaml (a copy) and summary.json (trajectories, collisions, the checks of the "
+                 "scenario's success criteria and expectations, events)");
   app.add_option("--late-timeout", late, "lockstep: seconds to wait for a robot's answer to a tick")->capture_default_str();
   app.add_option("--real-time", real_time,
                  "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock; a robot "
