@@ -95,9 +95,17 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space
   std::map<std::string, m::RobotPose> poses;           // latest world pose of every robot
   std::map<std::string, lat::Polygon> footprints;      // peers' footprints from their states
-  std::optional<lat::Cell> target_cell;
-  std::optional<m::Target> my_target;                  // latest sample of this robot's target
-  const bool target_moves = sc.target(me.target).dynamic();  // published every tick
+  // This robot's targets (one, or several to catch the closest or all of): the latest sample
+  // of each, and the cells of those present, which excite its lattice.
+  std::map<std::string, m::Target> my_targets;
+  std::vector<lat::Cell> target_cells;
+  auto mine = [&](const std::string& tid) { return std::find(me.targets.begin(), me.targets.end(), tid) != me.targets.end(); };
+  auto refresh_target_cells = [&] {
+    target_cells.clear();
+    for (const auto& [tid, t] : my_targets)
+      if (t.present())
+        if (const auto c = binn::dds::to_cell(shape, t.pose())) target_cells.push_back(*c);
+  };
   std::map<std::string, m::Obstacle> moving;           // latest sample of every moving obstacle
   std::map<std::string, int> obstacle_ids;             // moving obstacle -> its obstacle in the C-space
   std::set<std::string> bad_shapes;
@@ -111,14 +119,12 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   }
   const bool have_target = binn::dds::wait_until([&] {
     for (const auto& t : target_r.take())
-      if (t.id() == me.target) {
-        my_target = t;
-        target_cell = t.present() ? binn::dds::to_cell(shape, t.pose()) : std::nullopt;
-      }
-    return target_cell.has_value();
+      if (mine(t.id())) my_targets[t.id()] = t;
+    refresh_target_cells();
+    return my_targets.size() == me.targets.size() && !target_cells.empty();
   }, 30s);
   if (!have_target) {
-    spdlog::error("robot {}: target '{}' not published within 30 s", id, me.target);
+    spdlog::error("robot {}: its target(s) not published within 30 s", id);
     return 3;
   }
   m::RobotState hello;
@@ -159,7 +165,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
       for (const auto& o : obst_r.take()) moving[o.id()] = o;
       for (const auto& t : target_r.take())
-        if (t.id() == me.target) my_target = t;
+        if (mine(t.id())) my_targets[t.id()] = t;
       for (const auto& r : sc.robots) {
         const auto it = poses.find(r.id);
         if (it == poses.end() || it->second.tick() < tick.tick()) return false;
@@ -169,7 +175,12 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         const auto it = moving.find(o.id);
         if (it == moving.end() || it->second.tick() < tick.tick()) return false;
       }
-      return !target_moves || (my_target && my_target->tick() >= tick.tick());
+      for (const auto& tid : me.targets) {
+        if (!sc.target(tid).dynamic()) continue;  // dynamic ones come every tick
+        const auto it = my_targets.find(tid);
+        if (it == my_targets.end() || it->second.tick() < tick.tick()) return false;
+      }
+      return true;
     };
     // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
     const auto pose_deadline = std::chrono::steady_clock::now() + 2s;
@@ -178,7 +189,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       pose_r.wait(2ms);
       complete = inputs_of_tick();
     }
-    if (my_target) target_cell = my_target->present() ? binn::dds::to_cell(shape, my_target->pose()) : std::nullopt;
+    refresh_target_cells();
     // Dynamic obstacles into the C-space (a malformed shape: dropped, one line, the last
     // stands); one that is not present (a scenario event removed it, or not yet added) out.
     for (const auto& [oid, o] : moving) {
@@ -231,12 +242,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         cs.move(pit->second, at);
     }
     planner.apply_changes(cs.take_changes(), cs.blocked());
-    if (target_cell) {
-      const std::vector<lat::Cell> tc{*target_cell};
-      planner.set_targets(tc);
-    } else {
-      planner.set_targets({});  // the target left the workspace: its excitation goes with it
-    }
+    planner.set_targets(target_cells);  // none present (left, or caught): no excitation
     planner.integrate(tick.dt(), 0.01);
     m::Command cmd;
     cmd.robot_id(id);
@@ -253,7 +259,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       if (cur) {
         const lat::Move mv = planner.next_move(*cur);
         next = binn::dds::to_pose(shape, mv.stay() ? *cur : mv.to);
-        st.status(target_cell && *cur == *target_cell ? m::ROBOT_REACHED : (mv.stay() ? m::ROBOT_STUCK : m::ROBOT_MOVING));
+        st.status(std::find(target_cells.begin(), target_cells.end(), *cur) != target_cells.end() ? m::ROBOT_REACHED : (mv.stay() ? m::ROBOT_STUCK : m::ROBOT_MOVING));
       }
       cmd.next(next);
       st.pose(*pose);

@@ -357,10 +357,12 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
     cairo_set_line_width(c, 2);
     cairo_stroke(c);
   }
-  const Vec2 tp = sc.target(sc.robots[robot].target).position(t);
-  cairo_set_source_rgb(c, 1, 1, 1);
-  triangle(c, f.X(tp.x), f.Y(tp.y), std::max(6.0, 0.5 * res * f.s));
-  cairo_fill(c);
+  for (const auto& tid : sc.robots[robot].targets) {
+    const Vec2 tp = sc.target(tid).position(t);
+    cairo_set_source_rgb(c, 1, 1, 1);
+    triangle(c, f.X(tp.x), f.Y(tp.y), std::max(6.0, 0.5 * res * f.s));
+    cairo_fill(c);
+  }
   const double lx = f.X(sc.width) + 20, ly = f.Y(sc.height) + 10;
   cairo_set_source_rgb(c, 0, 0, 0);
   int k = 0;

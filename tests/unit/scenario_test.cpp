@@ -208,6 +208,47 @@ TEST(Judge, ChecksCriteriaAndExpectationsAgainstTheRun) {
   EXPECT_EQ(v.checks.size(), 1u);
 }
 
+TEST(Scenario, SeveralTargetsCatchModesAndVanishingTargets) {
+  const std::string head = "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n"
+                           "  - {id: a, at: [1, 1]}\n  - {id: b, at: [5, 3], vanish: caught}\n  - {id: c, at: [3, 3]}\n";
+  const Scenario s = load_scenario(write("mt1.yaml", head +
+                                                         "robots:\n"
+                                                         "  - {id: r1, start: [2, 2], targets: [a, b], catch: closest}\n"
+                                                         "  - {id: r2, start: [4, 1], targets: [c, a], catch: all}\n"
+                                                         "expect:\n  - {robot: r1, catches_first: b}\n  - {robot: r2, catches: c}\n"));
+  EXPECT_EQ(s.robot("r1").targets, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(s.robot("r1").target, "a");
+  EXPECT_EQ(s.robot("r2").catch_mode, ScenarioRobot::Catch::All);
+  EXPECT_TRUE(s.target("b").vanish_when_caught && s.target("b").dynamic());
+  EXPECT_TRUE(s.target("c").vanish_when_caught);  // a catch-all robot's targets are collected
+  EXPECT_TRUE(s.target("a").vanish_when_caught);
+  RunRecord run;
+  run.trajectories = {{{0, 2, 2, 0}}, {{0, 4, 1, 0}}};
+  run.reached_at = {1.0, 2.0};
+  run.caught = {{"b"}, {"c", "a"}};
+  const Verdict v = judge(s, run);
+  EXPECT_TRUE(v.success);
+  EXPECT_EQ(v.checks[3].what, "r1 catches first b");
+  EXPECT_EQ(v.checks[4].detail, "caught c, a");
+  run.caught[0] = {"a"};
+  EXPECT_FALSE(judge(s, run).success);
+  auto err = [&](const std::string& name, const std::string& robots) { return error_of(write(name, head + robots)); };
+  EXPECT_NE(err("mt2.yaml", "robots:\n  - {id: r1, start: [2, 2], target: a, targets: [a]}\n").find("give target (one id) or targets (a list), not both"),
+            std::string::npos);
+  EXPECT_NE(err("mt3.yaml", "robots:\n  - {id: r1, start: [2, 2], targets: [a, a]}\n").find("target 'a' listed twice"), std::string::npos);
+  EXPECT_NE(err("mt4.yaml", "robots:\n  - {id: r1, start: [2, 2], target: a, catch: all}\n").find("catch is for a robot with several targets"),
+            std::string::npos);
+  EXPECT_NE(err("mt5.yaml", "robots:\n  - {id: r1, start: [2, 2], targets: [a, b], catch: most}\n").find("robot.catch 'most': expected closest or all"),
+            std::string::npos);
+  EXPECT_NE(err("mt6.yaml", "robots:\n  - {id: r1, start: [2, 2], targets: [a]}\nexpect:\n  - {robot: r1, catches: c}\n")
+                .find("expect.catches: 'c' is not one of r1's targets"),
+            std::string::npos);
+  EXPECT_NE(error_of(write("mt7.yaml", "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: a, at: [1, 1], vanish: later}\n"
+                                       "robots:\n  - {id: r1, start: [2, 2], target: a}\n"))
+                .find("target.vanish 'later': expected caught"),
+            std::string::npos);
+}
+
 // docs/scenario-format.md's complete example is a valid scenario (the documentation stays true).
 TEST(Scenario, TheFormatDocumentsExampleLoads) {
   std::ifstream doc(BINN_DOCS "/scenario-format.md");

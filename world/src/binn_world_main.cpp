@@ -13,6 +13,7 @@
 #include <csignal>
 #include <fstream>
 #include <map>
+#include <set>
 #include <numbers>
 #include <optional>
 #include <thread>
@@ -82,6 +83,11 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   binn::world::Simulation sim(sc);
   std::vector<bool> reached(sc.robots.size(), false);
   std::vector<double> reached_at(sc.robots.size(), -1.0);
+  // Catches: per robot the targets it caught (in order); targets gone (caught, and vanishing).
+  std::vector<std::vector<std::string>> caught(sc.robots.size());
+  std::set<std::string> gone;
+  nlohmann::json catches = nlohmann::json::array();
+  auto target_present = [&](const binn::world::ScenarioTarget& tg, double at) { return tg.present(at) && !gone.count(tg.id); };
   // Scenario events: each fires once, at its time or when its robot enters its region.
   std::map<std::string, bool> present;  // switched obstacles
   for (const auto& o : sc.obstacles)
@@ -187,7 +193,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       mt.pose().x(q.x);
       mt.pose().y(q.y);
       mt.pose().theta(tg.heading);
-      mt.present(tg.present(t));
+      mt.present(target_present(tg, t));
       target_w.write(mt);
     }
     for (std::size_t i = 0; i < sc.robots.size(); ++i) {
@@ -201,13 +207,24 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       pose_w.write(rp);
       traj[i].push_back({t, q.x, q.y, sim.heading(i)});
       const auto& rb = sc.robots[i];
-      const auto& tg = sc.target(rb.target);
-      const binn::lattice::Vec2 at = tg.position(t);
-      const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * sc.resolution +
-                                                                    (rb.has_heading() ? 0.0 : rb.radius);
-      const bool facing = !rb.has_heading() ||
-                          std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
-      if (near && facing && tg.present(t) && !reached[i]) reached[i] = true, reached_at[i] = t;
+      if (reached[i]) continue;
+      for (const auto& tid : rb.targets) {
+        const auto& tg = sc.target(tid);
+        if (!target_present(tg, t) || std::find(caught[i].begin(), caught[i].end(), tid) != caught[i].end()) continue;
+        const binn::lattice::Vec2 at = tg.position(t);
+        const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * sc.resolution +
+                                                                      (rb.has_heading() ? 0.0 : rb.radius);
+        const bool facing = !rb.has_heading() ||
+                            std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
+        if (!near || !facing) continue;
+        caught[i].push_back(tid);
+        catches.push_back({{"robot", rb.id}, {"target", tid}, {"tick", k}, {"time", t}});
+        spdlog::info("world: tick {} (t = {:.2f} s): {} caught {}", k, t, rb.id, tid);
+        if (tg.vanish_when_caught) gone.insert(tid);  // (every target of a catch-all robot: the loader marks them)
+      }
+      const bool done_i = rb.catch_mode == binn::world::ScenarioRobot::Catch::All ? caught[i].size() == rb.targets.size()
+                                                                                  : !caught[i].empty();
+      if (done_i) reached[i] = true, reached_at[i] = t;
     }
     const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
     if (done == n || t >= sc.max_time || g_stop) break;
@@ -279,6 +296,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   }
   record.reached_at = reached_at;
   record.collisions = collisions.size();
+  record.caught = caught;
   const auto verdict = binn::world::judge(sc, record);
   const bool success = verdict.success;
   nlohmann::json checks = nlohmann::json::array();
@@ -318,6 +336,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     j["trajectories"] = robots;
     j["checks"] = checks;
     j["events"] = events_fired;
+    j["catches"] = catches;
     std::ofstream(out_dir + "/summary.json") << j.dump(2) << "\n";
   }
   // Every collision event and the summary reach the readers before this writer goes away

@@ -153,6 +153,16 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
       case Expectation::Kind::PathShorterThan: ch.passed = length < x.value, ch.detail = len; break;
       case Expectation::Kind::Reaches: ch.passed = i < run.reached_at.size() && run.reached_at[i] >= 0, ch.detail = time_of(i); break;
       case Expectation::Kind::DoesNotReach: ch.passed = !(i < run.reached_at.size() && run.reached_at[i] >= 0), ch.detail = time_of(i); break;
+      case Expectation::Kind::Catches:
+      case Expectation::Kind::CatchesFirst: {
+        const auto& got = i < run.caught.size() ? run.caught[i] : std::vector<std::string>{};
+        ch.passed = x.kind == Expectation::Kind::Catches ? std::find(got.begin(), got.end(), x.target) != got.end()
+                                                         : !got.empty() && got.front() == x.target;
+        std::string list;
+        for (const auto& g : got) list += (list.empty() ? "" : ", ") + g;
+        ch.detail = got.empty() ? "caught nothing" : "caught " + list;
+        break;
+      }
       case Expectation::Kind::ReachesWithin: {
         const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
         ch.passed = t >= x.value && t <= x.value2, ch.detail = time_of(i);
@@ -309,7 +319,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   }
   if (!root["targets"] || !root["targets"].IsSequence()) c.fail(root, "scenario: missing 'targets' (a list)");
   for (const auto& t : root["targets"]) {
-    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode", "until"});
+    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode", "until", "vanish"});
     ScenarioTarget st;
     st.id = c.text(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
@@ -319,13 +329,18 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (v.size() == 3) st.heading = v[2] * std::numbers::pi / 180.0;
     st.motion = motion(t, "target '" + st.id + "'", st.at);
     if (t["until"]) st.until = c.number(t["until"], "target.until (s)", 0, 1e6);
+    if (t["vanish"]) {
+      const auto how = c.text(t["vanish"], "target.vanish");
+      if (how != "caught") c.fail(t["vanish"], "target.vanish '" + how + "': expected caught");
+      st.vanish_when_caught = true;
+    }
     s.targets.push_back(st);
   }
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
     c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "grid_speed", "peer_horizon", "model"});
+                        "targets", "catch", "grid_speed", "peer_horizon", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
@@ -355,10 +370,31 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
                              st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
     sr.start = {v[0], v[1]};
     if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
-    sr.target = c.text(c.required(r, "target", "robot"), "robot.target");
-    bool found = false;
-    for (const auto& t : s.targets) found = found || t.id == sr.target;
-    if (!found) c.fail(r["target"], "robot '" + sr.id + "': unknown target '" + sr.target + "'");
+    if (r["target"] && r["targets"]) c.fail(r, "robot '" + sr.id + "': give target (one id) or targets (a list), not both");
+    if (!r["target"] && !r["targets"]) c.fail(r, "robot: missing 'target' (an id) or 'targets' (a list of ids)");
+    std::vector<YAML::Node> tnodes;
+    if (r["target"]) {
+      tnodes.push_back(r["target"]);
+    } else {
+      if (!r["targets"].IsSequence() || r["targets"].size() == 0) c.fail(r["targets"], "robot.targets: expected a non-empty list of target ids");
+      for (const auto& n : r["targets"]) tnodes.push_back(n);
+    }
+    for (const auto& n : tnodes) {
+      const auto tid = c.text(n, "robot.target");
+      bool found = false;
+      for (const auto& t : s.targets) found = found || t.id == tid;
+      if (!found) c.fail(n, "robot '" + sr.id + "': unknown target '" + tid + "'");
+      if (std::find(sr.targets.begin(), sr.targets.end(), tid) != sr.targets.end()) c.fail(n, "robot '" + sr.id + "': target '" + tid + "' listed twice");
+      sr.targets.push_back(tid);
+    }
+    sr.target = sr.targets.front();
+    if (r["catch"]) {
+      if (!r["targets"]) c.fail(r["catch"], "robot '" + sr.id + "': catch is for a robot with several targets");
+      const auto mode = c.text(r["catch"], "robot.catch");
+      if (mode == "closest") sr.catch_mode = ScenarioRobot::Catch::Closest;
+      else if (mode == "all") sr.catch_mode = ScenarioRobot::Catch::All;
+      else c.fail(r["catch"], "robot.catch '" + mode + "': expected closest or all");
+    }
     if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
     if (r["grid_speed"]) {
       sr.grid_speed = c.boolean(r["grid_speed"], "robot.grid_speed");
@@ -423,6 +459,11 @@ bool overlap(const lattice::Polygon& a, const lattice::Obstacle& o) {
 }
 
 void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
+  // A catch-all robot collects its targets: each one is gone once caught.
+  for (const auto& r : s.robots)
+    if (r.catch_mode == ScenarioRobot::Catch::All)
+      for (auto& t : s.targets)
+        if (std::find(r.targets.begin(), r.targets.end(), t.id) != r.targets.end()) t.vanish_when_caught = true;
   // A robot may not start inside an obstacle that is there at time 0.
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -512,7 +553,8 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
   if (root["expect"]) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
     for (const auto& e : root["expect"]) {
-      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within"});
+      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within",
+                           "catches", "catches_first"});
       Expectation x;
       x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
       int claims = 0;
@@ -538,8 +580,18 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         x.kind = Expectation::Kind::ReachesWithin, x.value = w[0], x.value2 = w[1];
         x.text = x.robot + " reaches its target between " + Ctx::fmt(w[0]) + " and " + Ctx::fmt(w[1]) + " s";
       }
+      for (const char* k : {"catches", "catches_first"}) {
+        if (!e[k]) continue;
+        ++claims;
+        x.kind = std::string(k) == "catches" ? Expectation::Kind::Catches : Expectation::Kind::CatchesFirst;
+        x.target = c.text(e[k], std::string("expect.") + k);
+        const auto& rb = s.robots[static_cast<std::size_t>(std::find_if(s.robots.begin(), s.robots.end(), [&](const auto& q) { return q.id == x.robot; }) - s.robots.begin())];
+        if (std::find(rb.targets.begin(), rb.targets.end(), x.target) == rb.targets.end())
+          c.fail(e[k], std::string("expect.") + k + ": '" + x.target + "' is not one of " + x.robot + "'s targets");
+        x.text = x.robot + (x.kind == Expectation::Kind::Catches ? " catches " : " catches first ") + x.target;
+      }
       if (claims != 1)
-        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within");
+        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, catches, catches_first");
       s.expect.push_back(x);
     }
   }

@@ -46,9 +46,10 @@ struct ScenarioTarget {
   double heading{0.0};  ///< radians (holonomic robots must arrive facing it); `at: [x, y, deg]`
   std::optional<Motion> motion;  ///< targets on a route
   std::optional<double> until;   ///< s: it leaves the workspace then (`until`)
+  bool vanish_when_caught{false};  ///< `vanish: caught`: gone once a robot catches it
   bool moving() const { return motion.has_value(); }
-  /// Published every tick (with its presence): moving, or leaving at `until`.
-  bool dynamic() const { return moving() || until.has_value(); }
+  /// Published every tick (with its presence): moving, leaving at `until`, or vanishing.
+  bool dynamic() const { return moving() || until.has_value() || vanish_when_caught; }
   bool present(double t) const { return !until || t < *until; }
   lattice::Vec2 position(double t) const;
 };
@@ -64,7 +65,9 @@ struct ScenarioRobot {
   bool has_heading() const { return kind != "point"; }
   lattice::Vec2 start;
   double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
-  std::string target;
+  std::string target;                ///< the first of `targets`
+  std::vector<std::string> targets;  ///< `target: id` or `targets: [ids]`
+  enum class Catch { Closest, All } catch_mode{Catch::Closest};  ///< several targets: catch one (whichever) or every one
   double speed{1.0};  ///< m/s
   bool grid_speed{false};  ///< speed in lattice steps (cells) per second, a diagonal step as one (the thesis' blocks/min)
   double peer_horizon{2.0};  ///< m: peers nearer than this are obstacles in the robot's lattice
@@ -100,11 +103,12 @@ struct SuccessCriteria {
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
 struct Expectation {
-  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin } kind{Kind::Passes};
+  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst } kind{Kind::Passes};
   std::string robot;
   Region region;      ///< passes, avoids
   double value{0.0};  ///< path_longer_than, path_shorter_than (m); reaches_within: from (s)
   double value2{0.0}; ///< reaches_within: to (s)
+  std::string target; ///< catches, catches_first
   std::string text;   ///< as written, e.g. "r1 passes [0, 0, 4, 4]"
 };
 
@@ -139,6 +143,7 @@ struct RunRecord {
   std::vector<std::vector<std::array<double, 4>>> trajectories;
   std::vector<double> reached_at;
   std::size_t collisions{0};
+  std::vector<std::vector<std::string>> caught;  ///< per robot, the targets it caught, in order
 };
 
 struct Check {
