@@ -48,7 +48,9 @@ struct Snapshots {
 // landscape_every > 0: a landscape slice (best effort) every that many ticks; 0: none.
 // Snapshots: the whole landscape (max over θ) into a file every that many ticks.
 int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-        int landscape_every, const Snapshots& snap) {
+        int landscape_every, int state_every, const Snapshots& snap) {
+  std::optional<m::RobotState> last_state;  // the latest state, written or not
+  bool state_written = false;
   const auto& me = sc.robot(id);
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
@@ -265,8 +267,18 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       st.pose(*pose);
       st.next(next);
     }
-    state_w.write(st);
+    // The command first: the world's tick waits on it (the state fans out to every peer and
+    // tool). The state goes out when its status changes and every state_every ticks: peers
+    // need only its footprint (their poses come from the world), and writing it every tick
+    // to every peer cost half the 4-robot tick round trip (docs/performance.md).
     cmd_w.write(cmd);
+    if (!last_state || st.status() != last_state->status() || tick.tick() % static_cast<std::uint64_t>(state_every) == 0) {
+      state_w.write(st);
+      state_written = true;
+    } else {
+      state_written = false;
+    }
+    last_state = st;
     // For viewers: the activity of the θ-plane the robot is in (the only plane of a 2-D
     // lattice), after this tick's integration. Best effort; never delays the answer above.
     if (landscape_every > 0 && tick.tick() % static_cast<std::uint64_t>(landscape_every) == 0) {
@@ -310,6 +322,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
                  answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));
+  if (last_state && !state_written) state_w.write(*last_state);  // the final state, always
   // The last state reaches its readers before this writer goes away (lossy links included).
   // Not when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.
   if (!g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
@@ -332,6 +345,11 @@ int main(int argc, char** argv) {
                  "publish a landscape slice (binn/robot/landscape, best effort) every N ticks; 0: never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  int state_every = 10;
+  app.add_option("--state-every", state_every,
+                 "publish binn/robot/state every N ticks, and whenever its status changes (and the last one)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   Snapshots snap;
   app.add_option("--snapshot-dir", snap.dir,
                  "write landscape snapshots (landscape-ID-TICK.csv, max over heading) into this folder");
@@ -340,6 +358,6 @@ int main(int argc, char** argv) {
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
-    return run(sc, id, domain, profile, landscape_every, snap);
+    return run(sc, id, domain, profile, landscape_every, state_every, snap);
   });
 }
