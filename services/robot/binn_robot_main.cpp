@@ -78,7 +78,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
                                                    lat::Axis{me.headings, 2 * std::numbers::pi / me.headings, true}})
                                      : lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
   const lat::Polygon body = binn::world::footprint(me);
-  lat::CSpace cs(shape, body);
+  lat::CSpace cs(shape, body, me.clearance);  // the footprint grown by the robot's clearance
   // The world's boundary is a wall: slabs just outside it.
   const double W = wm.width(), H = wm.height(), slab_t = 1.0;
   for (const auto& slab : {lat::rectangle(-slab_t, -slab_t, W + slab_t, 0), lat::rectangle(-slab_t, H, W + slab_t, H + slab_t),

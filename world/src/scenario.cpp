@@ -340,7 +340,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
     c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "targets", "catch", "grid_speed", "peer_horizon", "model"});
+                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
@@ -365,6 +365,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots and cars");
     }
     if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
+    if (r["clearance"]) sr.clearance = c.number(r["clearance"], "robot.clearance (m)", 0, 10);
     const auto st_node = c.required(r, "start", "robot");
     const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
                              st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);

@@ -61,6 +61,7 @@ struct ScenarioRobot {
   double length{1.0}, width{0.5};  ///< holonomic: the footprint, centred on the base point, heading +x
   int headings{24};                ///< holonomic, car: heading bins of its lattice
   double turning_radius{1.9};      ///< car: minimum turning radius, m (thesis ch. 5)
+  double clearance{0.0};           ///< m: the footprint grown by this in the robot's configuration space
   /// Robots with a footprint plan on an x, y, θ lattice and must arrive facing the target.
   bool has_heading() const { return kind != "point"; }
   lattice::Vec2 start;
