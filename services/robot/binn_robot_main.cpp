@@ -147,8 +147,12 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   }
   bool ticking = false;
   std::vector<double> answer_ms;  // per tick: the tick taken -> the command written
+  bool summary_seen = false;
   while (!g_stop) {
-    if (!summary_r.take().empty()) break;
+    if (!summary_r.take().empty()) {
+      summary_seen = true;
+      break;
+    }
     if (!clock_r.wait(200ms)) {
       // Until the first tick, say hello again: the world's state reader may not have matched
       // this writer when the first one went out (volatile: it would never arrive).
@@ -323,9 +327,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
                  answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));
   if (last_state && !state_written) state_w.write(*last_state);  // the final state, always
-  // The last state reaches its readers before this writer goes away (lossy links included).
-  // Not when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.
-  if (!g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  // The last state reaches its readers before this writer goes away (lossy links included),
+  // also when a stop signal came after the run's end (a launcher stopping what is left); not
+  // when it stopped the run itself: the launcher that sent it waits 5 s before SIGKILL.
+  if (summary_seen || !g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -136,6 +137,23 @@ int run(const LaunchArgs& a) {
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // The world ended the run: its robots end by themselves once they have its summary and have
+  // delivered their last state; give them 3 s before stopping them.
+  if (world < 0 && !g_interrupted) {
+    const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (std::chrono::steady_clock::now() < grace &&
+           std::any_of(robots.begin(), robots.end(), [](pid_t p) { return p > 0; })) {
+      int st = 0;
+      const pid_t done = waitpid(-1, &st, WNOHANG);
+      if (done > 0) {
+        if (WIFSIGNALED(st)) signalled = true;
+        for (pid_t& rp : robots)
+          if (rp == done) rp = -1;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
   }
   std::vector<pid_t> all = robots;
   all.push_back(world);

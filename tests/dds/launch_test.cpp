@@ -3,9 +3,11 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -202,6 +204,41 @@ TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
   EXPECT_GT(tightest, 1.9 * 0.99) << "turning radius";
   EXPECT_GT(travelled, 9.0);
   EXPECT_NEAR(std::remainder(t.back()[3].get<double>() - M_PI / 2, 2 * M_PI), 0.0, M_PI / 24) << "facing north";
+}
+
+// binn/robot/state goes out on a status change, every --state-every ticks (10) and at the end,
+// not every tick (it fanned out to every peer and cost half the tick round trip): a viewer
+// sees each robot's first state, its states at multiples of 10, its changes, and its last.
+TEST(Launch, RobotStatesOnChangeEveryTenTicksAndAtTheEnd) {
+  const auto out = fresh_dir("binn-launch-states");
+  const pid_t viewer = spawn_logged({BINN_EXE, "echo", "binn/robot/state", "--domain", "89"}, out / "states.jsonl");
+  ASSERT_GT(viewer, 0);
+  ASSERT_GE(wait_for_log(out / "states.jsonl", "listening on", std::chrono::seconds(30)), 0.0);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 89 --out " + (out / "run").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  kill(viewer, SIGTERM);
+  EXPECT_EQ(wait_exit(viewer, std::chrono::seconds(10)), 0);
+  const auto j = read_json(out / "run" / "summary.json");
+  const int ticks = j.at("ticks").get<int>();
+  std::map<std::string, std::vector<std::pair<int, std::string>>> seen;  // robot -> (tick, status)
+  std::ifstream f(out / "states.jsonl");
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto st = nlohmann::json::parse(line);
+    seen[st.at("robot_id").get<std::string>()].emplace_back(st.at("tick").get<int>(), st.at("status").dump());
+  }
+  for (const char* id : {"r1", "r2"}) {
+    const auto& v = seen[id];
+    ASSERT_GE(v.size(), 3u) << id;
+    EXPECT_LT(v.size(), static_cast<std::size_t>(ticks) / 4) << id << ": not every tick";
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      if (v[k].first == 0) continue;  // hellos before the first tick
+      const bool due = v[k].first % 10 == 0, changed = v[k].second != v[k - 1].second, last = k + 1 == v.size();
+      EXPECT_TRUE(due || changed || last) << id << " tick " << v[k].first;
+    }
+    EXPECT_EQ(v.back().first, ticks - 1) << id << ": the last tick's state";
+  }
+  EXPECT_FALSE(services_left(89));
 }
 
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
