@@ -71,7 +71,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     map_r.wait(200ms);
     for (const auto& x : map_r.take()) wm = x, got = true;
   }
-  const double res = wm.resolution();
+  const double res = me.cell_size(wm.resolution());  // its own lattice resolution, or the world's
   const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
   const bool holonomic = me.has_heading();  // holonomic robots and cars: x, y, θ lattices
   const lat::Shape shape = holonomic ? lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false},
@@ -238,7 +238,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       // the same way would dodge the same way forever): a robot keeps an extra cell of
       // clearance from peers whose id sorts before its own.
       const auto fit = footprints.find(r.id);
-      const lat::Polygon b = r.id < id ? grown(r, wm.resolution())
+      const lat::Polygon b = r.id < id ? grown(r, res)
                                        : (fit != footprints.end() ? fit->second : binn::world::footprint(r));
       // Out of the horizon: parked far outside the world, where it blocks nothing.
       const lat::Obstacle at = near ? lat::placed(b, px, py, std::isfinite(pth) ? pth : 0.0) : lat::placed(b, -1e3, -1e3, 0);

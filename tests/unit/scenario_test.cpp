@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <variant>
@@ -246,6 +247,43 @@ TEST(Scenario, SeveralTargetsCatchModesAndVanishingTargets) {
   EXPECT_NE(error_of(write("mt7.yaml", "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: a, at: [1, 1], vanish: later}\n"
                                        "robots:\n  - {id: r1, start: [2, 2], target: a}\n"))
                 .find("target.vanish 'later': expected caught"),
+            std::string::npos);
+}
+
+TEST(Scenario, BasePointResolutionAndPrimitiveChecks) {
+  const std::string head = "name: t\nworld: {width: 20, height: 10, resolution: 0.5}\ntargets:\n  - {id: g, at: [15, 5, 0]}\n";
+  const Scenario s = load_scenario(write("bp1.yaml", head +
+                                                         "robots:\n  - {id: car, kind: car, footprint: [3, 1.2], base: [-1, 0], resolution: 1,"
+                                                         " turning_radius: 5, start: [3, 5, 0], target: g}\n"
+                                                         "expect:\n  - {robot: car, primitives_only: true}\n"));
+  const auto& car = s.robot("car");
+  const auto fp = footprint(car);  // the rear axle 1 m from the centre: the body from −0.5 to 2.5 along x
+  double x0 = 1e9, x1 = -1e9;
+  for (const auto& v : fp.v) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+  EXPECT_DOUBLE_EQ(x0, -0.5);
+  EXPECT_DOUBLE_EQ(x1, 2.5);
+  EXPECT_DOUBLE_EQ(reach(car), std::hypot(2.5, 0.6));
+  EXPECT_DOUBLE_EQ(car.cell_size(s.resolution), 1.0);
+  EXPECT_DOUBLE_EQ(s.robots[0].cell_size(0.5), 1.0);
+  RunRecord run;
+  run.reached_at = {1.0};
+  // Straight ahead along +x, then a turn of radius 5 (ds = 0.5 along the heading at the step's
+  // start, dθ = 0.1: the world's Box2D step moves a body so).
+  run.trajectories = {{{0, 3, 5, 0}, {1, 3.5, 5, 0}, {2, 4.0, 5, 0.1}}};
+  Verdict v = judge(s, run);
+  EXPECT_TRUE(v.checks.back().passed) << v.checks.back().detail;
+  run.trajectories[0][1] = {1, 3.5, 5.2, 0};  // 0.2 m sideways
+  v = judge(s, run);
+  EXPECT_FALSE(v.checks.back().passed);
+  EXPECT_NE(v.checks.back().detail.find("sideways at most 0.2"), std::string::npos) << v.checks.back().detail;
+  auto err = [&](const std::string& name, const std::string& robots) { return error_of(write(name, head + robots)); };
+  EXPECT_NE(err("bp2.yaml", "robots:\n  - {id: r, kind: car, footprint: [3, 1.2], base: [-2, 0], start: [3, 5, 0], target: g}\n")
+                .find("base must lie inside its footprint"),
+            std::string::npos);
+  EXPECT_NE(err("bp3.yaml", "robots:\n  - {id: r, base: [0, 0], start: [3, 5], target: g}\n").find("base is for holonomic robots and cars"),
+            std::string::npos);
+  EXPECT_NE(err("bp4.yaml", "robots:\n  - {id: r, start: [3, 5], target: g}\nexpect:\n  - {robot: r, primitives_only: true}\n")
+                .find("expect.primitives_only: r is not a car"),
             std::string::npos);
 }
 

@@ -1,11 +1,9 @@
 # Thesis fig. 5.2 (parallel parking in a wide area): a car-like robot (3 x 1.2 blocks, turning
 # radius 7.6 blocks, the six motion primitives of ch. 5) parks between two parked cars 8 blocks
 # apart, against the kerb. Geometry as the engine test Car.Fig5_2_ParallelParkingWideAndNarrow
-# (coordinates + 1; the footprint centred where the engine's base point is 1 block behind the
-# centre). Over DDS the world drives the car one primitive at a time from wherever it stands,
-# so its body drifts off the lattice's poses: a clearance of 0.3 m keeps it off the kerb
-# (without it, it touches the kerb). The narrow-road case does not park over DDS yet
-# (docs/reproduction.md).
+# (coordinates + 1; the base point on the rear axle, 1 block from the back). The narrow-road
+# case does not park over DDS yet: the world drives the car a primitive at a time from wherever
+# it stands, off the lattice's exact poses, and it touches the kerb (docs/reproduction.md).
 name: fig5_2_parking_wide
 world: {width: 41, height: 31, resolution: 1.0}
 time: {dt: 0.05, max: 120}
@@ -14,6 +12,8 @@ obstacles:
   - {id: parked_west, rect: [10.5, 3.5, 14.5, 5.5]}
   - {id: parked_east, rect: [22.5, 3.5, 26.5, 5.5]}
 targets:
-  - {id: slot, at: [19, 5, 0]}
+  - {id: slot, at: [18, 5, 0]}
 robots:
-  - {id: car, kind: car, footprint: [3.0, 1.2], turning_radius: 7.6, clearance: 0.3, start: [6, 7, 0], target: slot, speed: 2}
+  - {id: car, kind: car, footprint: [3.0, 1.2], base: [-1.0, 0], turning_radius: 7.6, start: [5, 7, 0], target: slot, speed: 2}
+expect:
+  - {robot: car, primitives_only: true}

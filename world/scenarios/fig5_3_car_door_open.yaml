@@ -17,5 +17,6 @@ targets:
 robots:
   - {id: car, kind: car, footprint: [3.0, 1.2], turning_radius: 7.6, start: [7, 11, 0], target: east, speed: 4}
 expect:
+  - {robot: car, primitives_only: true}
   - {robot: car, passes: [19, 7.5, 23, 14.5]}   # through door L
   - {robot: car, avoids: [19, 28.5, 23, 35.5]}  # not the far door

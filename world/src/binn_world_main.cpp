@@ -212,7 +212,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         const auto& tg = sc.target(tid);
         if (!target_present(tg, t) || std::find(caught[i].begin(), caught[i].end(), tid) != caught[i].end()) continue;
         const binn::lattice::Vec2 at = tg.position(t);
-        const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * sc.resolution +
+        const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * rb.cell_size(sc.resolution) +
                                                                       (rb.has_heading() ? 0.0 : rb.radius);
         const bool facing = !rb.has_heading() ||
                             std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;

@@ -163,6 +163,21 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
         ch.detail = got.empty() ? "caught nothing" : "caught " + list;
         break;
       }
+      case Expectation::Kind::Primitives: {  // a car: no sideways motion, no turn tighter than its radius
+        double sideways = 0.0, tightest = 1e300;
+        for (std::size_t k = 1; k < tr.size(); ++k) {
+          const double dx = tr[k][1] - tr[k - 1][1], dy = tr[k][2] - tr[k - 1][2], th = tr[k - 1][3];
+          const double dth = std::abs(std::remainder(tr[k][3] - th, 2 * std::numbers::pi)), ds = std::hypot(dx, dy);
+          sideways = std::max(sideways, std::abs(-dx * std::sin(th) + dy * std::cos(th)));
+          if (dth > 1e-6) tightest = std::min(tightest, ds / dth);
+        }
+        ch.passed = sideways < 1e-3 && tightest >= 0.99 * x.value;
+        char b[128];
+        std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest > 1e299 ? 0.0 : tightest);
+        ch.detail = b;
+        if (tightest > 1e299) ch.detail = "sideways at most " + std::to_string(sideways) + " m per tick, never turned";
+        break;
+      }
       case Expectation::Kind::ReachesWithin: {
         const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
         ch.passed = t >= x.value && t <= x.value2, ch.detail = time_of(i);
@@ -188,7 +203,8 @@ const ScenarioTarget& Scenario::target(const std::string& id) const {
 }
 
 lattice::Polygon footprint(const ScenarioRobot& r) {
-  if (r.has_heading()) return lattice::rectangle(-r.length / 2, -r.width / 2, r.length / 2, r.width / 2);
+  if (r.has_heading())
+    return lattice::rectangle(-r.length / 2 - r.base_x, -r.width / 2 - r.base_y, r.length / 2 - r.base_x, r.width / 2 - r.base_y);
   std::vector<lattice::Vec2> v;  // an octagon around the disc
   const double R = r.radius / std::cos(std::numbers::pi / 8);
   for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
@@ -196,7 +212,7 @@ lattice::Polygon footprint(const ScenarioRobot& r) {
 }
 
 double reach(const ScenarioRobot& r) {
-  return r.has_heading() ? 0.5 * std::hypot(r.length, r.width) : r.radius;
+  return r.has_heading() ? std::hypot(r.length / 2 + std::abs(r.base_x), r.width / 2 + std::abs(r.base_y)) : r.radius;
 }
 
 namespace {
@@ -340,7 +356,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
     c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "model"});
+                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
@@ -365,6 +381,18 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots and cars");
     }
     if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
+    if (r["base"]) {
+      if (!sr.has_heading()) c.fail(r["base"], "robot '" + sr.id + "': base is for holonomic robots and cars (a point robot's is its centre)");
+      const auto b = c.numbers(r["base"], "robot.base [x, y] (m, from the footprint's centre)", 2);
+      if (std::abs(b[0]) > sr.length / 2 || std::abs(b[1]) > sr.width / 2)
+        c.fail(r["base"], "robot '" + sr.id + "': base must lie inside its footprint (|x| <= length/2, |y| <= width/2)");
+      sr.base_x = b[0], sr.base_y = b[1];
+    }
+    if (r["resolution"]) {
+      sr.resolution = c.number(r["resolution"], "robot.resolution (m per cell)", 0.01, 10);
+      if (s.width / sr.resolution > 2000 || s.height / sr.resolution > 2000)
+        c.fail(r["resolution"], "robot '" + sr.id + "': more than 2000 cells along an axis; use a coarser resolution");
+    }
     if (r["clearance"]) sr.clearance = c.number(r["clearance"], "robot.clearance (m)", 0, 10);
     const auto st_node = c.required(r, "start", "robot");
     const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
@@ -555,7 +583,7 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
     for (const auto& e : root["expect"]) {
       c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within",
-                           "catches", "catches_first"});
+                           "catches", "catches_first", "primitives_only"});
       Expectation x;
       x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
       int claims = 0;
@@ -591,8 +619,18 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
           c.fail(e[k], std::string("expect.") + k + ": '" + x.target + "' is not one of " + x.robot + "'s targets");
         x.text = x.robot + (x.kind == Expectation::Kind::Catches ? " catches " : " catches first ") + x.target;
       }
+      if (e["primitives_only"]) {
+        ++claims;
+        const auto& rb = *std::find_if(s.robots.begin(), s.robots.end(), [&](const auto& q) { return q.id == x.robot; });
+        if (rb.kind != "car") c.fail(e["primitives_only"], "expect.primitives_only: " + x.robot + " is not a car");
+        if (!c.boolean(e["primitives_only"], "expect.primitives_only")) c.fail(e["primitives_only"], "expect.primitives_only: expected true");
+        x.kind = Expectation::Kind::Primitives;
+        x.value = rb.turning_radius;
+        x.text = x.robot + " moves only along its heading, turning no tighter than " + Ctx::fmt(rb.turning_radius) + " m";
+      }
       if (claims != 1)
-        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, catches, catches_first");
+        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, "
+                  "catches, catches_first, primitives_only");
       s.expect.push_back(x);
     }
   }

@@ -23,7 +23,7 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     b2CircleShape c;
     c.m_radius = static_cast<float>(r.radius);
     b2PolygonShape box;
-    box.SetAsBox(static_cast<float>(r.length / 2), static_cast<float>(r.width / 2));
+    box.SetAsBox(static_cast<float>(r.length / 2), static_cast<float>(r.width / 2), v2(-r.base_x, -r.base_y), 0.0f);  // body origin: the base point
     b2FixtureDef fd;
     fd.shape = r.has_heading() ? static_cast<const b2Shape*>(&box) : &c;
     fd.density = 1.0f;
@@ -114,7 +114,7 @@ std::vector<Contact> Simulation::step(double dt) {
         const double along = dx * std::cos(th) + dy * std::sin(th);
         const double half_bin = std::numbers::pi / r.headings;
         const bool turn = std::abs(dth) > half_bin;
-        if (!turn && std::abs(along) < 0.5 * sc_.resolution) {
+        if (!turn && std::abs(along) < 0.5 * r.cell_size(sc_.resolution)) {
           pr = {};  // there: stay
         } else {
           pr.dir = along >= 0 ? 1.0 : -1.0;
@@ -124,8 +124,7 @@ std::vector<Contact> Simulation::step(double dt) {
       }
       const double ds = std::min(r.speed * dt, pr.left), v = ds / dt, th = heading(i);
       pr.left -= ds;
-      bodies_[i]->SetLinearVelocity(v2(pr.dir * v * std::cos(th), pr.dir * v * std::sin(th)));
-      bodies_[i]->SetAngularVelocity(static_cast<float>(pr.dir * v * pr.curvature));
+      drive(i, pr.dir * v * std::cos(th), pr.dir * v * std::sin(th), pr.dir * v * pr.curvature);
       continue;
     }
     // grid_speed: `speed` counts lattice steps per second, a diagonal one as one (the thesis'
@@ -133,12 +132,13 @@ std::vector<Contact> Simulation::step(double dt) {
     const double cheb = std::max(std::abs(dx), std::abs(dy));
     const double speed = r.grid_speed && cheb > 1e-9 ? r.speed * d / cheb : r.speed;
     const double v = std::min(speed, d / dt);  // arrive, do not overshoot
-    bodies_[i]->SetLinearVelocity(d > 1e-9 ? v2(dx / d * v, dy / d * v) : b2Vec2(0, 0));
+    double w = 0.0;
     if (r.kind == "holonomic") {
       const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * std::numbers::pi);
       const double w_max = r.speed / std::max(1e-6, reach(r));
-      bodies_[i]->SetAngularVelocity(static_cast<float>(std::clamp(dth / dt, -w_max, w_max)));
+      w = std::clamp(dth / dt, -w_max, w_max);
     }
+    drive(i, d > 1e-9 ? dx / d * v : 0.0, d > 1e-9 ? dy / d * v : 0.0, w);
   }
   for (const auto& m : movers_) {
     const auto a = m.obstacle->motion->at(t_), b = m.obstacle->motion->at(t_ + dt);
@@ -149,6 +149,16 @@ std::vector<Contact> Simulation::step(double dt) {
   world_.Step(static_cast<float>(dt), 8, 3);
   t_ += dt;
   return pending_;
+}
+
+// Velocity (vx, vy) of robot i's base point (the body's origin) and turn rate w. Box2D's
+// linear velocity is its centre of mass's, which lies off the base point when the footprint
+// is (a car's rear axle): v_com = v_base + w × (com − base).
+void Simulation::drive(std::size_t i, double vx, double vy, double w) {
+  b2Body* b = bodies_[i];
+  const b2Vec2 r = b->GetWorldCenter() - b->GetPosition();
+  b->SetLinearVelocity(v2(vx - w * r.y, vy + w * r.x));
+  b->SetAngularVelocity(static_cast<float>(w));
 }
 
 void Simulation::set_present(const std::string& id, bool present) {

@@ -58,7 +58,10 @@ struct ScenarioRobot {
   std::string id;
   std::string kind{"point"};  ///< point (a disc of `radius`), holonomic or car (a `footprint` rectangle)
   double radius{0.25};
-  double length{1.0}, width{0.5};  ///< holonomic: the footprint, centred on the base point, heading +x
+  double length{1.0}, width{0.5};  ///< holonomic, car: the footprint rectangle, heading +x
+  double base_x{0.0}, base_y{0.0}; ///< the base point in the footprint's frame, from its centre (`base`)
+  double resolution{0.0};          ///< m per cell of its lattice; 0: the world's
+  double cell_size(double world_resolution) const { return resolution > 0 ? resolution : world_resolution; }
   int headings{24};                ///< holonomic, car: heading bins of its lattice
   double turning_radius{1.9};      ///< car: minimum turning radius, m (thesis ch. 5)
   double clearance{0.0};           ///< m: the footprint grown by this in the robot's configuration space
@@ -104,7 +107,7 @@ struct SuccessCriteria {
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
 struct Expectation {
-  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst } kind{Kind::Passes};
+  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst, Primitives } kind{Kind::Passes};
   std::string robot;
   Region region;      ///< passes, avoids
   double value{0.0};  ///< path_longer_than, path_shorter_than (m); reaches_within: from (s)

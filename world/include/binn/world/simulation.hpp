@@ -40,6 +40,7 @@ class Simulation : public b2ContactListener {
   void BeginContact(b2Contact* contact) override;
 
  private:
+  void drive(std::size_t i, double vx, double vy, double w);
   const Scenario& sc_;
   b2World world_{b2Vec2(0.0f, 0.0f)};
   std::vector<b2Body*> bodies_;
