@@ -110,18 +110,24 @@ int run(const LaunchArgs& a) {
   pid_t world = spawn(w);
   int code = 1;
   bool signalled = false;
+  // A child that ended: noted (signalled?), and taken off the robots still running.
+  auto reap = [&](int& st) {
+    const pid_t done = waitpid(-1, &st, WNOHANG);
+    if (done <= 0) return done;
+    if (WIFSIGNALED(st)) signalled = true;
+    for (pid_t& r : robots)
+      if (r == done) r = -1;
+    return done;
+  };
   while (true) {
     int st = 0;
-    const pid_t done = waitpid(-1, &st, WNOHANG);
-    if (done > 0 && WIFSIGNALED(st)) signalled = true;
+    const pid_t done = reap(st);
     if (done == world) {
       code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
       world = -1;
       break;
     }
     if (done > 0) {
-      for (pid_t& r : robots)
-        if (r == done) r = -1;
       // A robot ends by itself (status 0) once the world has published its summary; any other
       // end before the world's is a crash, and the run stops.
       if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
@@ -145,14 +151,7 @@ int run(const LaunchArgs& a) {
     while (std::chrono::steady_clock::now() < grace &&
            std::any_of(robots.begin(), robots.end(), [](pid_t p) { return p > 0; })) {
       int st = 0;
-      const pid_t done = waitpid(-1, &st, WNOHANG);
-      if (done > 0) {
-        if (WIFSIGNALED(st)) signalled = true;
-        for (pid_t& rp : robots)
-          if (rp == done) rp = -1;
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
+      if (reap(st) <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
   std::vector<pid_t> all = robots;

@@ -196,7 +196,7 @@ void draw_border(cairo_t* c, const Frame& f, const world::Scenario& sc) {
   cairo_stroke(c);
 }
 
-RunPictures draw_trajectories(cairo_t* c, const Run& run, bool count) {
+RunPictures draw_trajectories(cairo_t* c, const Run& run) {
   const auto& sc = run.sc;
   const Frame f = frame_for(sc);
   RunPictures n;
@@ -312,7 +312,6 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run, bool count) {
     text(c, lx, ly + 4, 11, line);
     ly += 16;
   }
-  if (!count) n = {};
   return n;
 }
 
@@ -382,11 +381,7 @@ RunPictures render_run(const std::string& dir) {
   const double W = picture_width(run.sc), H = picture_height(run.sc);
   RunPictures out;
   const std::string base = (fs::path(dir) / "trajectories").string();
-  int passes = 0;
-  write_svg_png(base, W, H, [&](cairo_t* c) {
-    const RunPictures n = draw_trajectories(c, run, passes++ == 0);
-    if (passes == 1) out = n;
-  });
+  write_svg_png(base, W, H, [&](cairo_t* c) { out = draw_trajectories(c, run); });  // both passes draw the same
   out.files = {base + ".svg", base + ".png"};
   std::vector<fs::path> snaps;
   for (const auto& e : fs::directory_iterator(dir))

@@ -94,32 +94,28 @@ TEST(RunPictures, LongRunsAreThinnedToEightyMarksPerRobot) {
   EXPECT_EQ(render_run(d.string()).path_marks, 2 * 80);
 }
 
+// render_run's error for dir, or "" if it drew.
+std::string render_error(const fs::path& dir) {
+  try {
+    render_run(dir.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(RunPictures, RefusesWhatIsNotARunFolder) {
   const auto d = fresh("binn-pictures-bad");
-  try {
-    render_run((d / "nope").string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a directory"), std::string::npos) << e.what();
-  }
+  std::string e = render_error(d / "nope");
+  EXPECT_NE(e.find("not a directory"), std::string::npos) << e;
   write_run(d, 5);
   fs::remove(d / "summary.json");
-  try {
-    render_run(d.string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("summary.json: cannot open"), std::string::npos) << e.what();
-  }
+  e = render_error(d);
+  EXPECT_NE(e.find("summary.json: cannot open"), std::string::npos) << e;
   write_run(d, 5);
   std::ofstream(d / "landscape-a-000001.csv") << "# binn landscape robot=a tick=1 width=2 height=2 resolution=1\n0,1\n0,x\n";
-  try {
-    render_run(d.string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("landscape-a-000001.csv:3: value 2: expected a finite number, got 'x'"),
-              std::string::npos)
-        << e.what();
-  }
+  e = render_error(d);
+  EXPECT_NE(e.find("landscape-a-000001.csv:3: value 2: expected a finite number, got 'x'"), std::string::npos) << e;
 }
 
 TEST(Landscape, RoundTripsThroughItsFile) {

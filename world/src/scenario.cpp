@@ -173,9 +173,9 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
         }
         ch.passed = sideways < 1e-3 && tightest >= 0.99 * x.value;
         char b[128];
-        std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest > 1e299 ? 0.0 : tightest);
+        if (tightest > 1e299) std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, never turned", sideways);
+        else std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest);
         ch.detail = b;
-        if (tightest > 1e299) ch.detail = "sideways at most " + std::to_string(sideways) + " m per tick, never turned";
         break;
       }
       case Expectation::Kind::ReachesWithin: {
@@ -614,14 +614,14 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         ++claims;
         x.kind = std::string(k) == "catches" ? Expectation::Kind::Catches : Expectation::Kind::CatchesFirst;
         x.target = c.text(e[k], std::string("expect.") + k);
-        const auto& rb = s.robots[static_cast<std::size_t>(std::find_if(s.robots.begin(), s.robots.end(), [&](const auto& q) { return q.id == x.robot; }) - s.robots.begin())];
+        const auto& rb = s.robot(x.robot);
         if (std::find(rb.targets.begin(), rb.targets.end(), x.target) == rb.targets.end())
           c.fail(e[k], std::string("expect.") + k + ": '" + x.target + "' is not one of " + x.robot + "'s targets");
         x.text = x.robot + (x.kind == Expectation::Kind::Catches ? " catches " : " catches first ") + x.target;
       }
       if (e["primitives_only"]) {
         ++claims;
-        const auto& rb = *std::find_if(s.robots.begin(), s.robots.end(), [&](const auto& q) { return q.id == x.robot; });
+        const auto& rb = s.robot(x.robot);
         if (rb.kind != "car") c.fail(e["primitives_only"], "expect.primitives_only: " + x.robot + " is not a car");
         if (!c.boolean(e["primitives_only"], "expect.primitives_only")) c.fail(e["primitives_only"], "expect.primitives_only: expected true");
         x.kind = Expectation::Kind::Primitives;
