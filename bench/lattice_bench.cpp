@@ -120,7 +120,7 @@ BENCHMARK(BM_CSpaceUpdate)->Unit(benchmark::kMicrosecond);
 
 // One robot's planner cycle per tick (issue 5 target: <= 1 ms p99): 60x60x24 lattice, a
 // 2 x 0.8 footprint, 3 peers and 10 moving obstacles moved, the changed configurations
-// applied, the network integrated over one 0.05 s tick (5 steps of 0.01), the next move.
+// applied, the network integrated over one 0.05 s tick (range(0) equal steps), the next move.
 void BM_PlannerCycle(benchmark::State& state) {
   const Shape s({Axis{60, 1.0, false}, Axis{60, 1.0, false}, Axis{24, 0.2618, true}});
   const Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
@@ -147,7 +147,7 @@ void BM_PlannerCycle(benchmark::State& state) {
     for (int i = 0; i < 10; ++i) cs.move(ids[i], moving(i, t));
     for (int i = 0; i < 3; ++i) cs.move(ids[10 + i], peer(i, t));
     planner.apply_changes(cs.take_changes(), cs.blocked());
-    planner.integrate(0.05, 0.01);
+    planner.integrate(0.05, 0.05 / static_cast<double>(state.range(0)));  // the tick in range(0) steps
     benchmark::DoNotOptimize(planner.next_move({10, 10, 0}));
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -155,7 +155,9 @@ void BM_PlannerCycle(benchmark::State& state) {
   state.counters["p50_ms"] = ms[ms.size() / 2];
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
-BENCHMARK(BM_PlannerCycle)->Unit(benchmark::kMicrosecond);
+// One robot's tick at dt 0.05: /5 as binn-robot by default (time.step 0.01: five sub-steps),
+// /1 with time.step 0.05 (one step per tick, as the engine's scene driver).
+BENCHMARK(BM_PlannerCycle)->Arg(1)->Arg(5)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

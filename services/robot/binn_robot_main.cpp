@@ -249,7 +249,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     planner.apply_changes(cs.take_changes(), cs.blocked());
     planner.set_targets(target_cells);  // none present (left, or caught): no excitation
-    planner.integrate(tick.dt(), 0.01);
+    planner.integrate(tick.dt(), sc.step);  // time.step (0.01 s): sub-steps of a longer tick
     m::Command cmd;
     cmd.robot_id(id);
     cmd.tick(tick.tick());

@@ -63,6 +63,35 @@ TEST(CSpace, MatchesAnIndependentOverlapTestEverywhere) {
       }
 }
 
+// The edge-merge Minkowski sum is the hull of all pairwise vertex sums, parallel edges included.
+TEST(CSpace, MinkowskiSumIsTheHullOfThePairwiseSums) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  auto random_convex = [&](int n) {
+    std::vector<Vec2> pts;
+    for (int k = 0; k < n; ++k) pts.push_back({u(rng), u(rng)});
+    return convex_hull(pts);
+  };
+  std::vector<std::pair<Polygon, Polygon>> cases = {{rectangle(0, 0, 2, 1), rectangle(-1, -0.5, 1, 0.5)}};  // parallel edges
+  for (int n = 0; n < 200; ++n) cases.emplace_back(random_convex(3 + n % 6), random_convex(3 + n % 4));
+  for (const auto& [a, b] : cases) {
+    if (a.v.size() < 3 || b.v.size() < 3) continue;
+    std::vector<Vec2> sums;
+    for (const auto& p : a.v)
+      for (const auto& q : b.v) sums.push_back({p.x + q.x, p.y + q.y});
+    const Polygon want = convex_hull(sums), got = minkowski_sum(a, b);
+    ASSERT_EQ(got.v.size(), want.v.size());
+    std::size_t off = 0;  // the same cycle, from another first vertex
+    while (off < got.v.size() && std::hypot(got.v[off].x - want.v[0].x, got.v[off].y - want.v[0].y) > 1e-12) ++off;
+    ASSERT_LT(off, got.v.size());
+    for (std::size_t i = 0; i < want.v.size(); ++i) {
+      const Vec2& g = got.v[(off + i) % got.v.size()];
+      ASSERT_NEAR(g.x, want.v[i].x, 1e-12);
+      ASSERT_NEAR(g.y, want.v[i].y, 1e-12);
+    }
+  }
+}
+
 TEST(CSpace, CirclesBlockWhereTheBodyComesWithinTheRadius) {
   CSpace cs(kCube, rectangle(0, -0.4, 3, 0.4));
   cs.add(Circle{{10, 10}, 1.0});

@@ -40,6 +40,15 @@ TEST(Scenario, LoadsTheShippedSwap) {
   EXPECT_DOUBLE_EQ(s.resolution, 0.25);
 }
 
+TEST(Scenario, IntegrationStepDefaultsToAHundredthAndIsChecked) {
+  const std::string robot = "robots:\n  - {id: r1, start: [1, 1], target: g}\n";
+  EXPECT_EQ(load_scenario(write("st1.yaml", kHead + robot)).step, 0.01);
+  EXPECT_EQ(load_scenario(write("st2.yaml", kHead + "time: {dt: 0.05, step: 0.05}\n" + robot)).step, 0.05);
+  const std::string f = write("st3.yaml", kHead + "time: {dt: 0.05, step: 0}\n" + robot);
+  EXPECT_NE(error_of(f).find(f + ":5:"), std::string::npos) << error_of(f);
+  EXPECT_NE(error_of(f).find("time.step = 0: expected a number in [1e-05, 1]"), std::string::npos) << error_of(f);
+}
+
 TEST(Scenario, ErrorsNameFileLineColumnAndWhatWasExpected) {
   std::string f = write("s1.yaml", kHead + "robots:\n  - {id: r1, start: [1, 1], target: nowhere}\n");
   EXPECT_EQ(error_of(f), f + ":6:37: robot 'r1': unknown target 'nowhere'");

@@ -257,9 +257,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     c.fail(w, "world: more than 2000 cells along an axis; use a coarser resolution");
   if (root["time"]) {
     const auto t = root["time"];
-    c.keys(t, "time", {"dt", "max"});
+    c.keys(t, "time", {"dt", "max", "step"});
     if (t["dt"]) s.dt = c.number(t["dt"], "time.dt", 1e-4, 1);
     if (t["max"]) s.max_time = c.number(t["max"], "time.max", 0.01, 86400);
+    if (t["step"]) s.step = c.number(t["step"], "time.step", 1e-5, 1);
   }
   std::set<std::string> ids;
   // path: [[x, y], ...] (the waypoints after the start), speed (m/s, > 0), delay (s), mode.

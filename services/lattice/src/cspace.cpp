@@ -13,25 +13,33 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) { return (a.x - o.x) *
 
 }  // namespace
 
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+namespace {
+
+// Squared distance from p to segment ab (no square root in the rasteriser's inner loop).
+double segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
   double t = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+  const double ex = p.x - (a.x + t * dx), ey = p.y - (a.y + t * dy);
+  return ex * ex + ey * ey;
 }
+
+}  // namespace
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) { return std::sqrt(segment_distance2(p, a, b)); }
 
 namespace {
 
-// Distance from p to a convex counter-clockwise polygon (0 inside or on the boundary).
-double distance(const Vec2& p, const Polygon& poly) {
+// Squared distance from p to a convex counter-clockwise polygon (0 inside or on the boundary).
+double distance2(const Vec2& p, const Polygon& poly) {
   const auto& v = poly.v;
-  if (v.size() == 1) return std::hypot(p.x - v[0].x, p.y - v[0].y);
-  if (v.size() == 2) return segment_distance(p, v[0], v[1]);
+  if (v.size() == 1) return (p.x - v[0].x) * (p.x - v[0].x) + (p.y - v[0].y) * (p.y - v[0].y);
+  if (v.size() == 2) return segment_distance2(p, v[0], v[1]);
   bool inside = true;
   for (std::size_t i = 0; i < v.size() && inside; ++i) inside = cross(v[i], v[(i + 1) % v.size()], p) >= 0;
   if (inside) return 0.0;
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, segment_distance(p, v[i], v[(i + 1) % v.size()]));
+  for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, segment_distance2(p, v[i], v[(i + 1) % v.size()]));
   return d;
 }
 
@@ -49,6 +57,35 @@ Polygon placed(const Polygon& p, double x, double y, double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
   Polygon out;
   for (const auto& q : p.v) out.v.push_back({x + c * q.x - s * q.y, y + s * q.x + c * q.y});
+  return out;
+}
+
+// Minkowski sum of two convex counter-clockwise polygons (>= 3 vertices each, no collinear
+// vertices, as convex_hull() gives): their edges merged by angle from the lowest vertices,
+// O(n + m), parallel edges joined. The same polygon as the hull of all pairwise sums.
+Polygon minkowski_sum(const Polygon& a, const Polygon& b) {
+  auto lowest = [](const std::vector<Vec2>& v) {
+    std::size_t l = 0;
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (v[i].y < v[l].y || (v[i].y == v[l].y && v[i].x < v[l].x)) l = i;
+    return l;
+  };
+  const std::size_t na = a.v.size(), nb = b.v.size(), la = lowest(a.v), lb = lowest(b.v);
+  auto A = [&](std::size_t i) { return a.v[(la + i) % na]; };
+  auto B = [&](std::size_t j) { return b.v[(lb + j) % nb]; };
+  Polygon out;
+  out.v.reserve(na + nb);
+  std::size_t i = 0, j = 0;
+  while (i < na || j < nb) {
+    out.v.push_back({A(i).x + B(j).x, A(i).y + B(j).y});
+    const Vec2 ea{A(i + 1).x - A(i).x, A(i + 1).y - A(i).y}, eb{B(j + 1).x - B(j).x, B(j + 1).y - B(j).y};
+    const double c = ea.x * eb.y - ea.y * eb.x;
+    const bool ai = i < na, bj = j < nb;
+    if (c >= 0 && ai) ++i;
+    if (c <= 0 && bj) ++j;
+    if (c > 0 && !ai) ++j;  // a's edges used up: the rest are b's
+    if (c < 0 && !bj) ++i;
+  }
   return out;
 }
 
@@ -107,10 +144,14 @@ double CSpace::sweep_margin(const Shape& lattice, const Polygon& footprint) {
 void CSpace::cover(const Obstacle& o, std::vector<std::int64_t>& out) const {
   const double cx = shape_.axis(0).cell_size, cy = shape_.axis(1).cell_size;
   const int nx = shape_.size(0), ny = shape_.size(1);
+  const auto* p = std::get_if<Polygon>(&o);
+  const Polygon hull = p ? convex_hull(p->v) : Polygon{};  // the obstacle counts by its convex hull
   for (int k = 0; k < headings_; ++k) {
     Polygon region;
     double grow = margin_ + 1e-9;  // touching counts as overlap
-    if (const auto* p = std::get_if<Polygon>(&o)) {
+    if (p && hull.v.size() >= 3 && reflected_[k].v.size() >= 3) {
+      region = minkowski_sum(hull, reflected_[k]);
+    } else if (p) {
       std::vector<Vec2> sums;
       sums.reserve(p->v.size() * reflected_[k].v.size());
       for (const auto& a : p->v)
@@ -130,7 +171,7 @@ void CSpace::cover(const Obstacle& o, std::vector<std::int64_t>& out) const {
     const int j1 = std::min(ny - 1, static_cast<int>(std::floor((y1 + grow) / cy)));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
-        if (distance({i * cx, j * cy}, region) <= grow) out.push_back(ix_.index({i, j, k}));
+        if (distance2({i * cx, j * cy}, region) <= grow * grow) out.push_back(ix_.index({i, j, k}));
   }
 }
 

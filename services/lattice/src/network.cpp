@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -81,6 +82,34 @@ void Network<T>::init() {
     };
     wx_ = w(1, 0, 0); wy_ = w(0, 1, 0); wxy_ = w(1, 1, 0);
     wz_ = w(0, 0, 1); wxz_ = w(1, 0, 1); wyz_ = w(0, 1, 1); wxyz_ = w(1, 1, 1);
+  }
+  if (inplace_) {
+    auto pos = [](int dx, int dy, int dz) { return (dz + 1) * 9 + (dy + 1) * 3 + (dx + 1); };
+    for (int q = 0; q < 27; ++q) {  // the cells between 0 and d, as Neighbourhood's `between`
+      const int d[3] = {q % 3 - 1, q / 3 % 3 - 1, q / 9 - 1};
+      for (int bz = std::min(0, d[2]); bz <= std::max(0, d[2]); ++bz)
+        for (int by = std::min(0, d[1]); by <= std::max(0, d[1]); ++by)
+          for (int bx = std::min(0, d[0]); bx <= std::max(0, d[0]); ++bx) {
+            const int b = pos(bx, by, bz);
+            if (b != 13 && b != q) box_dependents_[static_cast<std::size_t>(b)] |= 1u << q;
+          }
+      for (int a = 0; a < 3; ++a)
+        if (d[a] != 0) box_side_[static_cast<std::size_t>(2 * a + (d[a] > 0))] |= 1u << q;
+    }
+    box_w_.assign(9 * 8 * 4, T(0));
+    for (int r = 0; r < 9; ++r) {
+      const int dy = r % 3 - 1, dz = r / 3 - 1;
+      box_row_[static_cast<std::size_t>(r)] = pix_.offset({-1, dy, dz});
+      for (int bits = 0; bits < 8; ++bits)
+        for (int lane = 0; lane < 3; ++lane)
+          if ((bits >> lane) & 1) {
+            const int moved = (lane != 1) + (dy != 0) * 2 + (dz != 0) * 4;  // x, y, z bits
+            const T wt[8] = {T(0), wx_, wy_, wxy_, wz_, wxz_, wyz_, wxyz_};
+            box_w_[static_cast<std::size_t>((r * 8 + bits) * 4 + lane)] = wt[moved];
+          }
+    }
+    stamp_.assign(dix_.total(), 0);
+    xi_.resize(n + 4, T(0));  // slack: a masked cell's last 4-wide row read ends 1 past the lattice
   }
   row_irr_.assign(static_cast<std::size_t>(shape_.size(1)) * shape_.size(2) + 1, 0);
   use_masks_ = nb_.size() <= 32 && !nb_.spec().corner_cutting;
@@ -227,11 +256,65 @@ void Network<T>::update_masks(const Cell& changed) {
   }
 }
 
+// 3-D box kernel: the masked (illegal) connections of dense cell i in box order, from its
+// 3×3×3 window of the padded occupancy (ghosts refreshed). A connection is masked when a cell
+// between its ends is blocked; one to a destination outside a non-periodic axis is a zero
+// ghost and stays legal (as fast_legal()).
+template <class T>
+std::uint32_t Network<T>::box_illegal(const Cell& c) const {
+  const std::uint8_t* b = blocked_.data() + pix_.index(c);
+  std::uint32_t occ = 0;
+  for (int r = 0; r < 9; ++r) {
+    const std::uint8_t* row = b + box_row_[static_cast<std::size_t>(r)];
+    occ |= static_cast<std::uint32_t>(row[0] | (row[1] << 1) | (row[2] << 2)) << (3 * r);
+  }
+  std::uint32_t ill = 0;
+  for (; occ; occ &= occ - 1) ill |= box_dependents_[static_cast<std::size_t>(std::countr_zero(occ))];
+  for (int a = 0; a < 3; ++a)
+    if (!shape_.axis(a).periodic) {
+      if (c[a] == 0) ill &= ~box_side_[static_cast<std::size_t>(2 * a)];
+      if (c[a] == shape_.size(a) - 1) ill &= ~box_side_[static_cast<std::size_t>(2 * a + 1)];
+    }
+  return ill;
+}
+
+// The masks of every cell next to a changed one, each recomputed once per round.
+template <class T>
+void Network<T>::update_box_masks() {
+  if (++stamp_round_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    stamp_round_ = 1;
+  }
+  touched_.clear();
+  const int n[3] = {shape_.size(0), shape_.size(1), shape_.size(2)};
+  bool per[3];
+  for (int a = 0; a < 3; ++a) per[a] = shape_.axis(a).periodic;
+  auto along = [&](int a, int v) { return !per[a] ? v : v < 0 ? v + n[a] : v >= n[a] ? v - n[a] : v; };  // no division
+  for (const auto& c : dirty_)
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = along(0, c[0] + dx), y = along(1, c[1] + dy), z = along(2, c[2] + dz);
+          if (x < 0 || x >= n[0] || y < 0 || y >= n[1] || z < 0 || z >= n[2]) continue;
+          const std::int64_t i = dix_.index({x, y, z});
+          if (stamp_[static_cast<std::size_t>(i)] == stamp_round_) continue;
+          stamp_[static_cast<std::size_t>(i)] = stamp_round_;
+          touched_.push_back({x, y, z});
+        }
+  for (const auto& t : touched_) mask_[static_cast<std::size_t>(dix_.index(t))] = box_illegal(t);
+}
+
 template <class T>
 void Network<T>::rebuild_irregular() {
   if (use_masks_) {
     refresh_ghosts(blocked_);
-    if (full_masks_) {
+    if (inplace_ && full_masks_) {
+      mask_.assign(dix_.total(), 0);
+      for (std::size_t i = 0; i < dix_.total(); ++i) mask_[i] = box_illegal(dix_.cell(static_cast<std::int64_t>(i)));
+      full_masks_ = false;
+    } else if (inplace_) {
+      update_box_masks();
+    } else if (full_masks_) {
       rebuild_masks_full();
     } else {
       for (const auto& c : dirty_) update_masks(c);
@@ -240,16 +323,29 @@ void Network<T>::rebuild_irregular() {
     irr_cell_.clear();
     irr_begin_.assign(1, 0);
     irr_k_.clear();
+    irr_legal_.clear();
     const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
-    const std::uint32_t all = nb_.size() >= 32 ? ~0u : (1u << nb_.size()) - 1u;
+    const std::uint32_t all = inplace_ ? ((1u << 27) - 1u) & ~(1u << 13) : nb_.size() >= 32 ? ~0u : (1u << nb_.size()) - 1u;
     std::size_t i = 0;  // dense index, x fastest
     for (int z = 0; z < n2; ++z)
       for (int y = 0; y < n1; ++y) {
         row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(irr_cell_.size());
+        std::uint32_t any = 0;  // most rows have no masked cell: skip them with one vectorised pass
+        const std::uint32_t* row = mask_.data() + i;
+#pragma omp simd reduction(| : any)
+        for (int x = 0; x < n0; ++x) any |= row[x];
+        if (!any) {
+          i += static_cast<std::size_t>(n0);
+          continue;
+        }
         for (int x = 0; x < n0; ++x, ++i) {
           const std::uint32_t bits = mask_[i];
           if (!bits) continue;
           irr_cell_.push_back(pix_.index({x, y, z}));
+          if (inplace_) {
+            irr_legal_.push_back(~bits & all);
+            continue;
+          }
           const std::size_t pb = plane_base(z);
           for (std::uint32_t legal = ~bits & all; legal; legal &= legal - 1)  // set bits: legal
             irr_k_.push_back(static_cast<std::uint32_t>(pb + static_cast<std::size_t>(std::countr_zero(legal))));
@@ -432,13 +528,35 @@ T Network<T>::masked_lateral(std::uint32_t e) const {
 // masked_lateral() from ξ: Σ w [ξ_j]^+ over the legal connections of irregular cell e. (Not
 // the full stencil minus the masked share: across a wall corner that difference cancels
 // catastrophically where the legal neighbours are many orders below the masked one.)
+// Four lanes of T (GCC/Clang vector extensions: AVX with -march=native, SSE pairs without).
+template <class U>
+struct Vec4;
+template <>
+struct Vec4<float> {
+  typedef float type __attribute__((vector_size(16)));
+};
+template <>
+struct Vec4<double> {
+  typedef double type __attribute__((vector_size(32)));
+};
+
+// 3-D box kernel: nine rows (dz, dy) of four ξ each (dx = −1, 0, 1 and a slack lane of
+// weight 0), [ξ]^+ taken, times the row's weights for its three mask bits.
 template <class T>
 T Network<T>::masked_lateral_xi(std::uint32_t e) const {
-  const std::int64_t c = irr_cell_[e];
-  T s = 0;
-  for (auto q = irr_begin_[e]; q < irr_begin_[e + 1]; ++q)
-    s += w_[irr_k_[q]] * std::max(xi_[c + off_[irr_k_[q]]], T(0));
-  return s;
+  using V4 = typename Vec4<T>::type;
+  const T* c = xi_.data() + irr_cell_[e];
+  const std::uint32_t legal = irr_legal_[e];
+  const T* w = box_w_.data();
+  const V4 zero = {T(0), T(0), T(0), T(0)};
+  V4 acc = zero;
+  for (int r = 0; r < 9; ++r) {
+    V4 x, wr;
+    std::memcpy(&x, c + box_row_[static_cast<std::size_t>(r)], sizeof(V4));
+    std::memcpy(&wr, w + (r * 8 + ((legal >> (3 * r)) & 7u)) * 4, sizeof(V4));
+    acc += wr * (x > zero ? x : zero);
+  }
+  return (acc[0] + acc[2]) + (acc[1] + acc[3]);
 }
 
 template <class T>

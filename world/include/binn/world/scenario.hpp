@@ -121,6 +121,8 @@ struct Scenario {
   std::string name;
   double width{10}, height{10}, resolution{0.5};
   double dt{0.05}, max_time{60};
+  /// Longest lattice integration step (s): a tick longer than it is integrated in equal sub-steps.
+  double step{0.01};
   std::vector<ScenarioObstacle> obstacles;
   std::vector<ScenarioTarget> targets;
   std::vector<ScenarioRobot> robots;

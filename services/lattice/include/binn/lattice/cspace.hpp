@@ -46,6 +46,9 @@ Polygon placed(const Polygon& p, double x, double y, double theta);
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Convex hull of points (counter-clockwise, no collinear points).
 Polygon convex_hull(std::vector<Vec2> pts);
+/// Minkowski sum of two convex counter-clockwise polygons with at least 3 vertices and none
+/// collinear (as convex_hull() returns them), by merging their edges: O(n + m).
+Polygon minkowski_sum(const Polygon& a, const Polygon& b);
 
 using Obstacle = std::variant<Polygon, Circle>;
 

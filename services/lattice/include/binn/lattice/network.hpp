@@ -1,6 +1,7 @@
 #pragma once
 /// The shunting neural lattice, eq. (2.7)/(4.1), with external inputs eq. (2.4).
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -92,6 +93,8 @@ class Network {
   std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
   T masked_lateral(std::uint32_t e) const;
   T masked_lateral_xi(std::uint32_t e) const;
+  std::uint32_t box_illegal(const Cell& c) const;
+  void update_box_masks();
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
   template <class V>
@@ -148,6 +151,17 @@ class Network {
   // arrays: 24 instead of 40 bytes of memory traffic per update in double).
   bool inplace_{false};
   std::vector<T> irr_val_;  // 3-D box kernel: lateral sums of the masked cells, taken from old ξ
+  // 3-D box kernel: masks in box order (bit (dz+1)·9 + (dy+1)·3 + dx+1 of offset (dx, dy, dz)),
+  // so a masked cell's sum reads its 3×3×3 window as nine 4-wide rows with a weight row
+  // chosen by three mask bits each (box_w_: row r, bits, lane), no connection lists.
+  std::vector<std::uint32_t> irr_legal_;             // legal bits per masked cell
+  std::array<std::uint32_t, 27> box_dependents_{};   // per box position b: the positions b lies between
+  std::array<std::uint32_t, 6> box_side_{};          // positions with d_a = −1 (2a) and +1 (2a + 1)
+  std::array<std::int64_t, 9> box_row_{};            // padded offset of row (dz, dy)'s dx = −1 cell
+  std::vector<T> box_w_;                             // 9 × 8 × 4 weights
+  std::vector<std::uint32_t> stamp_;                 // dense: last upkeep round that recomputed it
+  std::uint32_t stamp_round_{0};
+  std::vector<Cell> touched_;                        // cells whose mask the upkeep recomputes
   T wx_{0}, wy_{0}, wz_{0}, wxy_{0}, wxz_{0}, wyz_{0}, wxyz_{0};  // μ/d per set of moved axes
 };
 
