@@ -15,6 +15,7 @@
 #include <set>
 #include <numbers>
 
+#include "arm_robot.hpp"
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 #include "binn/world/service.hpp"
@@ -363,6 +364,7 @@ int main(int argc, char** argv) {
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
+    if (sc.robot(id).is_arm()) return binn::robot::run_arm(sc, id, domain, profile, snap.dir);
     return run(sc, id, domain, profile, landscape_every, state_every, snap);
   });
 }

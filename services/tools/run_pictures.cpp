@@ -37,6 +37,7 @@ struct Run {
   std::string detail;
   bool success{false};
   std::vector<std::vector<Sample>> traj;  // per scenario robot
+  std::vector<std::vector<std::array<double, 3>>> joints;  // per scenario robot: arms' (t, q1, q2)
   std::vector<Collision> collisions;
 };
 
@@ -75,6 +76,13 @@ Run read_run(const std::string& dir) {
           s.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>(), p[3].get<double>()});
         }
       r.traj.push_back(std::move(s));
+      std::vector<std::array<double, 3>> q;
+      if (rb.is_arm() && j.contains("joints") && j.at("joints").contains(rb.id))
+        for (const auto& p : j.at("joints").at(rb.id)) {
+          if (!p.is_array() || p.size() != 5) throw InputError(sf + ": joints." + rb.id + ": expected [t, q1, q2, q1', q2'] samples");
+          q.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+        }
+      r.joints.push_back(std::move(q));
     }
     for (const auto& c : j.at("collisions"))
       r.collisions.push_back({c.at("tick").get<long long>(), c.at("time").get<double>(), c.at("robot").get<std::string>(),
@@ -272,6 +280,24 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
       ++n.footprints;
       cairo_stroke(c);
     }
+    if (rb.is_arm() && !run.joints[i].empty()) {  // the links at ten instants and at the end
+      const auto& q = run.joints[i];
+      const lattice::ArmSpec arm = world::arm_spec(rb);
+      const std::size_t fe = std::max<std::size_t>(1, (q.size() + 9) / 10);
+      cairo_set_source_rgba(c, col[0], col[1], col[2], 0.6);
+      cairo_set_line_width(c, std::max(1.5, 2 * rb.link_radius * f.s));
+      auto links = [&](const std::array<double, 3>& at) {
+        const Vec2 e = lattice::arm_elbow(arm, at[1]), t = lattice::arm_tip(arm, at[1], at[2]);
+        cairo_move_to(c, f.X(arm.base.x), f.Y(arm.base.y));
+        cairo_line_to(c, f.X(e.x), f.Y(e.y));
+        cairo_line_to(c, f.X(t.x), f.Y(t.y));
+        ++n.footprints;
+      };
+      for (std::size_t k = 0; k < q.size(); k += fe) links(q[k]);
+      links(q.back());
+      cairo_stroke(c);
+      cairo_set_line_width(c, 1.2);
+    }
     // Start: a filled square.
     cairo_set_source_rgb(c, col[0], col[1], col[2]);
     cairo_rectangle(c, f.X(s.front().x) - rad * 1.5, f.Y(s.front().y) - rad * 1.5, 3 * rad, 3 * rad);
@@ -373,6 +399,53 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
 double picture_width(const world::Scenario& sc) { return frame_for(sc).X(sc.width) + kLegend; }
 double picture_height(const world::Scenario& sc) { return frame_for(sc).Y(0) + kMargin; }
 
+// An arm's tracking log (arm-ID.csv, written by binn-robot) as the pictures of thesis
+// figs. 6.3-6.4: the tip's desired and actual paths, the joint error, the torque split.
+std::vector<std::string> arm_plots(const std::string& dir, const std::string& id) {
+  const std::string file = (fs::path(dir) / ("arm-" + id + ".csv")).string();
+  std::ifstream in(file);
+  if (!in) return {};  // no log (binn launch --snapshot-every 0): no tracking pictures
+  std::string line;
+  std::getline(in, line);
+  const std::string header = "t,q1_d,q2_d,q1,q2,tau1_nn,tau2_nn,tau1_pd,tau2_pd,tau1,tau2,tip_x_d,tip_y_d,tip_x,tip_y";
+  if (line != header) throw InputError(file + ":1: expected the header " + header);
+  std::vector<Series> path{{"desired", 0.1, 0.3, 0.9, {}, {}, true}, {"actual", 0.85, 0.1, 0.1, {}, {}}};
+  std::vector<Series> err{{"joint 1", 0.85, 0.1, 0.1, {}, {}}, {"joint 2", 0.1, 0.3, 0.9, {}, {}}};
+  std::vector<Series> tq[2];
+  for (auto& t : tq) t = {{"total", 0, 0, 0, {}, {}}, {"network", 0.1, 0.5, 0.1, {}, {}}, {"PD", 0.85, 0.1, 0.1, {}, {}, true}};
+  for (int ln = 2; std::getline(in, line); ++ln) {
+    std::array<double, 15> v{};
+    std::size_t k = 0, pos = 0;
+    try {
+      for (; k < v.size() && pos <= line.size(); ++k) {
+        const std::size_t comma = line.find(',', pos);
+        v[k] = std::stod(line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+        pos = comma == std::string::npos ? line.size() + 1 : comma + 1;
+      }
+    } catch (const std::exception&) {
+      throw InputError(file + ":" + std::to_string(ln) + ": field " + std::to_string(k + 1) + " is not a number");
+    }
+    if (k != v.size()) throw InputError(file + ":" + std::to_string(ln) + ": expected 15 numbers, got " + std::to_string(k));
+    path[0].x.push_back(v[11]), path[0].y.push_back(v[12]), path[1].x.push_back(v[13]), path[1].y.push_back(v[14]);
+    for (std::size_t j = 0; j < 2; ++j) {
+      err[j].x.push_back(v[0]), err[j].y.push_back(v[1 + j] - v[3 + j]);
+      const double part[3] = {v[9 + j], v[5 + j], v[7 + j]};
+      for (std::size_t p = 0; p < 3; ++p) tq[j][p].x.push_back(v[0]), tq[j][p].y.push_back(part[p]);
+    }
+  }
+  const std::string b = (fs::path(dir) / "").string();
+  write_plot(b + "tracking-" + id, {id + ": end-effector path, desired vs actual (as fig. 6.3A)", "x (m)", "y (m)", true}, path);
+  write_plot(b + "joint_error-" + id, {id + ": joint position error q_d - q (as fig. 6.3B)", "t (s)", "rad"}, err);
+  write_plot(b + "torque-" + id + "-joint1", {id + ": torque, joint 1: NN, PD, total (as fig. 6.4A)", "t (s)", "N m"}, tq[0]);
+  write_plot(b + "torque-" + id + "-joint2", {id + ": torque, joint 2: NN, PD, total (as fig. 6.4B)", "t (s)", "N m"}, tq[1]);
+  std::vector<std::string> files;
+  for (const auto* n : {"tracking-", "joint_error-"})
+    for (const auto* ext : {".svg", ".png"}) files.push_back(b + n + id + ext);
+  for (const auto* j : {"-joint1", "-joint2"})
+    for (const auto* ext : {".svg", ".png"}) files.push_back(b + "torque-" + id + j + ext);
+  return files;
+}
+
 }  // namespace
 
 RunPictures render_run(const std::string& dir) {
@@ -383,6 +456,11 @@ RunPictures render_run(const std::string& dir) {
   const std::string base = (fs::path(dir) / "trajectories").string();
   write_svg_png(base, W, H, [&](cairo_t* c) { out = draw_trajectories(c, run); });  // both passes draw the same
   out.files = {base + ".svg", base + ".png"};
+  for (const auto& rb : run.sc.robots)
+    if (rb.is_arm()) {
+      const auto files = arm_plots(dir, rb.id);
+      out.files.insert(out.files.end(), files.begin(), files.end());
+    }
   std::vector<fs::path> snaps;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".csv" && e.path().filename().string().rfind("landscape-", 0) == 0) snaps.push_back(e.path());

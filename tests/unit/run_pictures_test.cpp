@@ -147,3 +147,52 @@ TEST(Landscape, RoundTripsThroughItsFile) {
 
 }  // namespace
 }  // namespace binn::tools
+
+namespace binn::tools {
+namespace {
+
+// An arm's run folder: the links drawn at ten instants and the end, and the tracking log
+// turned into the ch. 6 pictures; a broken log is an error naming its line.
+TEST(RunPictures, ArmRunsGetLinksAndTrackingPictures) {
+  const fs::path d = fs::temp_directory_path() / "binn-arm-run";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "scenario.yaml") << R"(name: arm_pictures
+world: {width: 6, height: 6, resolution: 0.25}
+time: {dt: 0.01, max: 5}
+targets:
+  - {id: t1, joints: [300, 30]}
+robots:
+  - {id: arm, kind: arm, shoulder: [3, 3], start: [30, 30], target: t1}
+)";
+  nlohmann::json tr, js;
+  std::ofstream log(d / "arm-arm.csv");
+  log << "t,q1_d,q2_d,q1,q2,tau1_nn,tau2_nn,tau1_pd,tau2_pd,tau1,tau2,tip_x_d,tip_y_d,tip_x,tip_y\n";
+  for (int k = 0; k < 50; ++k) {
+    const double t = 0.01 * k, q1 = 0.5 - 0.01 * k, q2 = 0.5;
+    tr["arm"].push_back({t, 3 + std::cos(q1) + 1.1 * std::cos(q1 + q2), 3 + std::sin(q1) + 1.1 * std::sin(q1 + q2), q1 + q2});
+    js["arm"].push_back({t, q1, q2, -1.0, 0.0});
+    log << t << ',' << q1 - 0.01 << ',' << q2 << ',' << q1 << ',' << q2 << ",1,2,3,4,4,6,4,4,4.1,4.1\n";
+  }
+  log.close();
+  nlohmann::json j{{"detail", "every robot reached its target without collision"}, {"success", true},
+                   {"trajectories", tr}, {"joints", js}, {"collisions", nlohmann::json::array()}};
+  std::ofstream(d / "summary.json") << j.dump();
+  const RunPictures p = render_run(d.string());
+  EXPECT_EQ(p.footprints, 10 + 1) << "links every fifth of 50 samples, and the last";
+  for (const auto* f : {"tracking-arm.png", "joint_error-arm.svg", "torque-arm-joint1.png", "torque-arm-joint2.svg"}) {
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+    EXPECT_NE(std::find(p.files.begin(), p.files.end(), (d / f).string()), p.files.end()) << f;
+  }
+  EXPECT_TRUE(is_png(d / "tracking-arm.png"));
+  std::ofstream(d / "arm-arm.csv", std::ios::app) << "0.5,1,2,x,4,5,6,7,8,9,10,11,12,13,14\n";
+  try {
+    render_run(d.string());
+    FAIL() << "accepted a broken tracking log";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("arm-arm.csv:52: field 4 is not a number"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace binn::tools

@@ -92,8 +92,10 @@ TEST(Scenario, MovingObstaclesAndTargetsFollowTheirPaths) {
   EXPECT_NE(error_of(f).find("missing 'speed'"), std::string::npos) << error_of(f);
   f = write("c1.yaml", kHead + "robots:\n  - {id: r1, start: [1, 1], target: g, turning_radius: 2}\n");
   EXPECT_NE(error_of(f).find(f + ":6:56: robot 'r1': turning_radius is for cars"), std::string::npos) << error_of(f);
-  f = write("c2.yaml", kHead + "robots:\n  - {id: r1, kind: arm, start: [1, 1], target: g}\n");
-  EXPECT_NE(error_of(f).find("robot.kind 'arm': expected point, holonomic or car"), std::string::npos) << error_of(f);
+  f = write("c2.yaml", kHead + "robots:\n  - {id: r1, kind: tank, start: [1, 1], target: g}\n");
+  EXPECT_NE(error_of(f).find("robot.kind 'tank': expected point, holonomic, car or arm"), std::string::npos) << error_of(f);
+  f = write("c3.yaml", kHead + "robots:\n  - {id: r1, kind: arm, start: [1, 1], target: g}\n");
+  EXPECT_NE(error_of(f).find(f + ":6:5: robot: missing 'shoulder'"), std::string::npos) << error_of(f);
   f = write("m4.yaml", kHead + "obstacles:\n  - {id: b, circle: [2, 2, 0.5], path: [3, 3], speed: 1}\n" + robot);
   EXPECT_NE(error_of(f).find("path point [x, y]: expected a list of 2 numbers"), std::string::npos) << error_of(f);
 }

@@ -95,6 +95,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   std::vector<bool> fired(sc.events.size(), false);
   nlohmann::json events_fired = nlohmann::json::array();
   std::vector<nlohmann::json> traj(sc.robots.size(), nlohmann::json::array());
+  nlohmann::json arm_joints = nlohmann::json::object();  // arm robots: [t, q1, q2, q̇1, q̇2] per tick
+  std::vector<double> least_clearance(sc.robots.size(), std::numeric_limits<double>::infinity());
   nlohmann::json collisions = nlohmann::json::array(), lost = nlohmann::json::array(), rejoined = nlohmann::json::array();
   int late = 0;
   std::vector<double> round_trip_ms;  // tick published -> every live robot's answer in (answered ticks)
@@ -121,7 +123,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       for (std::size_t i = 0; i < sc.robots.size(); ++i) {
         if (!alive[i] || writer_of[i] != ch.writer) continue;  // an old writer of a restarted robot: no news
         alive[i] = false;
-        sim.command(i, sim.position(i), sim.heading(i));  // its body holds where it stands
+        if (sim.is_arm(i)) sim.torque(i, 0.0, 0.0);  // an arm's joints go limp
+        else sim.command(i, sim.position(i), sim.heading(i));  // its body holds where it stands
         lost.push_back({{"robot", sc.robots[i].id}, {"tick", tick}, {"time", t}});
         spdlog::warn("world: robot {} lost at tick {} (t = {:.2f} s): liveliness expired; its body holds at ({:.2f}, {:.2f})",
                      sc.robots[i].id, tick, t, sim.position(i).x, sim.position(i).y);
@@ -204,19 +207,36 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       rp.pose().x(q.x);
       rp.pose().y(q.y);
       rp.pose().theta(sim.heading(i));
+      std::array<double, 4> jq{};
+      if (sim.is_arm(i)) {  // an arm: pose is its tip (heading: link 2's), joints q1, q2, q̇1, q̇2
+        jq = sim.joints(i);
+        rp.joints().assign(jq.begin(), jq.end());
+        arm_joints[sc.robots[i].id].push_back({t, jq[0], jq[1], jq[2], jq[3]});
+      }
       pose_w.write(rp);
       traj[i].push_back({t, q.x, q.y, sim.heading(i)});
       const auto& rb = sc.robots[i];
+      if (rb.is_arm() || rb.kind == "point")  // its least clearance from the obstacles there now
+        for (const auto& o : sc.obstacles)
+          if (o.moving() || (o.switched ? present.at(o.id) : o.present))
+            least_clearance[i] = std::min(least_clearance[i], binn::world::clearance(rb, q, jq[0], jq[1], o.at(t)));
       if (reached[i]) continue;
       for (const auto& tid : rb.targets) {
         const auto& tg = sc.target(tid);
         if (!target_present(tg, t) || std::find(caught[i].begin(), caught[i].end(), tid) != caught[i].end()) continue;
         const binn::lattice::Vec2 at = tg.position(t);
+        if (rb.is_arm()) {  // at the target configuration: both joints within half a lattice cell
+          const double half = std::numbers::pi / rb.joint_cells;
+          if (std::abs(std::remainder(jq[0] - (*tg.joints)[0], 2 * std::numbers::pi)) > half ||
+              std::abs(std::remainder(jq[1] - (*tg.joints)[1], 2 * std::numbers::pi)) > half)
+            continue;
+        } else {
         const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * rb.cell_size(sc.resolution) +
                                                                       (rb.has_heading() ? 0.0 : rb.radius);
         const bool facing = !rb.has_heading() ||
                             std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
         if (!near || !facing) continue;
+        }
         caught[i].push_back(tid);
         catches.push_back({{"robot", rb.id}, {"target", tid}, {"tick", k}, {"time", t}});
         spdlog::info("world: tick {} (t = {:.2f} s): {} caught {}", k, t, rb.id, tid);
@@ -252,10 +272,16 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           spdlog::warn("world: dropped a command from '{}' (unknown robot or non-finite)", c.robot_id());
           continue;
         }
+        const auto& tq = c.joint_torques();
+        if (sim.is_arm(it->second) && (tq.size() != 2 || !std::isfinite(tq[0]) || !std::isfinite(tq[1]))) {
+          spdlog::warn("world: dropped a command from arm '{}': expected two finite joint torques, got {}", c.robot_id(), tq.size());
+          continue;
+        }
         if (c.tick() != k || answered[it->second] || !alive[it->second]) continue;
         answered[it->second] = true;
         ++answers;
-        sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
+        if (sim.is_arm(it->second)) sim.torque(it->second, tq[0], tq[1]);
+        else sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
       }
     }
     if (answers >= live_count())
@@ -297,6 +323,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   record.reached_at = reached_at;
   record.collisions = collisions.size();
   record.caught = caught;
+  record.clearance = least_clearance;
   const auto verdict = binn::world::judge(sc, record);
   const bool success = verdict.success;
   nlohmann::json checks = nlohmann::json::array();
@@ -334,6 +361,11 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
     j["trajectories"] = robots;
+    if (!arm_joints.empty()) j["joints"] = arm_joints;
+    nlohmann::json cl = nlohmann::json::object();  // arms and point robots: least clearance from the obstacles, m
+    for (std::size_t i = 0; i < sc.robots.size(); ++i)
+      if (std::isfinite(least_clearance[i])) cl[sc.robots[i].id] = least_clearance[i];
+    j["clearance"] = cl;
     j["checks"] = checks;
     j["events"] = events_fired;
     j["catches"] = catches;

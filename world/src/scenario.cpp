@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <type_traits>
+#include <variant>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -151,6 +153,15 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
       case Expectation::Kind::Avoids: ch.passed = !inside, ch.detail = inside ? "it did enter" : "it never did"; break;
       case Expectation::Kind::PathLongerThan: ch.passed = length > x.value, ch.detail = len; break;
       case Expectation::Kind::PathShorterThan: ch.passed = length < x.value, ch.detail = len; break;
+      case Expectation::Kind::ClearanceAbove:
+      case Expectation::Kind::ClearanceBelow: {
+        const double cl = i < run.clearance.size() ? run.clearance[i] : std::numeric_limits<double>::infinity();
+        ch.passed = x.kind == Expectation::Kind::ClearanceAbove ? cl > x.value : cl < x.value;
+        char b[64];
+        std::snprintf(b, sizeof b, "least clearance %.3f m", cl);
+        ch.detail = b;
+        break;
+      }
       case Expectation::Kind::Reaches: ch.passed = i < run.reached_at.size() && run.reached_at[i] >= 0, ch.detail = time_of(i); break;
       case Expectation::Kind::DoesNotReach: ch.passed = !(i < run.reached_at.size() && run.reached_at[i] >= 0), ch.detail = time_of(i); break;
       case Expectation::Kind::Catches:
@@ -203,6 +214,7 @@ const ScenarioTarget& Scenario::target(const std::string& id) const {
 }
 
 lattice::Polygon footprint(const ScenarioRobot& r) {
+  if (r.is_arm()) return arm_hull(r, r.start_joints[0], r.start_joints[1]);
   if (r.has_heading())
     return lattice::rectangle(-r.length / 2 - r.base_x, -r.width / 2 - r.base_y, r.length / 2 - r.base_x, r.width / 2 - r.base_y);
   std::vector<lattice::Vec2> v;  // an octagon around the disc
@@ -211,7 +223,51 @@ lattice::Polygon footprint(const ScenarioRobot& r) {
   return lattice::convex_hull(v);
 }
 
+lattice::Polygon arm_hull(const ScenarioRobot& r, double q1, double q2) {
+  const lattice::Vec2 e{r.l1 * std::cos(q1), r.l1 * std::sin(q1)};
+  const lattice::Vec2 t{e.x + r.l2 * std::cos(q1 + q2), e.y + r.l2 * std::sin(q1 + q2)};
+  std::vector<lattice::Vec2> v;
+  const double w = r.link_radius;
+  for (const auto& p : {lattice::Vec2{0, 0}, e, t})
+    for (const auto& d : {lattice::Vec2{w, w}, lattice::Vec2{-w, w}, lattice::Vec2{w, -w}, lattice::Vec2{-w, -w}})
+      v.push_back({p.x + d.x, p.y + d.y});
+  return lattice::convex_hull(v);
+}
+
+double clearance(const ScenarioRobot& r, const lattice::Vec2& at, double q1, double q2, const lattice::Obstacle& o) {
+  return std::visit(
+      [&](const auto& x) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, lattice::Circle>) {
+          const double d = r.is_arm() ? lattice::arm_distance(arm_spec(r), q1, q2, x.c) : std::hypot(at.x - x.c.x, at.y - x.c.y);
+          return d - x.r - (r.is_arm() ? r.link_radius : r.radius);
+        } else if (r.is_arm()) {
+          return lattice::arm_distance(arm_spec(r), q1, q2, x) - r.link_radius;
+        } else {
+          const lattice::Polygon h = lattice::convex_hull(x.v);
+          bool in = h.v.size() >= 3;
+          for (std::size_t k = 0; k < h.v.size() && in; ++k) {
+            const auto &u = h.v[k], &w = h.v[(k + 1) % h.v.size()];
+            in = (w.x - u.x) * (at.y - u.y) - (w.y - u.y) * (at.x - u.x) >= 0;
+          }
+          double d = in ? 0.0 : std::numeric_limits<double>::infinity();
+          for (std::size_t k = 0; k < h.v.size() && !in; ++k) d = std::min(d, lattice::segment_distance(at, h.v[k], h.v[(k + 1) % h.v.size()]));
+          return d - r.radius;
+        }
+      },
+      o);
+}
+
+lattice::ArmSpec arm_spec(const ScenarioRobot& r) {
+  lattice::ArmSpec a;
+  a.l1 = r.l1;
+  a.l2 = r.l2;
+  a.link_radius = r.link_radius;
+  a.base = r.shoulder;
+  return a;
+}
+
 double reach(const ScenarioRobot& r) {
+  if (r.is_arm()) return r.l1 + r.l2 + r.link_radius;
   return r.has_heading() ? std::hypot(r.length / 2 + std::abs(r.base_x), r.width / 2 + std::abs(r.base_y)) : r.radius;
 }
 
@@ -336,10 +392,18 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   }
   if (!root["targets"] || !root["targets"].IsSequence()) c.fail(root, "scenario: missing 'targets' (a list)");
   for (const auto& t : root["targets"]) {
-    c.keys(t, "target", {"id", "at", "path", "speed", "delay", "mode", "until", "vanish"});
+    c.keys(t, "target", {"id", "at", "joints", "path", "speed", "delay", "mode", "until", "vanish"});
     ScenarioTarget st;
     st.id = c.text(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
+    if (t["joints"]) {  // an arm's target configuration; its position is the arm's tip there
+      if (t["at"] || t["path"]) c.fail(t, "target '" + st.id + "': joints (an arm's configuration) takes no at or path");
+      const auto q = c.numbers(t["joints"], "target.joints [q1, q2] (degrees)", 2);
+      st.joints = std::array<double, 2>{q[0] * std::numbers::pi / 180.0, q[1] * std::numbers::pi / 180.0};
+      if (t["until"]) st.until = c.number(t["until"], "target.until (s)", 0, 1e6);
+      s.targets.push_back(st);
+      continue;
+    }
     const auto at = c.required(t, "at", "target");
     const auto v = c.numbers(at, "target.at [x, y] or [x, y, heading in degrees]", at.IsSequence() && at.size() == 3 ? 3 : 2);
     st.at = {v[0], v[1]};
@@ -357,14 +421,46 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
   for (const auto& r : root["robots"]) {
     c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model"});
+                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model",
+                        "shoulder", "links", "link_radius", "masses", "joint_cells", "control"});
     ScenarioRobot sr;
     sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
     if (r["kind"]) {
       sr.kind = c.text(r["kind"], "robot.kind");
-      if (sr.kind != "point" && sr.kind != "holonomic" && sr.kind != "car")
-        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point, holonomic or car (arm: not in the service yet)");
+      if (sr.kind != "point" && sr.kind != "holonomic" && sr.kind != "car" && sr.kind != "arm")
+        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point, holonomic, car or arm");
+    }
+    for (const char* k : {"shoulder", "links", "link_radius", "masses", "joint_cells", "control"})
+      if (r[k] && !sr.is_arm()) c.fail(r[k], "robot '" + sr.id + "': " + k + " is for arms");
+    if (sr.is_arm()) {
+      for (const char* k : {"radius", "footprint", "headings", "base", "resolution", "grid_speed"})
+        if (r[k]) c.fail(r[k], "robot '" + sr.id + "': " + k + " is not for arms (an arm has shoulder, links, link_radius, masses)");
+      const auto sh = c.numbers(c.required(r, "shoulder", "robot"), "robot.shoulder [x, y] (m)", 2);
+      sr.shoulder = {sh[0], sh[1]};
+      if (r["links"]) {
+        const auto l = c.numbers(r["links"], "robot.links [l1, l2] (m)", 2);
+        if (!(l[0] > 0 && l[1] > 0 && l[0] <= 100 && l[1] <= 100)) c.fail(r["links"], "robot.links: expected two lengths in (0, 100] m");
+        sr.l1 = l[0], sr.l2 = l[1];
+      }
+      if (r["link_radius"]) sr.link_radius = c.number(r["link_radius"], "robot.link_radius (m)", 0.001, 1);
+      if (r["masses"]) {
+        const auto ms = c.numbers(r["masses"], "robot.masses [m1, m2] (kg)", 2);
+        if (!(ms[0] > 0 && ms[1] > 0 && ms[0] <= 1e4 && ms[1] <= 1e4)) c.fail(r["masses"], "robot.masses: expected two masses in (0, 1e4] kg");
+        sr.m1 = ms[0], sr.m2 = ms[1];
+      }
+      if (r["joint_cells"]) sr.joint_cells = static_cast<int>(c.number(r["joint_cells"], "robot.joint_cells", 8, 720));
+      if (r["control"]) {
+        const auto k = r["control"];
+        c.keys(k, "robot.control", {"law", "kp", "kd", "gamma"});
+        if (k["law"]) {
+          sr.law = c.text(k["law"], "control.law");
+          if (sr.law != "A" && sr.law != "B") c.fail(k["law"], "control.law '" + sr.law + "': expected A (eq. 6.13) or B (eq. 6.16-6.29)");
+        }
+        if (k["kp"]) sr.kp = c.number(k["kp"], "control.kp", 1e-3, 1e6);
+        if (k["kd"]) sr.kd = c.number(k["kd"], "control.kd", 1e-3, 1e6);
+        if (k["gamma"]) sr.gamma = c.number(k["gamma"], "control.gamma", 1e-3, 1e6);
+      }
     }
     if (r["turning_radius"]) {
       if (sr.kind != "car") c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
@@ -396,10 +492,16 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     }
     if (r["clearance"]) sr.clearance = c.number(r["clearance"], "robot.clearance (m)", 0, 10);
     const auto st_node = c.required(r, "start", "robot");
-    const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
-                             st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
-    sr.start = {v[0], v[1]};
-    if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
+    if (sr.is_arm()) {
+      const auto q = c.numbers(st_node, "robot.start [q1, q2] (an arm's joint angles, degrees)", 2);
+      sr.start_joints = {q[0] * std::numbers::pi / 180.0, q[1] * std::numbers::pi / 180.0};
+      sr.start = sr.shoulder;
+    } else {
+      const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
+                               st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
+      sr.start = {v[0], v[1]};
+      if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
+    }
     if (r["target"] && r["targets"]) c.fail(r, "robot '" + sr.id + "': give target (one id) or targets (a list), not both");
     if (!r["target"] && !r["targets"]) c.fail(r, "robot: missing 'target' (an id) or 'targets' (a list of ids)");
     std::vector<YAML::Node> tnodes;
@@ -414,6 +516,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       bool found = false;
       for (const auto& t : s.targets) found = found || t.id == tid;
       if (!found) c.fail(n, "robot '" + sr.id + "': unknown target '" + tid + "'");
+      if (sr.is_arm() != s.target(tid).joints.has_value())
+        c.fail(n, "robot '" + sr.id + "': target '" + tid + "'" +
+                      (sr.is_arm() ? " has no joints; an arm's targets are configurations (joints: [deg, deg])"
+                                   : " is an arm's configuration (joints); expected a target with at"));
       if (std::find(sr.targets.begin(), sr.targets.end(), tid) != sr.targets.end()) c.fail(n, "robot '" + sr.id + "': target '" + tid + "' listed twice");
       sr.targets.push_back(tid);
     }
@@ -451,7 +557,11 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       }
     }
     if (sr.start.x < 0 || sr.start.y < 0 || sr.start.x > s.width || sr.start.y > s.height)
-      c.fail(r["start"], "robot '" + sr.id + "': start is outside the world");
+      c.fail(r[sr.is_arm() ? "shoulder" : "start"], "robot '" + sr.id + "': " + (sr.is_arm() ? "shoulder" : "start") + " is outside the world");
+    if (sr.is_arm())  // its targets' positions: the tip at their joints
+      for (auto& t : s.targets)
+        if (std::find(sr.targets.begin(), sr.targets.end(), t.id) != sr.targets.end())
+          t.at = lattice::arm_tip(arm_spec(sr), (*t.joints)[0], (*t.joints)[1]);
     s.robots.push_back(sr);
   }
   parse_v1_extras(c, root, s);
@@ -498,8 +608,17 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
     const auto body = lattice::convex_hull(lattice::placed(footprint(r), r.start.x, r.start.y, r.start_heading).v);
+    auto blocked = [&](const lattice::Obstacle& o) {
+      if (!r.is_arm()) return overlap(body, o);
+      return std::visit([&](const auto& x) {  // the links themselves, not their hull
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, lattice::Circle>)
+          return lattice::arm_distance(arm_spec(r), r.start_joints[0], r.start_joints[1], x.c) < x.r + r.link_radius;
+        else
+          return lattice::arm_distance(arm_spec(r), r.start_joints[0], r.start_joints[1], x) < r.link_radius;
+      }, o);
+    };
     for (const auto& o : s.obstacles)
-      if (o.present && overlap(body, o.at(0.0)))
+      if (o.present && blocked(o.at(0.0)))
         c.fail(root["robots"][i]["start"], "robot '" + r.id + "': starts inside obstacle '" + o.id +
                                                "' (its footprint at the start overlaps it); expected a free start");
   }
@@ -584,7 +703,7 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
     for (const auto& e : root["expect"]) {
       c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within",
-                           "catches", "catches_first", "primitives_only"});
+                           "catches", "catches_first", "primitives_only", "clearance_above", "clearance_below"});
       Expectation x;
       x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
       int claims = 0;
@@ -629,9 +748,19 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         x.value = rb.turning_radius;
         x.text = x.robot + " moves only along its heading, turning no tighter than " + Ctx::fmt(rb.turning_radius) + " m";
       }
+      for (const char* k : {"clearance_above", "clearance_below"}) {
+        if (!e[k]) continue;
+        ++claims;
+        const auto& rb = s.robot(x.robot);
+        if (rb.kind != "arm" && rb.kind != "point") c.fail(e[k], std::string("expect.") + k + ": measured for arms and point robots; " + x.robot + " is a " + rb.kind);
+        const bool above = std::string(k) == "clearance_above";
+        x.kind = above ? Expectation::Kind::ClearanceAbove : Expectation::Kind::ClearanceBelow;
+        x.value = c.number(e[k], std::string("expect.") + k + " (m)", 0, 1e6);
+        x.text = x.robot + "'s least clearance from the obstacles is " + (above ? "above " : "below ") + Ctx::fmt(x.value) + " m";
+      }
       if (claims != 1)
         c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, "
-                  "catches, catches_first, primitives_only");
+                  "catches, catches_first, primitives_only, clearance_above, clearance_below");
       s.expect.push_back(x);
     }
   }

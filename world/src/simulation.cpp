@@ -14,6 +14,11 @@ b2Vec2 v2(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast
 Simulation::Simulation(const Scenario& s) : sc_(s) {
   world_.SetContactListener(this);
   for (const auto& r : s.robots) {
+    arms_.emplace_back();
+    if (r.is_arm()) {
+      add_arm(r);
+      continue;
+    }
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
     bd.position = v2(r.start.x, r.start.y);
@@ -90,16 +95,86 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
 
 Simulation::~Simulation() { world_.SetContactListener(nullptr); }
 
+// The arm: link bodies at their start angles with the links' real contact geometry (boxes of
+// the link radius around the segments), each body's mass a point at the link's far end (the
+// plant of thesis eq. 6.1 without gravity: the world is seen from above), revolute joints at
+// the shoulder (to a static base) and the elbow whose motors apply the commanded torques.
+void Simulation::add_arm(const ScenarioRobot& r) {
+  Arm& a = arms_.back();
+  b2BodyDef base_def;
+  base_def.position = v2(r.shoulder.x, r.shoulder.y);
+  b2Body* base = world_.CreateBody(&base_def);
+  const double q1 = r.start_joints[0], q12 = r.start_joints[0] + r.start_joints[1];
+  const lattice::Vec2 elbow{r.shoulder.x + r.l1 * std::cos(q1), r.shoulder.y + r.l1 * std::sin(q1)};
+  auto link = [&](const lattice::Vec2& at, double angle, double len, double mass) {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position = v2(at.x, at.y);
+    bd.angle = static_cast<float>(angle);
+    b2Body* b = world_.CreateBody(&bd);
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(len / 2), static_cast<float>(r.link_radius), v2(len / 2, 0), 0.0f);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.density = 1.0f;
+    fd.friction = 0.0f;
+    fd.userData.pointer = names_.size();  // both links count as this robot
+    b->CreateFixture(&fd);
+    b2MassData md;
+    md.mass = static_cast<float>(mass);
+    md.center = v2(len, 0);
+    md.I = static_cast<float>(mass * (len * len + 1e-4));  // about the body origin; 1e-4 m²: a near-point mass
+    b->SetMassData(&md);
+    return b;
+  };
+  a.link1 = link(r.shoulder, q1, r.l1, r.m1);
+  a.link2 = link(elbow, q12, r.l2, r.m2);
+  names_.push_back(r.id);
+  auto joint = [&](b2Body* A, b2Body* B, const lattice::Vec2& at) {
+    b2RevoluteJointDef jd;
+    jd.Initialize(A, B, v2(at.x, at.y));
+    jd.enableMotor = true;
+    jd.maxMotorTorque = 0.0f;
+    jd.collideConnected = false;
+    return static_cast<b2RevoluteJoint*>(world_.CreateJoint(&jd));
+  };
+  a.shoulder = joint(base, a.link1, r.shoulder);
+  a.elbow = joint(a.link1, a.link2, elbow);
+  bodies_.push_back(a.link2);
+  goal_.push_back(r.start);
+  goal_heading_.push_back(0.0);
+  primitive_.push_back({});
+}
+
+void Simulation::torque(std::size_t i, double tau1, double tau2) {
+  arms_[i].tau1 = tau1;
+  arms_[i].tau2 = tau2;
+}
+
+std::array<double, 4> Simulation::joints(std::size_t i) const {
+  const Arm& a = arms_[i];
+  const double w1 = a.link1->GetAngularVelocity(), w2 = a.link2->GetAngularVelocity();
+  return {a.link1->GetAngle(), a.link2->GetAngle() - a.link1->GetAngle(), w1, w2 - w1};
+}
+
 double Simulation::heading(std::size_t i) const { return bodies_[i]->GetAngle(); }
 
+// An arm's position is its tip's (link 2's far end).
 lattice::Vec2 Simulation::position(std::size_t i) const {
-  const b2Vec2 p = bodies_[i]->GetPosition();
+  const b2Vec2 p = is_arm(i) ? bodies_[i]->GetWorldPoint(v2(sc_.robots[i].l2, 0)) : bodies_[i]->GetPosition();
   return {p.x, p.y};
 }
 
 std::vector<Contact> Simulation::step(double dt) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const auto& r = sc_.robots[i];
+    if (is_arm(i)) {  // a motor at its maximum torque toward a speed it never reaches applies exactly that torque
+      for (const auto& [j, tau] : {std::pair{arms_[i].shoulder, arms_[i].tau1}, std::pair{arms_[i].elbow, arms_[i].tau2}}) {
+        j->SetMaxMotorTorque(static_cast<float>(std::abs(tau)));
+        j->SetMotorSpeed(tau >= 0 ? 1e4f : -1e4f);
+      }
+      continue;
+    }
     const lattice::Vec2 p = position(i);
     const double dx = goal_[i].x - p.x, dy = goal_[i].y - p.y, d = std::hypot(dx, dy);
     if (r.kind == "car") {

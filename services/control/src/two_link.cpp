@@ -72,19 +72,23 @@ void Ellipse::joints(const TwoLinkParams& p, double t, Eigen::Vector2d& q, Eigen
   qdd = J.partialPivLu().solve(xdd - Jd * qd);
 }
 
+Vec initial_weights(Eigen::Index n, unsigned seed) {
+  Vec W0(n);
+  std::uint64_t x = seed * 6364136223846793005ull + 1442695040888963407ull;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    W0[i] = static_cast<double>(x >> 11) / static_cast<double>(1ull << 53);
+  }
+  return W0;
+}
+
 TrackRun track_ellipse(const TrackOptions& o) {
   TwoLinkArm arm(o.arm);
   Eigen::Vector2d qd0, vd0, ad0;
   o.path.joints(o.arm, 0.0, qd0, vd0, ad0);
   arm.q = o.start_fraction * qd0;
   arm.qd.setZero();
-  // W0 uniform in [0, 1] from a fixed seed (a portable LCG: the same weights everywhere).
-  Vec W0(5);
-  std::uint64_t x = o.seed * 6364136223846793005ull + 1442695040888963407ull;
-  for (Eigen::Index i = 0; i < W0.size(); ++i) {
-    x = x * 6364136223846793005ull + 1442695040888963407ull;
-    W0[i] = static_cast<double>(x >> 11) / static_cast<double>(1ull << 53);
-  }
+  const Vec W0 = initial_weights(5, o.seed);
   const double g = o.arm.g;
   Controller c(o.law, o.gains, [g](const Vec& q, const Vec& v, const Vec& a) { return two_link_regressor(q, v, a, g); }, W0);
   TrackRun run;

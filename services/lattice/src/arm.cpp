@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include "binn/lattice/error.hpp"
 
@@ -12,6 +15,33 @@ namespace {
 
 void positive(const char* field, double v) {
   if (!(std::isfinite(v) && v > 0)) throw ParameterError(std::string("arm.") + field + ": must be > 0");
+}
+
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+bool inside(const Polygon& p, const Vec2& q) {  // convex, counter-clockwise; on the boundary counts
+  for (std::size_t i = 0; i < p.v.size(); ++i)
+    if (cross(p.v[i], p.v[(i + 1) % p.v.size()], q) < 0) return false;
+  return true;
+}
+
+// Segment ab to a convex polygon: 0 if they meet, else the least distance between an end and
+// an edge or a vertex and the segment.
+double segment_polygon_distance(const Vec2& a, const Vec2& b, const Polygon& p) {
+  if (p.v.empty()) return std::numeric_limits<double>::infinity();
+  if (p.v.size() >= 3 && (inside(p, a) || inside(p, b))) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.v.size(); ++i) {
+    const Vec2 &u = p.v[i], &w = p.v[(i + 1) % p.v.size()];
+    if (segments_cross(a, b, u, w)) return 0.0;
+    d = std::min({d, segment_distance(a, u, w), segment_distance(b, u, w), segment_distance(u, a, b)});
+  }
+  return d;
 }
 
 }  // namespace
@@ -41,22 +71,41 @@ double arm_distance(const ArmSpec& a, double th1, double th2, const Vec2& p) {
   return std::min(segment_distance(p, a.base, e), segment_distance(p, e, t));
 }
 
-std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Circle> obstacles,
+double arm_distance(const ArmSpec& a, double th1, double th2, const Polygon& p) {
+  const Vec2 e = arm_elbow(a, th1), t = arm_tip(a, th1, th2);
+  return std::min(segment_polygon_distance(a.base, e, p), segment_polygon_distance(e, t, p));
+}
+
+std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Obstacle> obstacles,
                                      double margin) {
   arm.validate();
   if (joints.axes() != 2) throw ParameterError("arm joint lattice must have 2 axes");
   const Indexer ix(joints);
   std::vector<std::uint8_t> out(joints.cells(), 0);
+  const double grow = arm.link_radius + margin + 1e-12;  // touching counts
   for (int j = 0; j < joints.size(1); ++j)
     for (int i = 0; i < joints.size(0); ++i) {
       const double t1 = joint_angle(joints, 0, i), t2 = joint_angle(joints, 1, j);
-      for (const auto& o : obstacles)
-        if (arm_distance(arm, t1, t2, o.c) <= o.r + arm.link_radius + margin + 1e-12) {
+      for (const auto& o : obstacles) {
+        const bool hit = std::visit(
+            [&](const auto& s) {
+              if constexpr (std::is_same_v<std::decay_t<decltype(s)>, Circle>) return arm_distance(arm, t1, t2, s.c) <= s.r + grow;
+              else return arm_distance(arm, t1, t2, s) <= grow;
+            },
+            o);
+        if (hit) {
           out[ix.index({i, j, 0})] = 1;
           break;
         }
+      }
     }
   return out;
+}
+
+std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Circle> obstacles,
+                                     double margin) {
+  const std::vector<Obstacle> all(obstacles.begin(), obstacles.end());
+  return arm_cspace(joints, arm, std::span<const Obstacle>(all), margin);
 }
 
 }  // namespace binn::lattice

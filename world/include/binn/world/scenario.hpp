@@ -11,6 +11,7 @@
 #include <array>
 #include <optional>
 
+#include "binn/lattice/arm.hpp"
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/model.hpp"
 #include "binn/lattice/scene.hpp"
@@ -42,8 +43,9 @@ struct ScenarioObstacle {
 
 struct ScenarioTarget {
   std::string id;
-  lattice::Vec2 at;
+  lattice::Vec2 at;     ///< for a joint target: the tip of the arm that targets it at those joints
   double heading{0.0};  ///< radians (holonomic robots must arrive facing it); `at: [x, y, deg]`
+  std::optional<std::array<double, 2>> joints;  ///< an arm's target configuration, radians (`joints: [deg, deg]`)
   std::optional<Motion> motion;  ///< targets on a route
   std::optional<double> until;   ///< s: it leaves the workspace then (`until`)
   bool vanish_when_caught{false};  ///< `vanish: caught`: gone once a robot catches it
@@ -66,7 +68,17 @@ struct ScenarioRobot {
   double turning_radius{1.9};      ///< car: minimum turning radius, m (thesis ch. 5)
   double clearance{0.0};           ///< m: the footprint grown by this in the robot's configuration space
   /// Robots with a footprint plan on an x, y, θ lattice and must arrive facing the target.
-  bool has_heading() const { return kind != "point"; }
+  bool has_heading() const { return kind == "holonomic" || kind == "car"; }
+  // --- arm (thesis ch. 3.3.3 and ch. 6): a two-link planar arm on a fixed shoulder ---------
+  bool is_arm() const { return kind == "arm"; }
+  lattice::Vec2 shoulder;            ///< arm: the first joint's world position (`shoulder`)
+  double l1{1.0}, l2{1.1};           ///< arm: link lengths, m (`links`)
+  double link_radius{0.05};          ///< arm: half a link's width, m
+  double m1{2.0}, m2{1.0};           ///< arm: point masses at the links' far ends, kg (`masses`)
+  std::array<double, 2> start_joints{0.0, 0.0};  ///< arm: radians; `start: [q1, q2]` in degrees
+  int joint_cells{60};               ///< arm: cells per joint axis of its periodic joint lattice
+  std::string law{"A"};              ///< arm: the ch. 6 learning law, A (eq. 6.13) or B (eq. 6.16-6.29)
+  double kp{100}, kd{14}, gamma{15}; ///< arm: the controller's gains (times the identity)
   lattice::Vec2 start;
   double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
   std::string target;                ///< the first of `targets`
@@ -107,7 +119,7 @@ struct SuccessCriteria {
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
 struct Expectation {
-  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst, Primitives } kind{Kind::Passes};
+  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst, Primitives, ClearanceAbove, ClearanceBelow } kind{Kind::Passes};
   std::string robot;
   Region region;      ///< passes, avoids
   double value{0.0};  ///< path_longer_than, path_shorter_than (m); reaches_within: from (s)
@@ -137,8 +149,16 @@ struct Scenario {
 /// The robot's footprint in its own frame (base point at the origin, heading +x); point robots
 /// are a polygon containing their disc.
 lattice::Polygon footprint(const ScenarioRobot& r);
-/// Half the footprint's diagonal (point robots: the radius).
+/// Half the footprint's diagonal (point robots: the radius; arms: l1 + l2 + link radius).
 double reach(const ScenarioRobot& r);
+/// An arm's links at joints (q1, q2) as the convex hull of their capsules' boxes, relative to
+/// the shoulder (world axes).
+lattice::Polygon arm_hull(const ScenarioRobot& r, double q1, double q2);
+/// Distance between robot r's body (a point robot at `at`, an arm at joints q1, q2) and
+/// obstacle o, m (negative: they overlap).
+double clearance(const ScenarioRobot& r, const lattice::Vec2& at, double q1, double q2, const lattice::Obstacle& o);
+/// An arm robot's geometry for the engine (shoulder, links, link radius).
+lattice::ArmSpec arm_spec(const ScenarioRobot& r);
 
 /// @throws ScenarioError naming the file, line, column and what was expected.
 Scenario load_scenario(const std::string& file);
@@ -150,6 +170,7 @@ struct RunRecord {
   std::vector<double> reached_at;
   std::size_t collisions{0};
   std::vector<std::vector<std::string>> caught;  ///< per robot, the targets it caught, in order
+  std::vector<double> clearance;  ///< per robot (arms, point robots), its least distance from any obstacle present, m
 };
 
 struct Check {

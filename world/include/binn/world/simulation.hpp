@@ -5,6 +5,7 @@
 
 #include <box2d/box2d.h>
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,12 @@ class Simulation : public b2ContactListener {
     goal_[i] = p;
     goal_heading_[i] = heading;
   }
+  /// Arm robot i: its joint torques (N·m), applied by the joints' motors until the next command.
+  void torque(std::size_t i, double tau1, double tau2);
+  /// Arm robot i: joint angles q1, q2 (radians, q2 relative to link 1, continuous over turns)
+  /// and their rates.
+  std::array<double, 4> joints(std::size_t i) const;
+  bool is_arm(std::size_t i) const { return arms_[i].link1 != nullptr; }
   /// Scenario event: obstacle `id` (a switched one) there or not from now on.
   void set_present(const std::string& id, bool present);
   /// One step of dt; returns the contacts that began during it.
@@ -41,9 +48,18 @@ class Simulation : public b2ContactListener {
 
  private:
   void drive(std::size_t i, double vx, double vy, double w);
+  void add_arm(const ScenarioRobot& r);
   const Scenario& sc_;
   b2World world_{b2Vec2(0.0f, 0.0f)};
-  std::vector<b2Body*> bodies_;
+  std::vector<b2Body*> bodies_;  // arms: link 2 (the tip's)
+  struct Arm {                   // an arm robot: two links on revolute joints with motors
+    b2Body* link1{nullptr};
+    b2Body* link2{nullptr};
+    b2RevoluteJoint* shoulder{nullptr};
+    b2RevoluteJoint* elbow{nullptr};
+    double tau1{0}, tau2{0};
+  };
+  std::vector<Arm> arms_;
   std::vector<lattice::Vec2> goal_;
   std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls

@@ -30,6 +30,9 @@ TwoLinkDynamics two_link_dynamics(const TwoLinkParams& p, const Eigen::Vector2d&
 /// its (1,1) Coriolis term reads s2 q̇2 (q̇1 + 2 q̇2); this arm's is s2 q̇2 (2 q̇1 + q̇2)
 /// (docs/control.md) — `printed = true` gives the printed one.
 Mat two_link_regressor(const Vec& q, const Vec& qd, const Vec& a, double g, bool printed = false);
+/// The network's initial weights: n values uniform in [0, 1] from `seed` (a portable LCG, so
+/// the same weights on every machine).
+Vec initial_weights(Eigen::Index n, unsigned seed);
 /// θ of the regressor above for these parameters.
 Vec two_link_theta(const TwoLinkParams& p);
 

@@ -37,5 +37,11 @@ double arm_distance(const ArmSpec& arm, double th1, double th2, const Vec2& p);
 /// `margin`, touches one of the circular obstacles (touching counts).
 std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Circle> obstacles,
                                      double margin = 0.0);
+/// The same for circles and convex polygons (a link touches a polygon when its segment comes
+/// within the link radius of it: crossing it, inside it, or near an edge).
+std::vector<std::uint8_t> arm_cspace(const Shape& joints, const ArmSpec& arm, std::span<const Obstacle> obstacles,
+                                     double margin = 0.0);
+/// Distance from the arm's links (segments) to a convex polygon (0 when they touch or cross).
+double arm_distance(const ArmSpec& arm, double th1, double th2, const Polygon& p);
 
 }  // namespace binn::lattice
