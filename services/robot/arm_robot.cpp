@@ -26,6 +26,7 @@
 #include "binn/dds/participant.hpp"
 #include "binn/lattice/arm.hpp"
 #include "binn/lattice/scene.hpp"
+#include "binn/world/landscape.hpp"
 #include "binn/world/service.hpp"
 
 namespace binn::robot {
@@ -54,7 +55,7 @@ double unwrap_near(double to, double near) { return near + std::remainder(to - n
 }  // namespace
 
 int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-            const std::string& log_dir) {
+            const std::string& log_dir, int snapshot_every) {
   std::atomic<bool>& stop = binn::world::stop_requested();
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
@@ -270,6 +271,20 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
       log << tick.time() << ',' << q_d[0] << ',' << q_d[1] << ',' << measured[0] << ',' << measured[1] << ',' << tau.nn[0] << ','
           << tau.nn[1] << ',' << tau.pd[0] << ',' << tau.pd[1] << ',' << tau.total[0] << ',' << tau.total[1] << ',' << td.x << ','
           << td.y << ',' << tm.x << ',' << tm.y << '\n';
+    }
+    if (!log_dir.empty() && snapshot_every > 0 && tick.tick() % static_cast<std::uint64_t>(snapshot_every) == 0) {
+      binn::world::Landscape l;  // the joint-space landscape, cell (i, j) = (θ1, θ2) = (i, j) · 360°/n
+      l.robot = id;
+      l.tick = static_cast<long long>(tick.tick());
+      l.width = js.size(0);
+      l.height = js.size(1);
+      l.resolution = 360.0 / js.size(0);
+      l.activity = planner.network().activity();
+      try {
+        binn::world::write_landscape(log_dir + "/" + binn::world::landscape_file_name(id, l.tick), l);
+      } catch (const binn::world::LandscapeError& e) {
+        spdlog::warn("robot {}: {}", id, e.what());
+      }
     }
     ++ticks;
   }

@@ -9,8 +9,10 @@
 namespace binn::robot {
 
 /// Runs arm `id` of the scenario until the world's summary or a stop signal. log_dir not empty:
-/// writes its tracking log arm-ID.csv there (binn render draws it). @returns the exit code.
+/// writes its tracking log arm-ID.csv there and, every snapshot_every ticks (> 0), its joint-space
+/// landscape (landscape-ID-TICK.csv, degrees per cell as the resolution); binn render draws
+/// them. @returns the exit code.
 int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-            const std::string& log_dir);
+            const std::string& log_dir, int snapshot_every);
 
 }  // namespace binn::robot

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 
 #include "binn/world/landscape.hpp"
 #include "binn/world/scenario.hpp"
@@ -341,8 +342,20 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
   return n;
 }
 
+// An arm's landscape is over its joints: drawn in a 360° × 360° frame (θ1 across, θ2 up).
+world::Scenario joint_frame(const world::Scenario& sc, const world::ScenarioRobot& arm) {
+  world::Scenario j;
+  j.name = sc.name;
+  j.dt = sc.dt;
+  j.width = j.height = 360.0;
+  j.resolution = 360.0 / arm.joint_cells;
+  return j;
+}
+
 void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::size_t robot) {
-  const auto& sc = run.sc;
+  const auto& rb = run.sc.robots[robot];
+  const world::Scenario jsc = rb.is_arm() ? joint_frame(run.sc, rb) : world::Scenario{};
+  const auto& sc = rb.is_arm() ? jsc : run.sc;
   const Frame f = frame_for(sc);
   cairo_set_source_rgb(c, 1, 1, 1);
   cairo_paint(c);
@@ -351,7 +364,8 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
   const double t = static_cast<double>(l.tick) * sc.dt;
   char title[160];
   std::snprintf(title, sizeof title, "%s — robot %s, tick %lld (t = %.2f s): activity%s, log scale", sc.name.c_str(),
-                l.robot.c_str(), l.tick, t, sc.robots[robot].has_heading() ? " (max over heading)" : "");
+                l.robot.c_str(), l.tick, t,
+                rb.is_arm() ? " over the joints (θ1 across, θ2 up, 0-360°)" : rb.has_heading() ? " (max over heading)" : "");
   text(c, kMargin, 28, 14, title);
   double mx = 0, mn = 1e300;
   for (double v : l.activity)
@@ -373,17 +387,26 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
       cairo_fill(c);
     }
   draw_border(c, f, sc);
-  if (const Sample* p = sample_at(run.traj[robot], t)) {
+  std::optional<Vec2> at;  // the robot: its position, or an arm's joints in degrees
+  if (rb.is_arm()) {
+    for (const auto& q : run.joints[robot])
+      if (q[0] <= t + 1e-9) at = Vec2{std::fmod(std::fmod(q[1] * 180 / std::numbers::pi, 360.0) + 360.0, 360.0),
+                                      std::fmod(std::fmod(q[2] * 180 / std::numbers::pi, 360.0) + 360.0, 360.0)};
+  } else if (const Sample* p = sample_at(run.traj[robot], t)) {
+    at = Vec2{p->x, p->y};
+  }
+  if (at) {
     const auto& col = kPalette[robot % kPalette.size()];
     cairo_set_source_rgb(c, 1, 1, 1);
-    cairo_arc(c, f.X(p->x), f.Y(p->y), std::max(4.0, 0.4 * res * f.s), 0, 2 * std::numbers::pi);
+    cairo_arc(c, f.X(at->x), f.Y(at->y), std::max(4.0, 0.4 * res * f.s), 0, 2 * std::numbers::pi);
     cairo_fill_preserve(c);
     cairo_set_source_rgb(c, col[0], col[1], col[2]);
     cairo_set_line_width(c, 2);
     cairo_stroke(c);
   }
-  for (const auto& tid : sc.robots[robot].targets) {
-    const Vec2 tp = sc.target(tid).position(t);
+  for (const auto& tid : rb.targets) {
+    const auto& tg = run.sc.target(tid);
+    const Vec2 tp = tg.joints ? Vec2{(*tg.joints)[0] * 180 / std::numbers::pi, (*tg.joints)[1] * 180 / std::numbers::pi} : tg.position(t);
     cairo_set_source_rgb(c, 1, 1, 1);
     triangle(c, f.X(tp.x), f.Y(tp.y), std::max(6.0, 0.5 * res * f.s));
     cairo_fill(c);
@@ -477,8 +500,14 @@ RunPictures render_run(const std::string& dir) {
       if (run.sc.robots[i].id == l.robot) robot = i;
     if (robot == run.sc.robots.size()) throw InputError(p.string() + ": robot '" + l.robot + "' is not in the scenario");
     const std::string png = (fs::path(p).replace_extension(".png")).string();
+    const auto& rb = run.sc.robots[robot];
+    if (rb.is_arm() && (l.width != rb.joint_cells || l.height != rb.joint_cells))
+      throw InputError(p.string() + ": " + std::to_string(l.width) + "x" + std::to_string(l.height) + " cells; arm '" + rb.id +
+                       "' has a " + std::to_string(rb.joint_cells) + "x" + std::to_string(rb.joint_cells) + " joint lattice");
+    const world::Scenario frame = rb.is_arm() ? joint_frame(run.sc, rb) : run.sc;
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-        cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(W), static_cast<int>(H)), &cairo_surface_destroy);
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(picture_width(frame)), static_cast<int>(picture_height(frame))),
+        &cairo_surface_destroy);
     std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
     draw_landscape(cr.get(), run, l, robot);
     if (cairo_surface_write_to_png(surface.get(), png.c_str()) != CAIRO_STATUS_SUCCESS)

@@ -178,13 +178,31 @@ robots:
   nlohmann::json j{{"detail", "every robot reached its target without collision"}, {"success", true},
                    {"trajectories", tr}, {"joints", js}, {"collisions", nlohmann::json::array()}};
   std::ofstream(d / "summary.json") << j.dump();
+  world::Landscape l;  // its joint-space landscape: 60 x 60, 6 degrees per cell
+  l.robot = "arm";
+  l.tick = 10;
+  l.width = l.height = 60;
+  l.resolution = 6.0;
+  l.activity.assign(3600, 0.01);
+  world::write_landscape((d / world::landscape_file_name("arm", 10)).string(), l);
   const RunPictures p = render_run(d.string());
   EXPECT_EQ(p.footprints, 10 + 1) << "links every fifth of 50 samples, and the last";
+  EXPECT_TRUE(is_png(d / "landscape-arm-000010.png"));
   for (const auto* f : {"tracking-arm.png", "joint_error-arm.svg", "torque-arm-joint1.png", "torque-arm-joint2.svg"}) {
     EXPECT_TRUE(fs::exists(d / f)) << f;
     EXPECT_NE(std::find(p.files.begin(), p.files.end(), (d / f).string()), p.files.end()) << f;
   }
   EXPECT_TRUE(is_png(d / "tracking-arm.png"));
+  l.width = 30;  // not the arm's lattice
+  l.activity.assign(1800, 0.01);
+  world::write_landscape((d / world::landscape_file_name("arm", 20)).string(), l);
+  try {
+    render_run(d.string());
+    FAIL() << "accepted a landscape of the wrong size";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("30x60 cells; arm 'arm' has a 60x60 joint lattice"), std::string::npos) << e.what();
+  }
+  fs::remove(d / world::landscape_file_name("arm", 20));
   std::ofstream(d / "arm-arm.csv", std::ios::app) << "0.5,1,2,x,4,5,6,7,8,9,10,11,12,13,14\n";
   try {
     render_run(d.string());
