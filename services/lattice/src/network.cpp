@@ -85,17 +85,22 @@ void Network<T>::init() {
   }
   if (inplace_) {
     auto pos = [](int dx, int dy, int dz) { return (dz + 1) * 9 + (dy + 1) * 3 + (dx + 1); };
+    std::uint32_t dependents[27] = {};  // per position b: the positions whose connection b lies between
     for (int q = 0; q < 27; ++q) {  // the cells between 0 and d, as Neighbourhood's `between`
       const int d[3] = {q % 3 - 1, q / 3 % 3 - 1, q / 9 - 1};
       for (int bz = std::min(0, d[2]); bz <= std::max(0, d[2]); ++bz)
         for (int by = std::min(0, d[1]); by <= std::max(0, d[1]); ++by)
           for (int bx = std::min(0, d[0]); bx <= std::max(0, d[0]); ++bx) {
             const int b = pos(bx, by, bz);
-            if (b != 13 && b != q) box_dependents_[static_cast<std::size_t>(b)] |= 1u << q;
+            if (b != 13 && b != q) dependents[b] |= 1u << q;
           }
       for (int a = 0; a < 3; ++a)
         if (d[a] != 0) box_side_[static_cast<std::size_t>(2 * a + (d[a] > 0))] |= 1u << q;
     }
+    for (int r = 0; r < 9; ++r)  // per row of the window and its 3 occupancy bits: the masked positions
+      for (int bits = 0; bits < 8; ++bits)
+        for (int b = 0; b < 3; ++b)
+          if ((bits >> b) & 1) box_row_dependents_[static_cast<std::size_t>(r * 8 + bits)] |= dependents[3 * r + b];
     box_w_.assign(9 * 8 * 4, T(0));
     for (int r = 0; r < 9; ++r) {
       const int dy = r % 3 - 1, dz = r / 3 - 1;
@@ -269,7 +274,7 @@ std::uint32_t Network<T>::box_illegal(const Cell& c) const {
     occ |= static_cast<std::uint32_t>(row[0] | (row[1] << 1) | (row[2] << 2)) << (3 * r);
   }
   std::uint32_t ill = 0;
-  for (; occ; occ &= occ - 1) ill |= box_dependents_[static_cast<std::size_t>(std::countr_zero(occ))];
+  for (int r = 0; r < 9; ++r) ill |= box_row_dependents_[static_cast<std::size_t>(r * 8) + ((occ >> (3 * r)) & 7u)];
   for (int a = 0; a < 3; ++a)
     if (!shape_.axis(a).periodic) {
       if (c[a] == 0) ill &= ~box_side_[static_cast<std::size_t>(2 * a)];
@@ -290,17 +295,25 @@ void Network<T>::update_box_masks() {
   bool per[3];
   for (int a = 0; a < 3; ++a) per[a] = shape_.axis(a).periodic;
   auto along = [&](int a, int v) { return !per[a] ? v : v < 0 ? v + n[a] : v >= n[a] ? v - n[a] : v; };  // no division
+  const std::int64_t s1 = dix_.stride(1), s2 = dix_.stride(2);
   for (const auto& c : dirty_)
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = along(2, c[2] + dz);
+      if (z < 0 || z >= n[2]) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = along(1, c[1] + dy);
+        if (y < 0 || y >= n[1]) continue;
+        const std::int64_t row = y * s1 + z * s2;
         for (int dx = -1; dx <= 1; ++dx) {
-          const int x = along(0, c[0] + dx), y = along(1, c[1] + dy), z = along(2, c[2] + dz);
-          if (x < 0 || x >= n[0] || y < 0 || y >= n[1] || z < 0 || z >= n[2]) continue;
-          const std::int64_t i = dix_.index({x, y, z});
-          if (stamp_[static_cast<std::size_t>(i)] == stamp_round_) continue;
-          stamp_[static_cast<std::size_t>(i)] = stamp_round_;
+          const int x = along(0, c[0] + dx);
+          if (x < 0 || x >= n[0]) continue;
+          auto& st = stamp_[static_cast<std::size_t>(row + x)];
+          if (st == stamp_round_) continue;
+          st = stamp_round_;
           touched_.push_back({x, y, z});
         }
+      }
+    }
   for (const auto& t : touched_) mask_[static_cast<std::size_t>(dix_.index(t))] = box_illegal(t);
 }
 
