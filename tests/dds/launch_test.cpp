@@ -1,4 +1,4 @@
-// `binn launch` end to end over DDS; every test on its own domain id (86-88, 92, 94-99).
+// `binn launch` end to end over DDS; every test on its own domain id (84, 86-88, 92, 94-99).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -16,6 +16,7 @@
 namespace {
 
 using namespace binn_test;
+namespace fs = std::filesystem;
 
 TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   const auto out = fresh_dir("binn-launch-swap");
@@ -53,6 +54,53 @@ TEST(Launch, LockstepRunsAreReproducible) {
   EXPECT_EQ(runs[0].at("late_ticks"), 0);
   EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
   EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
+}
+
+// The arm as a robot of the world (figs. 3.9/3.10): binn-robot plans in its joint lattice and
+// sends joint torques, binn-world's Box2D arm moves by them. It turns back from the disc that
+// appears, reaches target 1 without collision, tracks its reference (the tracking log), and
+// two runs are the same run.
+TEST(Launch, ArmTracksItsPlanByJointTorquesReproducibly) {
+  nlohmann::json runs[2];
+  fs::path out;
+  for (int i = 0; i < 2; ++i) {
+    out = fresh_dir("binn-launch-arm" + std::to_string(i));
+    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/fig3_9_arm_sudden_obstacle.yaml --domain 84 --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    runs[i] = read_json(out / "summary.json");
+  }
+  const auto& j = runs[0];
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  ASSERT_EQ(j.at("catches").size(), 1u);
+  EXPECT_EQ(j.at("catches")[0].at("target"), "target1");
+  ASSERT_EQ(j.at("events").size(), 1u);
+  EXPECT_EQ(runs[0].at("joints"), runs[1].at("joints"));
+  // The shoulder went the long way round: below 0 first (toward target 2), then up past 180°.
+  double lo = 1e9, hi = -1e9;
+  for (const auto& q : j.at("joints").at("arm")) lo = std::min(lo, q[1].get<double>()), hi = std::max(hi, q[1].get<double>());
+  EXPECT_LT(lo, 0.35) << "it first headed for the wrap-around";
+  EXPECT_GT(hi, M_PI) << "then round the other way";
+  // The log: q_d vs q each tick, torques from the controller; after the first second the
+  // error stays small (RMS < 0.06 rad) and the torques are not zero.
+  std::ifstream log(out / "arm-arm.csv");
+  std::string line;
+  std::getline(log, line);
+  ASSERT_EQ(line.rfind("t,q1_d,q2_d,q1,q2,", 0), 0u) << line;
+  double sq = 0, tau = 0;
+  int n = 0;
+  while (std::getline(log, line)) {
+    double v[15];
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3],
+                          &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &v[11], &v[12], &v[13], &v[14]), 15) << line;
+    if (v[0] < 1.0) continue;
+    sq += (v[1] - v[3]) * (v[1] - v[3]) + (v[2] - v[4]) * (v[2] - v[4]);
+    tau += std::abs(v[9]) + std::abs(v[10]);
+    ++n;
+  }
+  ASSERT_GT(n, 500);
+  EXPECT_LT(std::sqrt(sq / n), 0.06);
+  EXPECT_GT(tau / n, 0.5) << "N m per tick on average";
+  EXPECT_FALSE(services_left(84));
 }
 
 // Thesis fig. 4.6: four holonomic robots (x, y, θ lattices), five processes over DDS, each
