@@ -1,9 +1,8 @@
 # Thesis fig. 5.2 (parallel parking in a wide area): a car-like robot (3 x 1.2 blocks, turning
 # radius 7.6 blocks, the six motion primitives of ch. 5) parks between two parked cars 8 blocks
 # apart, against the kerb. Geometry as the engine test Car.Fig5_2_ParallelParkingWideAndNarrow
-# (coordinates + 1; the base point on the rear axle, 1 block from the back). The narrow-road
-# case does not park over DDS yet: the world drives the car a primitive at a time from wherever
-# it stands, off the lattice's exact poses, and it touches the kerb (docs/reproduction.md).
+# (coordinates + 1; the base point on the rear axle, 1 block from the back). The narrow road:
+# fig5_2_parking_narrow.yaml.
 name: fig5_2_parking_wide
 world: {width: 41, height: 31, resolution: 1.0}
 time: {dt: 0.05, max: 120}

@@ -194,7 +194,11 @@ std::vector<Contact> Simulation::step(double dt) {
         } else {
           pr.dir = along >= 0 ? 1.0 : -1.0;
           pr.curvature = turn ? std::copysign(1.0 / r.turning_radius, dth * pr.dir) : 0.0;
-          pr.left = r.turning_radius * 2 * std::numbers::pi / r.headings;
+          // A turn: the arc that changes the heading by one bin. Straight: as far as the commanded
+          // cell along the heading — the lattice snaps a straight primitive to the nearest cell
+          // (at 45°, 1.41 cells for a nominal 1.99), and driving the nominal length from there
+          // overshot by the difference every primitive.
+          pr.left = turn ? r.turning_radius * 2 * std::numbers::pi / r.headings : std::abs(along);
         }
       }
       const double ds = std::min(r.speed * dt, pr.left), v = ds / dt, th = heading(i);
