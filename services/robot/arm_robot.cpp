@@ -55,7 +55,7 @@ double unwrap_near(double to, double near) { return near + std::remainder(to - n
 }  // namespace
 
 int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-            const std::string& log_dir, int snapshot_every) {
+            const std::string& log_dir, int snapshot_every, int landscape_every) {
   std::atomic<bool>& stop = binn::world::stop_requested();
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
@@ -69,6 +69,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   binn::dds::Reader<m::RunSummary> summary_r(p, "binn/world/summary");
   binn::dds::Writer<m::Command> cmd_w(p, "binn/robot/command");
   binn::dds::Writer<m::RobotState> state_w(p, "binn/robot/state");
+  binn::dds::Writer<m::LandscapeSlice> land_w(p, "binn/robot/landscape");
 
   m::WorldMap wm;
   for (bool got = false; !got;) {
@@ -271,6 +272,17 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
       log << tick.time() << ',' << q_d[0] << ',' << q_d[1] << ',' << measured[0] << ',' << measured[1] << ',' << tau.nn[0] << ','
           << tau.nn[1] << ',' << tau.pd[0] << ',' << tau.pd[1] << ',' << tau.total[0] << ',' << tau.total[1] << ',' << td.x << ','
           << td.y << ',' << tm.x << ',' << tm.y << '\n';
+    }
+    if (landscape_every > 0 && tick.tick() % static_cast<std::uint64_t>(landscape_every) == 0) {
+      m::LandscapeSlice ls;  // for viewers: the whole joint lattice (θ1 across, θ2 up), best effort
+      ls.robot_id(id);
+      ls.tick(tick.tick());
+      ls.width(static_cast<std::uint32_t>(js.size(0)));
+      ls.height(static_cast<std::uint32_t>(js.size(1)));
+      ls.heading(0);
+      const auto act = planner.network().activity();
+      ls.activity().assign(act.begin(), act.end());
+      land_w.write(ls);
     }
     if (!log_dir.empty() && snapshot_every > 0 && tick.tick() % static_cast<std::uint64_t>(snapshot_every) == 0) {
       binn::world::Landscape l;  // the joint-space landscape, cell (i, j) = (θ1, θ2) = (i, j) · 360°/n

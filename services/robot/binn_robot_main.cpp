@@ -353,7 +353,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   int state_every = 10;
   app.add_option("--state-every", state_every,
-                 "publish binn/robot/state every N ticks, and whenever its status changes (and the last one)")
+                 "publish binn/robot/state every N ticks, and whenever its status changes (and the last one); arms: every tick")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   Snapshots snap;
@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
-    if (sc.robot(id).is_arm()) return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every);
+    if (sc.robot(id).is_arm()) return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every, landscape_every);
     return run(sc, id, domain, profile, landscape_every, state_every, snap);
   });
 }
