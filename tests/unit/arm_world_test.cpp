@@ -132,6 +132,15 @@ TEST(ArmWorld, BoxTwoDArmFollowsTheTorquesAsThePointMassModel) {
   // Its position is the tip's.
   const auto tip = sim.position(0);
   EXPECT_NEAR(tip.x, 3 + std::cos(q[0]) + 1.1 * std::cos(q[0] + q[1]), 1e-4);
+  // Its robot lost: the joints brake it to a stop (no torque would let it coast on).
+  ASSERT_GT(std::abs(q[2]) + std::abs(q[3]), 0.5) << "it was moving";
+  sim.brake(0);
+  for (int k = 0; k < 100; ++k) sim.step(0.01);
+  const auto held = sim.joints(0);
+  EXPECT_LT(std::abs(held[2]) + std::abs(held[3]), 0.01) << "stopped within a second";
+  for (int k = 0; k < 50; ++k) sim.step(0.01);
+  EXPECT_NEAR(sim.joints(0)[0], held[0], 0.005);
+  EXPECT_NEAR(sim.joints(0)[1], held[1], 0.005);
 }
 
 }  // namespace

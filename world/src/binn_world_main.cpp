@@ -123,7 +123,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       for (std::size_t i = 0; i < sc.robots.size(); ++i) {
         if (!alive[i] || writer_of[i] != ch.writer) continue;  // an old writer of a restarted robot: no news
         alive[i] = false;
-        if (sim.is_arm(i)) sim.torque(i, 0.0, 0.0);  // an arm's joints go limp
+        if (sim.is_arm(i)) sim.brake(i);  // an arm's joints brake and hold
         else sim.command(i, sim.position(i), sim.heading(i));  // its body holds where it stands
         lost.push_back({{"robot", sc.robots[i].id}, {"tick", tick}, {"time", t}});
         spdlog::warn("world: robot {} lost at tick {} (t = {:.2f} s): liveliness expired; its body holds at ({:.2f}, {:.2f})",

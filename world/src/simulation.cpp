@@ -149,6 +149,7 @@ void Simulation::add_arm(const ScenarioRobot& r) {
 void Simulation::torque(std::size_t i, double tau1, double tau2) {
   arms_[i].tau1 = tau1;
   arms_[i].tau2 = tau2;
+  arms_[i].brake = false;
 }
 
 std::array<double, 4> Simulation::joints(std::size_t i) const {
@@ -169,6 +170,12 @@ std::vector<Contact> Simulation::step(double dt) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const auto& r = sc_.robots[i];
     if (is_arm(i)) {  // a motor at its maximum torque toward a speed it never reaches applies exactly that torque
+      if (arms_[i].brake) {  // viscous braking, time constant ~0.1 s on each joint's own inertia
+        const auto q = joints(i);
+        const double l12 = r.l1 + r.l2;
+        arms_[i].tau1 = -10.0 * (r.m1 * r.l1 * r.l1 + r.m2 * l12 * l12) * q[2];
+        arms_[i].tau2 = -10.0 * (r.m2 * r.l2 * r.l2) * q[3];
+      }
       for (const auto& [j, tau] : {std::pair{arms_[i].shoulder, arms_[i].tau1}, std::pair{arms_[i].elbow, arms_[i].tau2}}) {
         j->SetMaxMotorTorque(static_cast<float>(std::abs(tau)));
         j->SetMotorSpeed(tau >= 0 ? 1e4f : -1e4f);

@@ -35,6 +35,9 @@ class Simulation : public b2ContactListener {
   }
   /// Arm robot i: its joint torques (N·m), applied by the joints' motors until the next command.
   void torque(std::size_t i, double tau1, double tau2);
+  /// Arm robot i: its joints' motors brake it to a stop (viscous torques, ~0.1 s; its robot was
+  /// lost) until the next torque command.
+  void brake(std::size_t i) { arms_[i].brake = true; }
   /// Arm robot i: joint angles q1, q2 (radians, q2 relative to link 1, continuous over turns)
   /// and their rates.
   std::array<double, 4> joints(std::size_t i) const;
@@ -58,6 +61,7 @@ class Simulation : public b2ContactListener {
     b2RevoluteJoint* shoulder{nullptr};
     b2RevoluteJoint* elbow{nullptr};
     double tau1{0}, tau2{0};
+    bool brake{false};
   };
   std::vector<Arm> arms_;
   std::vector<lattice::Vec2> goal_;
