@@ -9,9 +9,13 @@
 // world's measured joints into joint torques, which the world's joint motors apply.
 #include "arm_robot.hpp"
 
+#include "robot_io.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <type_traits>
+#include <variant>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -59,29 +63,10 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   std::atomic<bool>& stop = binn::world::stop_requested();
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
-  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
-  binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
-  binn::dds::Reader<m::Target> target_r(p, "binn/world/targets");
-  binn::dds::Reader<m::Obstacle> obst_r(p, "binn/world/obstacles");
-  binn::dds::Reader<m::ClockTick> clock_r(p, "binn/clock");
-  binn::dds::Reader<m::RobotPose> pose_r(p, "binn/world/robot_pose");
-  binn::dds::Reader<m::RobotState> peers_r(p, "binn/robot/state");
-  binn::dds::Reader<m::RunSummary> summary_r(p, "binn/world/summary");
-  binn::dds::Writer<m::Command> cmd_w(p, "binn/robot/command");
-  binn::dds::Writer<m::RobotState> state_w(p, "binn/robot/state");
-  binn::dds::Writer<m::LandscapeSlice> land_w(p, "binn/robot/landscape");
-
-  m::WorldMap wm;
-  for (bool got = false; !got;) {
-    if (stop) return 0;
-    map_r.wait(200ms);
-    for (const auto& x : map_r.take()) wm = x, got = true;
-  }
-  std::vector<lat::Obstacle> statics;
-  for (const auto& s : wm.static_obstacles()) {
-    if (auto o = binn::dds::to_obstacle(s)) statics.push_back(*o);
-    else spdlog::warn("robot {}: dropped a malformed static obstacle", id);
-  }
+  RobotTopics io(domain, profile);
+  const auto map = io.wait_for_map(stop);
+  if (!map) return 0;
+  const std::vector<lat::Obstacle> statics = static_obstacles(*map, id);
   const lat::Shape js = lat::arm_lattice(me.joint_cells);
   lat::DynamicPlanner planner(js, me.model);
   std::vector<std::uint8_t> occupancy = lat::arm_cspace(js, spec, std::span<const lat::Obstacle>(statics), me.clearance);
@@ -111,7 +96,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
                              [](const ctl::Vec& q, const ctl::Vec& v, const ctl::Vec& a) { return ctl::two_link_regressor(q, v, a, 0.0); },
                              ctl::initial_weights(5, 1));
 
-  if (!clock_r.wait_for_writers(1, 30s) || !pose_r.wait_for_writers(1, 30s)) {
+  if (!io.clock.wait_for_writers(1, 30s) || !io.poses.wait_for_writers(1, 30s)) {
     spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
     return 3;
   }
@@ -120,7 +105,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   // Where the world has the arm: its start, or (restarted mid-run) its latest pose.
   std::array<double, 4> measured{me.start_joints[0], me.start_joints[1], 0.0, 0.0};
   std::map<std::string, m::RobotPose> poses;
-  for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
+  for (const auto& q : io.poses.take()) poses[q.robot_id()] = q;
   if (const auto it = poses.find(id); it != poses.end() && it->second.joints().size() == 4)
     std::copy(it->second.joints().begin(), it->second.joints().end(), measured.begin());
   auto state_of = [&](std::uint64_t tick, m::RobotStatus status, const lat::Cell& next) {
@@ -148,7 +133,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   };
   lat::Cell at = joint_cell(js, measured[0], measured[1]);  // the cell the reference has reached
   const m::RobotState hello = state_of(0, m::ROBOT_IDLE, at);
-  state_w.write(hello);
+  io.state.write(hello);
 
   Eigen::Vector2d q_ref(measured[0], measured[1]), q_d = q_ref, v_d = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> waypoint;  // the next cell's angles, near q_ref
@@ -156,6 +141,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   std::map<std::string, m::Obstacle> moving;
   std::map<std::string, lat::Polygon> footprints;
   std::set<std::string> bad;
+  std::vector<double> last_shapes;  // the workspace last rasterised
   std::ofstream log;
   if (!log_dir.empty()) {
     log.open(log_dir + "/arm-" + id + ".csv");
@@ -164,24 +150,24 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   bool ticking = false, summary_seen = false;
   std::uint64_t ticks = 0;
   while (!stop) {
-    if (!summary_r.take().empty()) {
+    if (!io.summary.take().empty()) {
       summary_seen = true;
       break;
     }
-    if (!clock_r.wait(200ms)) {
-      if (!ticking) state_w.write(hello);
+    if (!io.clock.wait(200ms)) {
+      if (!ticking) io.state.write(hello);
       continue;
     }
     ticking = true;
-    const auto got = clock_r.take();
+    const auto got = io.clock.take();
     if (got.empty()) continue;
     const m::ClockTick tick = got.back();
     const double dt = tick.dt();
     // Lockstep: this tick's poses and moving obstacles, all published before the tick.
     auto inputs_of_tick = [&] {
-      for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
-      for (const auto& o : obst_r.take()) moving[o.id()] = o;
-      for (const auto& t : target_r.take())
+      for (const auto& q : io.poses.take()) poses[q.robot_id()] = q;
+      for (const auto& o : io.obstacles.take()) moving[o.id()] = o;
+      for (const auto& t : io.targets.take())
         if (target_present.count(t.id())) target_present[t.id()] = t.present();
       for (const auto& r : sc.robots) {
         const auto it = poses.find(r.id);
@@ -191,19 +177,9 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
         if (o.dynamic() && (!moving.count(o.id) || moving.at(o.id).tick() < tick.tick())) return false;
       return true;
     };
-    const auto deadline = std::chrono::steady_clock::now() + 2s;
-    bool complete = inputs_of_tick();
-    while (!complete && std::chrono::steady_clock::now() < deadline && !stop) {
-      pose_r.wait(2ms);
-      complete = inputs_of_tick();
-    }
-    if (!complete) spdlog::warn("robot {}: tick {}: not every pose or moving obstacle arrived; planning with the latest", id, tick.tick());
+    io.wait_for_tick(inputs_of_tick, stop, id, tick.tick());
     refresh_targets();
-    for (const auto& st : peers_r.take()) {
-      if (st.robot_id() == id) continue;
-      if (auto fp = binn::dds::to_obstacle(st.footprint()); fp && std::holds_alternative<lat::Polygon>(*fp))
-        footprints[st.robot_id()] = std::get<lat::Polygon>(*fp);
-    }
+    io.take_footprints(id, footprints);
     // The workspace as it is now: static, present dynamic obstacles, peers at their poses.
     std::vector<lat::Obstacle> now = statics;
     for (const auto& [oid, o] : moving) {
@@ -214,10 +190,24 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     for (const auto& [pid, fp] : footprints)
       if (const auto it = poses.find(pid); it != poses.end() && std::isfinite(it->second.pose().x()) && std::isfinite(it->second.pose().y()))
         now.push_back(lat::placed(fp, it->second.pose().x(), it->second.pose().y(), it->second.pose().theta()));
-    auto occ = lat::arm_cspace(js, spec, std::span<const lat::Obstacle>(now), me.clearance);  // links grown by the clearance
-    if (occ != occupancy) {
-      occupancy = std::move(occ);
-      planner.set_blocked(occupancy);
+    // Rasterised again only when the workspace changed (its shapes' numbers, in order).
+    std::vector<double> shapes;
+    for (const auto& o : now)
+      std::visit([&](const auto& x) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, lat::Circle>) {
+          shapes.insert(shapes.end(), {-1.0, x.c.x, x.c.y, x.r});  // -1: a circle
+        } else {
+          shapes.push_back(static_cast<double>(x.v.size()));
+          for (const auto& v : x.v) shapes.insert(shapes.end(), {v.x, v.y});
+        }
+      }, o);
+    if (shapes != last_shapes) {
+      last_shapes = std::move(shapes);
+      auto occ = lat::arm_cspace(js, spec, std::span<const lat::Obstacle>(now), me.clearance);  // links grown by the clearance
+      if (occ != occupancy) {
+        occupancy = std::move(occ);
+        planner.set_blocked(occupancy);
+      }
     }
     planner.integrate(dt, sc.step);
     if (const auto it = poses.find(id); it != poses.end() && it->second.joints().size() == 4) {
@@ -262,11 +252,11 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     const bool finite = tau.total.allFinite();
     cmd.joint_torques({finite ? tau.total[0] : 0.0, finite ? tau.total[1] : 0.0});
     if (!finite) spdlog::error("robot {}: tick {}: the controller diverged (non-finite torque); commanding zero", id, tick.tick());
-    cmd_w.write(cmd);
+    io.command.write(cmd);
     const lat::Cell here = joint_cell(js, measured[0], measured[1]);
     const bool reached = std::find(target_cells.begin(), target_cells.end(), here) != target_cells.end();
     // Every tick: the links' hull changes with the joints, and peers rasterise it.
-    state_w.write(state_of(tick.tick(), reached ? m::ROBOT_REACHED : (waypoint ? m::ROBOT_MOVING : m::ROBOT_STUCK), next));
+    io.state.write(state_of(tick.tick(), reached ? m::ROBOT_REACHED : (waypoint ? m::ROBOT_MOVING : m::ROBOT_STUCK), next));
     if (log.is_open()) {
       const lat::Vec2 td = lat::arm_tip(spec, q_d[0], q_d[1]), tm = lat::arm_tip(spec, measured[0], measured[1]);
       log << tick.time() << ',' << q_d[0] << ',' << q_d[1] << ',' << measured[0] << ',' << measured[1] << ',' << tau.nn[0] << ','
@@ -282,7 +272,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
       ls.heading(0);
       const auto act = planner.network().activity();
       ls.activity().assign(act.begin(), act.end());
-      land_w.write(ls);
+      io.landscape.write(ls);
     }
     if (!log_dir.empty() && snapshot_every > 0 && tick.tick() % static_cast<std::uint64_t>(snapshot_every) == 0) {
       binn::world::Landscape l;  // the joint-space landscape, cell (i, j) = (θ1, θ2) = (i, j) · 360°/n
@@ -301,7 +291,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     ++ticks;
   }
   spdlog::info("robot {}: {} ticks answered", id, ticks);
-  if (summary_seen || !stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(stop ? 1.0 : 2.0));
+  if (summary_seen || !stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(stop ? 1.0 : 2.0));
   return 0;
 }
 

@@ -16,6 +16,7 @@
 #include <numbers>
 
 #include "arm_robot.hpp"
+#include "robot_io.hpp"
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 #include "binn/world/service.hpp"
@@ -53,25 +54,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::optional<m::RobotState> last_state;  // the latest state, written or not
   bool state_written = false;
   const auto& me = sc.robot(id);
-  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
-  binn::dds::Reader<m::WorldMap> map_r(p, "binn/world/map");
-  binn::dds::Reader<m::Target> target_r(p, "binn/world/targets");
-  binn::dds::Reader<m::Obstacle> obst_r(p, "binn/world/obstacles");
-  binn::dds::Reader<m::ClockTick> clock_r(p, "binn/clock");
-  binn::dds::Reader<m::RobotPose> pose_r(p, "binn/world/robot_pose");
-  binn::dds::Reader<m::RobotState> peers_r(p, "binn/robot/state");
-  binn::dds::Reader<m::RunSummary> summary_r(p, "binn/world/summary");
-  binn::dds::Writer<m::Command> cmd_w(p, "binn/robot/command");
-  binn::dds::Writer<m::RobotState> state_w(p, "binn/robot/state");
-  binn::dds::Writer<m::LandscapeSlice> land_w(p, "binn/robot/landscape");
-
-  // The map (transient-local: it is there even if the world started first).
-  m::WorldMap wm;
-  for (bool got = false; !got;) {
-    if (g_stop) return 0;
-    map_r.wait(200ms);
-    for (const auto& x : map_r.take()) wm = x, got = true;
-  }
+  binn::robot::RobotTopics io(domain, profile);
+  const auto map = io.wait_for_map(g_stop);
+  if (!map) return 0;
+  const m::WorldMap& wm = *map;
   const double res = me.cell_size(wm.resolution());  // its own lattice resolution, or the world's
   const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
   const bool holonomic = me.has_heading();  // holonomic robots and cars: x, y, θ lattices
@@ -85,10 +71,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   for (const auto& slab : {lat::rectangle(-slab_t, -slab_t, W + slab_t, 0), lat::rectangle(-slab_t, H, W + slab_t, H + slab_t),
                            lat::rectangle(-slab_t, -slab_t, 0, H + slab_t), lat::rectangle(W, -slab_t, W + slab_t, H + slab_t)})
     cs.add(slab);
-  for (const auto& s : wm.static_obstacles()) {
-    if (auto o = binn::dds::to_obstacle(s)) cs.add(*o);
-    else spdlog::warn("robot {}: dropped a malformed static obstacle", id);
-  }
+  for (const auto& o : binn::robot::static_obstacles(wm, id)) cs.add(o);
   // A car connects only along its six motion primitives per heading bin (thesis ch. 5).
   lat::DynamicPlanner planner = me.kind == "car"
                                     ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}))
@@ -116,12 +99,12 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
   // Ready: once the world's clock and poses reach this robot and its target is known, say so
   // (the world starts on it; a target arriving a few ticks late would change the run).
-  if (!clock_r.wait_for_writers(1, 30s) || !pose_r.wait_for_writers(1, 30s)) {
+  if (!io.clock.wait_for_writers(1, 30s) || !io.poses.wait_for_writers(1, 30s)) {
     spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
     return 3;
   }
   const bool have_target = binn::dds::wait_until([&] {
-    for (const auto& t : target_r.take())
+    for (const auto& t : io.targets.take())
       if (mine(t.id())) my_targets[t.id()] = t;
     refresh_target_cells();
     return my_targets.size() == me.targets.size() && !target_cells.empty();
@@ -141,27 +124,27 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     hello.pose().x(me.start.x);
     hello.pose().y(me.start.y);
     hello.pose().theta(me.start_heading);
-    for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
+    for (const auto& q : io.poses.take()) poses[q.robot_id()] = q;
     if (const auto it = poses.find(id); it != poses.end()) hello.pose(it->second.pose());
     hello.next(hello.pose());
-    state_w.write(hello);
+    io.state.write(hello);
   }
   bool ticking = false;
   std::vector<double> answer_ms;  // per tick: the tick taken -> the command written
   bool summary_seen = false;
   while (!g_stop) {
-    if (!summary_r.take().empty()) {
+    if (!io.summary.take().empty()) {
       summary_seen = true;
       break;
     }
-    if (!clock_r.wait(200ms)) {
+    if (!io.clock.wait(200ms)) {
       // Until the first tick, say hello again: the world's state reader may not have matched
       // this writer when the first one went out (volatile: it would never arrive).
-      if (!ticking) state_w.write(hello);
+      if (!ticking) io.state.write(hello);
       continue;
     }
     ticking = true;
-    const auto ticks = clock_r.take();
+    const auto ticks = io.clock.take();
     if (ticks.empty()) continue;
     const m::ClockTick tick = ticks.back();
     const auto tick_in = std::chrono::steady_clock::now();
@@ -169,9 +152,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // k — all published before the tick — so a run is the same run every time (peers' states
     // only add their footprint).
     auto inputs_of_tick = [&] {
-      for (const auto& q : pose_r.take()) poses[q.robot_id()] = q;
-      for (const auto& o : obst_r.take()) moving[o.id()] = o;
-      for (const auto& t : target_r.take())
+      for (const auto& q : io.poses.take()) poses[q.robot_id()] = q;
+      for (const auto& o : io.obstacles.take()) moving[o.id()] = o;
+      for (const auto& t : io.targets.take())
         if (mine(t.id())) my_targets[t.id()] = t;
       for (const auto& r : sc.robots) {
         const auto it = poses.find(r.id);
@@ -189,13 +172,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       }
       return true;
     };
-    // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
-    const auto pose_deadline = std::chrono::steady_clock::now() + 2s;
-    bool complete = inputs_of_tick();
-    while (!complete && std::chrono::steady_clock::now() < pose_deadline && !g_stop) {
-      pose_r.wait(2ms);
-      complete = inputs_of_tick();
-    }
+    io.wait_for_tick(inputs_of_tick, g_stop, id, tick.tick());
     refresh_target_cells();
     // Dynamic obstacles into the C-space (a malformed shape: dropped, one line, the last
     // stands); one that is not present (a scenario event removed it, or not yet added) out.
@@ -217,15 +194,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       else
         cs.move(it->second, *ob);
     }
-    if (!complete) spdlog::warn("robot {}: tick {}: not every pose or moving obstacle arrived; planning with the latest", id, tick.tick());
     if (const auto it = poses.find(id); it != poses.end()) pose = it->second.pose();
-    for (const auto& st : peers_r.take()) {
-      if (st.robot_id() == id) continue;
-      if (auto fp = binn::dds::to_obstacle(st.footprint()); fp && std::holds_alternative<lat::Polygon>(*fp))
-        footprints[st.robot_id()] = std::get<lat::Polygon>(*fp);
-      else
-        spdlog::warn("robot {}: dropped a malformed footprint of {}", id, st.robot_id());
-    }
+    io.take_footprints(id, footprints);
     // Peers are moving obstacles within the robot's peer horizon; farther ones are left out
     // (they will have moved by the time they matter, and a peer parked on this robot's
     // target must not erase the whole landscape: two robots swapping places would deadlock).
@@ -276,9 +246,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // tool). The state goes out when its status changes and every state_every ticks: peers
     // need only its footprint (their poses come from the world), and writing it every tick
     // to every peer cost half the 4-robot tick round trip (docs/performance.md).
-    cmd_w.write(cmd);
+    io.command.write(cmd);
     if (!last_state || st.status() != last_state->status() || tick.tick() % static_cast<std::uint64_t>(state_every) == 0) {
-      state_w.write(st);
+      io.state.write(st);
       state_written = true;
     } else {
       state_written = false;
@@ -301,7 +271,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       const std::size_t base = static_cast<std::size_t>(plane) * static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
       ls.activity().resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
       for (std::size_t i = 0; i < ls.activity().size(); ++i) ls.activity()[i] = static_cast<float>(act[base + i]);
-      land_w.write(ls);
+      io.landscape.write(ls);
     }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
     // After the answer: a landscape snapshot for the run folder's pictures (binn render).
@@ -327,11 +297,11 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
                  answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));
-  if (last_state && !state_written) state_w.write(*last_state);  // the final state, always
+  if (last_state && !state_written) io.state.write(*last_state);  // the final state, always
   // The last state reaches its readers before this writer goes away (lossy links included),
   // also when a stop signal came after the run's end (a launcher stopping what is left); not
   // when it stopped the run itself: the launcher that sent it waits 5 s before SIGKILL.
-  if (summary_seen || !g_stop) state_w.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
+  if (summary_seen || !g_stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include "binn/control/two_link.hpp"
 #include "binn/lattice/arm.hpp"
 #include "binn/world/scenario.hpp"
+#include "scenario_files.hpp"
 #include "binn/world/simulation.hpp"
 
 namespace binn::world {
@@ -17,20 +18,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string write(const std::string& name, const std::string& text) {
-  const auto f = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream(f) << text;
-  return f;
-}
-
-std::string error_of(const std::string& file) {
-  try {
-    load_scenario(file);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
+using test_files::error_of;
+using test_files::write;
 
 const std::string kArmHead =
     "name: a\nworld: {width: 6, height: 6, resolution: 0.25}\ntime: {dt: 0.01, max: 5}\n"

@@ -154,9 +154,7 @@ namespace {
 // An arm's run folder: the links drawn at ten instants and the end, and the tracking log
 // turned into the ch. 6 pictures; a broken log is an error naming its line.
 TEST(RunPictures, ArmRunsGetLinksAndTrackingPictures) {
-  const fs::path d = fs::temp_directory_path() / "binn-arm-run";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const fs::path d = fresh("binn-arm-run");
   std::ofstream(d / "scenario.yaml") << R"(name: arm_pictures
 world: {width: 6, height: 6, resolution: 0.25}
 time: {dt: 0.01, max: 5}
@@ -196,20 +194,12 @@ robots:
   l.width = 30;  // not the arm's lattice
   l.activity.assign(1800, 0.01);
   world::write_landscape((d / world::landscape_file_name("arm", 20)).string(), l);
-  try {
-    render_run(d.string());
-    FAIL() << "accepted a landscape of the wrong size";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("30x60 cells; arm 'arm' has a 60x60 joint lattice"), std::string::npos) << e.what();
-  }
+  std::string e = render_error(d);
+  EXPECT_NE(e.find("30x60 cells; arm 'arm' has a 60x60 joint lattice"), std::string::npos) << e;
   fs::remove(d / world::landscape_file_name("arm", 20));
   std::ofstream(d / "arm-arm.csv", std::ios::app) << "0.5,1,2,x,4,5,6,7,8,9,10,11,12,13,14\n";
-  try {
-    render_run(d.string());
-    FAIL() << "accepted a broken tracking log";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm-arm.csv:52: field 4 is not a number"), std::string::npos) << e.what();
-  }
+  e = render_error(d);
+  EXPECT_NE(e.find("arm-arm.csv:52: field 4 is not a number"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "binn/world/scenario.hpp"
+#include "scenario_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,20 +15,8 @@
 namespace binn::world {
 namespace {
 
-std::string write(const std::string& name, const std::string& text) {
-  const auto f = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream(f) << text;
-  return f;
-}
-
-std::string error_of(const std::string& file) {
-  try {
-    load_scenario(file);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
+using test_files::error_of;
+using test_files::write;
 
 const std::string kHead = "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: g, at: [1, 1]}\n";
 

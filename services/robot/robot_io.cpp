@@ -1,0 +1,68 @@
+#include "robot_io.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <variant>
+
+#include "binn/dds/convert.hpp"
+
+namespace binn::robot {
+
+using namespace std::chrono_literals;
+
+RobotTopics::RobotTopics(int domain, const std::string& profile)
+    : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile),
+      map(participant, "binn/world/map"),
+      targets(participant, "binn/world/targets"),
+      obstacles(participant, "binn/world/obstacles"),
+      clock(participant, "binn/clock"),
+      poses(participant, "binn/world/robot_pose"),
+      peers(participant, "binn/robot/state"),
+      summary(participant, "binn/world/summary"),
+      command(participant, "binn/robot/command"),
+      state(participant, "binn/robot/state"),
+      landscape(participant, "binn/robot/landscape") {}
+
+std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<bool>& stop) {
+  while (!stop) {
+    map.wait(200ms);
+    const auto got = map.take();
+    if (!got.empty()) return got.back();
+  }
+  return std::nullopt;
+}
+
+bool RobotTopics::wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop,
+                                const std::string& id, std::uint64_t tick) {
+  // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  bool done = complete();
+  while (!done && std::chrono::steady_clock::now() < deadline && !stop) {
+    poses.wait(2ms);
+    done = complete();
+  }
+  if (!done) spdlog::warn("robot {}: tick {}: not every pose or moving obstacle arrived; planning with the latest", id, tick);
+  return done;
+}
+
+void RobotTopics::take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints) {
+  for (const auto& st : peers.take()) {
+    if (st.robot_id() == id) continue;
+    if (auto fp = binn::dds::to_obstacle(st.footprint()); fp && std::holds_alternative<binn::lattice::Polygon>(*fp))
+      footprints[st.robot_id()] = std::get<binn::lattice::Polygon>(*fp);
+    else
+      spdlog::warn("robot {}: dropped a malformed footprint of {}", id, st.robot_id());
+  }
+}
+
+std::vector<binn::lattice::Obstacle> static_obstacles(const binn::msg::WorldMap& map, const std::string& id) {
+  std::vector<binn::lattice::Obstacle> out;
+  for (const auto& s : map.static_obstacles()) {
+    if (auto o = binn::dds::to_obstacle(s)) out.push_back(*o);
+    else spdlog::warn("robot {}: dropped a malformed static obstacle", id);
+  }
+  return out;
+}
+
+}  // namespace binn::robot

@@ -1,0 +1,49 @@
+#pragma once
+/// What every binn-robot kind (mobile robots and arms) shares over DDS: its topics on one
+/// participant (docs/topics.md), the wait for the map, the wait for a tick's inputs, and peers'
+/// footprints.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "binn/dds/participant.hpp"
+#include "binn/lattice/cspace.hpp"
+
+namespace binn::robot {
+
+/// The readers and writers of one robot, on one participant from the profile (empty: the default).
+struct RobotTopics {
+  RobotTopics(int domain, const std::string& profile);
+  binn::dds::Participant participant;
+  binn::dds::Reader<binn::msg::WorldMap> map;
+  binn::dds::Reader<binn::msg::Target> targets;
+  binn::dds::Reader<binn::msg::Obstacle> obstacles;
+  binn::dds::Reader<binn::msg::ClockTick> clock;
+  binn::dds::Reader<binn::msg::RobotPose> poses;
+  binn::dds::Reader<binn::msg::RobotState> peers;
+  binn::dds::Reader<binn::msg::RunSummary> summary;
+  binn::dds::Writer<binn::msg::Command> command;
+  binn::dds::Writer<binn::msg::RobotState> state;
+  binn::dds::Writer<binn::msg::LandscapeSlice> landscape;
+
+  /// The map (transient-local: there even if the world started first); nullopt if a stop
+  /// was requested first.
+  std::optional<binn::msg::WorldMap> wait_for_map(const std::atomic<bool>& stop);
+  /// Lockstep: polls `complete` (which takes what has arrived and says whether every input of
+  /// the tick is in), woken by each pose, for up to 2 s; logs one line for robot `id` if the
+  /// tick stayed incomplete. @returns whether it completed.
+  bool wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop, const std::string& id,
+                     std::uint64_t tick);
+  /// Peers' footprints from their states (not robot `id`'s own); a malformed one is dropped
+  /// with one log line.
+  void take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints);
+};
+
+/// The map's static obstacles; a malformed one is dropped with one log line for robot `id`.
+std::vector<binn::lattice::Obstacle> static_obstacles(const binn::msg::WorldMap& map, const std::string& id);
+
+}  // namespace binn::robot
