@@ -165,7 +165,8 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
   const std::string echo = std::string(BINN_EXE) + " echo binn/robot/landscape --domain 92 --count 4 --timeout 60 2>/dev/null";
   FILE* viewer = popen(echo.c_str(), "r");
   ASSERT_NE(viewer, nullptr);
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 92");
+  // At twice the wall clock (~3 s) the viewer has time to discover the robots on a loaded machine.
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 92 --real-time 2");
   ASSERT_EQ(r.code, 0) << r.out;
   std::vector<nlohmann::json> slices;
   char buf[1 << 16];

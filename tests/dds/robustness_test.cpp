@@ -100,7 +100,9 @@ TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
 // and no shared-memory segment that no live process holds (`fastdds shm clean` finds none).
 TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSegment) {
   const std::string scenario = std::string(BINN_SCENARIOS) + "/swap.yaml";
-  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain 96 2>&1";
+  // At half the wall clock the swap lasts ~10 s: a lockstep run can end (< 1 s) before the
+  // echo below has discovered the world on a loaded machine, and then there is nothing to kill.
+  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain 96 --real-time 0.5 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   // Once the run is under way (a tick line from the world or a robot's first plan), kill r2.
