@@ -120,14 +120,15 @@ BENCHMARK(BM_CSpaceUpdate)->Unit(benchmark::kMicrosecond);
 
 // One robot's planner cycle per tick (issue 5 target: <= 1 ms p99): 60x60x24 lattice, a
 // 2 x 0.8 footprint, 3 peers and 10 moving obstacles moved, the changed configurations
-// applied, the network integrated over one 0.05 s tick (range(0) equal steps), the next move.
+// applied, the network integrated over one 0.05 s tick (range(0) equal steps) by range(1)
+// threads, the next move.
 void BM_PlannerCycle(benchmark::State& state) {
   const Shape s({Axis{60, 1.0, false}, Axis{60, 1.0, false}, Axis{24, 0.2618, true}});
   const Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
   CSpace cs(s, body);
   ModelParams p;
   p.A = 50;
-  DynamicPlanner planner(s, p);
+  DynamicPlanner planner(s, p, NeighbourhoodSpec{}, static_cast<int>(state.range(1)));
   planner.set_blocked(cs.blocked());
   const Cell goal{50, 50, 0};
   planner.set_targets(std::span<const Cell>(&goal, 1));
@@ -155,9 +156,10 @@ void BM_PlannerCycle(benchmark::State& state) {
   state.counters["p50_ms"] = ms[ms.size() / 2];
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
 }
-// One robot's tick at dt 0.05: /5 as binn-robot by default (time.step 0.01: five sub-steps),
-// /1 with time.step 0.05 (one step per tick, as the engine's scene driver).
-BENCHMARK(BM_PlannerCycle)->Arg(1)->Arg(5)->Unit(benchmark::kMicrosecond);
+// One robot's tick at dt 0.05: /5/1 as binn-robot by default (time.step 0.01: five sub-steps,
+// one thread), /1/1 with time.step 0.05 (one step per tick, as the engine's scene driver),
+// /5/2 with binn-robot --threads 2 (a robot's own two-core computer).
+BENCHMARK(BM_PlannerCycle)->Args({1, 1})->Args({5, 1})->Args({5, 2})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -59,7 +59,7 @@ double unwrap_near(double to, double near) { return near + std::remainder(to - n
 }  // namespace
 
 int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-            const std::string& log_dir, int snapshot_every, int landscape_every) {
+            const std::string& log_dir, int snapshot_every, int landscape_every, int threads) {
   std::atomic<bool>& stop = binn::world::stop_requested();
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
@@ -68,7 +68,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   if (!map) return 0;
   const std::vector<lat::Obstacle> statics = static_obstacles(*map, id);
   const lat::Shape js = lat::arm_lattice(me.joint_cells);
-  lat::DynamicPlanner planner(js, me.model);
+  lat::DynamicPlanner planner(js, me.model, lat::NeighbourhoodSpec{}, threads);
   std::vector<std::uint8_t> occupancy = lat::arm_cspace(js, spec, std::span<const lat::Obstacle>(statics), me.clearance);
   planner.set_blocked(occupancy);
   std::vector<lat::Cell> target_cells;
@@ -100,8 +100,8 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
     return 3;
   }
-  spdlog::info("robot {}: arm, {}x{} joint lattice, model {}, controller law {}, waiting for ticks", id, js.size(0),
-               js.size(1), lat::to_string(me.model.model), me.law);
+  spdlog::info("robot {}: arm, {}x{} joint lattice, model {}, controller law {}, {} thread{}, waiting for ticks", id,
+               js.size(0), js.size(1), lat::to_string(me.model.model), me.law, threads, threads == 1 ? "" : "s");
   // Where the world has the arm: its start, or (restarted mid-run) its latest pose.
   std::array<double, 4> measured{me.start_joints[0], me.start_joints[1], 0.0, 0.0};
   std::map<std::string, m::RobotPose> poses;

@@ -49,8 +49,9 @@ struct Snapshots {
 
 // landscape_every > 0: a landscape slice (best effort) every that many ticks; 0: none.
 // Snapshots: the whole landscape (max over θ) into a file every that many ticks.
+// threads: the lattice step's OpenMP threads.
 int run(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-        int landscape_every, int state_every, const Snapshots& snap) {
+        int landscape_every, int state_every, const Snapshots& snap, int threads) {
   std::optional<m::RobotState> last_state;  // the latest state, written or not
   bool state_written = false;
   const auto& me = sc.robot(id);
@@ -73,9 +74,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     cs.add(slab);
   for (const auto& o : binn::robot::static_obstacles(wm, id)) cs.add(o);
   // A car connects only along its six motion primitives per heading bin (thesis ch. 5).
-  lat::DynamicPlanner planner = me.kind == "car"
-                                    ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}))
-                                    : lat::DynamicPlanner(shape, me.model);
+  lat::DynamicPlanner planner =
+      me.kind == "car"
+          ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}), threads)
+          : lat::DynamicPlanner(shape, me.model, lat::NeighbourhoodSpec{}, threads);
   planner.set_blocked(cs.blocked());
   (void)cs.take_changes();
   std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space
@@ -96,7 +98,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, int> obstacle_ids;             // moving obstacle -> its obstacle in the C-space
   std::set<std::string> bad_shapes;
   std::optional<m::Pose2D> pose;
-  spdlog::info("robot {}: {}x{} lattice, model {}, waiting for ticks", id, nx, ny, lat::to_string(me.model.model));
+  spdlog::info("robot {}: {}x{}{} lattice, model {}, {} thread{}, waiting for ticks", id, nx, ny,
+               holonomic ? fmt::format("x{}", me.headings) : std::string(), lat::to_string(me.model.model), threads,
+               threads == 1 ? "" : "s");
   // Ready: once the world's clock and poses reach this robot and its target is known, say so
   // (the world starts on it; a target arriving a few ticks late would change the run).
   if (!io.clock.wait_for_writers(1, 30s) || !io.poses.wait_for_writers(1, 30s)) {
@@ -331,10 +335,16 @@ int main(int argc, char** argv) {
                  "write landscape snapshots (landscape-ID-TICK.csv, max over heading) into this folder");
   app.add_option("--snapshot-every", snap.every, "ticks between landscape snapshots (with --snapshot-dir)")
       ->check(CLI::PositiveNumber);
+  int threads = 1;
+  app.add_option("--threads", threads,
+                 "threads of the lattice step (OpenMP): more on a robot's own multi-core computer; keep 1 when robots share a host's cores")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
-    if (sc.robot(id).is_arm()) return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every, landscape_every);
-    return run(sc, id, domain, profile, landscape_every, state_every, snap);
+    if (sc.robot(id).is_arm())
+      return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every, landscape_every, threads);
+    return run(sc, id, domain, profile, landscape_every, state_every, snap, threads);
   });
 }

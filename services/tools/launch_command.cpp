@@ -28,6 +28,7 @@ struct LaunchArgs {
   int domain{0};
   double real_time{0.0};  // > 0: binn-world --real-time FACTOR
   int snapshot_every{100};  // ticks between landscape snapshots in the run folder; 0: none
+  int robot_threads{1};     // binn-robot --threads
 };
 
 std::string exe(const char* env, const char* built) {
@@ -103,6 +104,7 @@ int run(const LaunchArgs& a) {
   for (const auto& r : sc.robots) {
     std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
+    if (a.robot_threads != 1) argv.insert(argv.end(), {"--threads", std::to_string(a.robot_threads)});
     if (!a.out.empty() && a.snapshot_every > 0)
       argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
     robots.push_back(spawn(argv));
@@ -193,6 +195,10 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--snapshot-every", args->snapshot_every,
                   "ticks between the robots' landscape snapshots in the run folder; 0: none")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--robot-threads", args->robot_threads,
+                  "threads of each robot's lattice step (binn-robot --threads); the robots share this host's cores")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--real-time", args->real_time,
                   "run in real time at FACTOR x the wall clock instead of lockstep (1 = the clock itself)")

@@ -42,18 +42,24 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   EXPECT_FALSE(services_left(94)) << "the launcher left a service running";
 }
 
-// Lockstep: two runs of one scenario are the same run (trajectories equal to the last bit).
+// Lockstep: two runs of one scenario are the same run (trajectories equal to the last bit),
+// also when the robots step their lattices with two threads (--robot-threads 2).
 TEST(Launch, LockstepRunsAreReproducible) {
-  nlohmann::json runs[2];
-  for (int i = 0; i < 2; ++i) {
+  nlohmann::json runs[3];
+  for (int i = 0; i < 3; ++i) {
     const auto out = fresh_dir("binn-launch-det" + std::to_string(i));
-    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 97 --out " + out.string());
+    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 97 --out " + out.string() +
+                         (i == 2 ? " --robot-threads 2" : ""));
     ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find(i == 2 ? "robot r1: 25x17 lattice, model shunting, 2 threads" : "robot r1: 25x17 lattice, model shunting, 1 thread,"),
+              std::string::npos)
+        << r.out;
     runs[i] = read_json(out / "summary.json");
   }
   EXPECT_EQ(runs[0].at("late_ticks"), 0);
   EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
   EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
+  EXPECT_EQ(runs[0].at("trajectories"), runs[2].at("trajectories")) << "two threads per robot: the same run";
 }
 
 // The arm as a robot of the world (figs. 3.9/3.10): binn-robot plans in its joint lattice and
@@ -300,6 +306,12 @@ TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   EXPECT_NE(r.out.find(file.string() + ":6:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("unknown key 'colour'"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("world + "), std::string::npos) << "nothing may start";
+  EXPECT_FALSE(services_left(95));
+  // A thread count out of range: the option named, exit 2, nothing started.
+  const Result t = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 95 --robot-threads 0");
+  EXPECT_EQ(t.code, 2) << t.out;
+  EXPECT_NE(t.out.find("--robot-threads: Value 0 not in range 1 to 64"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("world + "), std::string::npos) << "nothing may start";
   EXPECT_FALSE(services_left(95));
 }
 

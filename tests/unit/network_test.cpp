@@ -121,6 +121,41 @@ TEST(Network, OneFiniteStepIsAJacobiStepOfTheNaiveEquationIn3D) {
   }
 }
 
+// Obstacles changed cell by cell between steps (the masks updated incrementally: an OR next
+// to a newly blocked cell, a recomputation next to a freed one) give bit for bit the step of a
+// network given the final occupancy whole. Cells flipped twice, cells on the non-periodic
+// faces, two periodic axes (one of the shortest length, 3) and the 2-D kernel included.
+TEST(Network, IncrementalObstacleChangesMatchAWholeOccupancy) {
+  const std::vector<Shape> shapes = {Shape({Axis{13, 1.0, false}, Axis{11, 1.0, false}, Axis{7, 0.9, true}}),
+                                     Shape({Axis{6, 1.0, false}, Axis{5, 1.0, true}, Axis{3, 0.9, true}}),
+                                     Shape::grid2d(23, 17)};
+  for (const auto& s : shapes) {
+    const ModelParams p = s.axes() == 3 ? cube_params() : ModelParams{};
+    const Indexer ix(s);
+    auto occ = random_occupancy(s, 0.2, 17);
+    Network<double> inc(s, p);
+    inc.set_obstacles(occ);
+    inc.set_activity(random_activity(s, p, 43));
+    inc.step(0.01);  // masks built from the whole occupancy
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<std::size_t> cell(0, occ.size() - 1);
+    for (int round = 0; round < 4; ++round) {
+      for (int k = 0; k < static_cast<int>(occ.size() / 6); ++k) {
+        const std::size_t i = cell(rng);
+        occ[i] = occ[i] ? 0 : 1;
+        inc.set_obstacle(ix.cell(static_cast<std::int64_t>(i)), occ[i] != 0);
+      }
+      const auto xi = inc.activity();
+      Network<double> whole(s, p);
+      whole.set_obstacles(occ);
+      whole.set_activity(xi);
+      inc.step(0.01);
+      whole.step(0.01);
+      ASSERT_EQ(inc.activity(), whole.activity()) << s.axes() << "-D lattice, round " << round;
+    }
+  }
+}
+
 TEST(Network, ActivityStaysInBoundsForAnyStep) {
   for (double h : {1e-4, 0.05, 1.0, 1e3, 1e9, kSteadyStep}) {
     Network<double> net(kCube, cube_params());

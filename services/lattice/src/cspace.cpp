@@ -169,9 +169,19 @@ void CSpace::cover(const Obstacle& o, std::vector<std::int64_t>& out) const {
     const int i1 = std::min(nx - 1, static_cast<int>(std::floor((x1 + grow) / cx)));
     const int j0 = std::max(0, static_cast<int>(std::ceil((y0 - grow) / cy)));
     const int j1 = std::min(ny - 1, static_cast<int>(std::floor((y1 + grow) / cy)));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (distance2({i * cx, j * cy}, region) <= grow * grow) out.push_back(ix_.index({i, j, k}));
+    // The region grown by `grow` is convex, so its cells in a row are one run: find the run's
+    // ends from both sides; the cells between need no test.
+    const double g2 = grow * grow;
+    for (int j = j0; j <= j1; ++j) {
+      auto covered = [&](int i) { return distance2({i * cx, j * cy}, region) <= g2; };
+      int a = i0;
+      while (a <= i1 && !covered(a)) ++a;
+      if (a > i1) continue;
+      int b = i1;
+      while (b > a && !covered(b)) --b;
+      const std::int64_t row = ix_.index({0, j, k});  // axis 0 has stride 1
+      for (int i = a; i <= b; ++i) out.push_back(row + i);
+    }
   }
 }
 

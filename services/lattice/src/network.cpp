@@ -9,6 +9,9 @@
 #include <limits>
 #include <type_traits>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
 #if defined(__SSE__) || defined(__x86_64__)
 #include <xmmintrin.h>
 #define BINN_HW_FLUSH 1
@@ -97,6 +100,7 @@ void Network<T>::init() {
       for (int a = 0; a < 3; ++a)
         if (d[a] != 0) box_side_[static_cast<std::size_t>(2 * a + (d[a] > 0))] |= 1u << q;
     }
+    std::copy(std::begin(dependents), std::end(dependents), box_dependents_.begin());
     for (int r = 0; r < 9; ++r)  // per row of the window and its 3 occupancy bits: the masked positions
       for (int bits = 0; bits < 8; ++bits)
         for (int b = 0; b < 3; ++b)
@@ -283,7 +287,11 @@ std::uint32_t Network<T>::box_illegal(const Cell& c) const {
   return ill;
 }
 
-// The masks of every cell next to a changed one, each recomputed once per round.
+// The masks after occupancy changes. A cell that became blocked masks, in each neighbour's
+// window, the connections it lies between: an OR into the neighbour's mask. Around a freed
+// cell the masks are recomputed from the window, each once per round (another blocked cell may
+// still mask the same connection), after every OR. A cell in dirty_ twice counts by its final
+// state.
 template <class T>
 void Network<T>::update_box_masks() {
   if (++stamp_round_ == 0) {
@@ -296,7 +304,8 @@ void Network<T>::update_box_masks() {
   for (int a = 0; a < 3; ++a) per[a] = shape_.axis(a).periodic;
   auto along = [&](int a, int v) { return !per[a] ? v : v < 0 ? v + n[a] : v >= n[a] ? v - n[a] : v; };  // no division
   const std::int64_t s1 = dix_.stride(1), s2 = dix_.stride(2);
-  for (const auto& c : dirty_)
+  for (const auto& c : dirty_) {
+    const bool now_blocked = blocked_[static_cast<std::size_t>(pix_.index(c))] != 0;
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = along(2, c[2] + dz);
       if (z < 0 || z >= n[2]) continue;
@@ -305,15 +314,28 @@ void Network<T>::update_box_masks() {
         if (y < 0 || y >= n[1]) continue;
         const std::int64_t row = y * s1 + z * s2;
         for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;  // a cell's own occupancy masks none of its connections
           const int x = along(0, c[0] + dx);
           if (x < 0 || x >= n[0]) continue;
-          auto& st = stamp_[static_cast<std::size_t>(row + x)];
-          if (st == stamp_round_) continue;
-          st = stamp_round_;
+          const auto i = static_cast<std::size_t>(row + x);
+          if (now_blocked) {  // c sits at (−dx, −dy, −dz) in the window of (x, y, z)
+            std::uint32_t bits = box_dependents_[static_cast<std::size_t>((1 - dz) * 9 + (1 - dy) * 3 + (1 - dx))];
+            const int q[3] = {x, y, z};
+            for (int a = 0; a < 3; ++a)  // connections to a zero ghost stay legal (as box_illegal())
+              if (!per[a]) {
+                if (q[a] == 0) bits &= ~box_side_[static_cast<std::size_t>(2 * a)];
+                if (q[a] == n[a] - 1) bits &= ~box_side_[static_cast<std::size_t>(2 * a + 1)];
+              }
+            mask_[i] |= bits;
+            continue;
+          }
+          if (stamp_[i] == stamp_round_) continue;
+          stamp_[i] = stamp_round_;
           touched_.push_back({x, y, z});
         }
       }
     }
+  }
   for (const auto& t : touched_) mask_[static_cast<std::size_t>(dix_.index(t))] = box_illegal(t);
 }
 
@@ -336,13 +358,14 @@ void Network<T>::rebuild_irregular() {
     irr_cell_.clear();
     irr_begin_.assign(1, 0);
     irr_k_.clear();
-    irr_legal_.clear();
     const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
     const std::uint32_t all = inplace_ ? ((1u << 27) - 1u) & ~(1u << 13) : nb_.size() >= 32 ? ~0u : (1u << nb_.size()) - 1u;
     std::size_t i = 0;  // dense index, x fastest
+    std::size_t k = 0;  // 3-D box kernel: masked cells so far, written to the scratch lists
     for (int z = 0; z < n2; ++z)
       for (int y = 0; y < n1; ++y) {
-        row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(irr_cell_.size());
+        row_irr_[static_cast<std::size_t>(z) * n1 + y] = static_cast<std::uint32_t>(inplace_ ? k : irr_cell_.size());
+        const std::int64_t prow = pix_.index({0, y, z});  // padded index of the row's x = 0 (axis 0 has stride 1)
         std::uint32_t any = 0;  // most rows have no masked cell: skip them with one vectorised pass
         const std::uint32_t* row = mask_.data() + i;
 #pragma omp simd reduction(| : any)
@@ -351,20 +374,38 @@ void Network<T>::rebuild_irregular() {
           i += static_cast<std::size_t>(n0);
           continue;
         }
+        if (inplace_) {  // without a branch per cell: every cell written, the count advanced by the masked ones
+          if (irr_scratch_cell_.size() < k + static_cast<std::size_t>(n0)) {
+            irr_scratch_cell_.resize(2 * (k + static_cast<std::size_t>(n0)));
+            irr_scratch_legal_.resize(irr_scratch_cell_.size());
+          }
+          std::int64_t* __restrict cells = irr_scratch_cell_.data() + k;
+          std::uint32_t* __restrict legal = irr_scratch_legal_.data() + k;
+          std::size_t m = 0;
+          for (int x = 0; x < n0; ++x) {
+            const std::uint32_t bits = row[x];
+            cells[m] = prow + x;
+            legal[m] = ~bits & all;
+            m += bits != 0;
+          }
+          k += m;
+          i += static_cast<std::size_t>(n0);
+          continue;
+        }
         for (int x = 0; x < n0; ++x, ++i) {
           const std::uint32_t bits = mask_[i];
           if (!bits) continue;
-          irr_cell_.push_back(pix_.index({x, y, z}));
-          if (inplace_) {
-            irr_legal_.push_back(~bits & all);
-            continue;
-          }
+          irr_cell_.push_back(prow + x);
           const std::size_t pb = plane_base(z);
           for (std::uint32_t legal = ~bits & all; legal; legal &= legal - 1)  // set bits: legal
             irr_k_.push_back(static_cast<std::uint32_t>(pb + static_cast<std::size_t>(std::countr_zero(legal))));
           irr_begin_.push_back(static_cast<std::uint32_t>(irr_k_.size()));
         }
       }
+    if (inplace_) {
+      irr_cell_.assign(irr_scratch_cell_.begin(), irr_scratch_cell_.begin() + static_cast<std::ptrdiff_t>(k));
+      irr_legal_.assign(irr_scratch_legal_.begin(), irr_scratch_legal_.begin() + static_cast<std::ptrdiff_t>(k));
+    }
     row_irr_.back() = static_cast<std::uint32_t>(irr_cell_.size());
     irregular_dirty_ = false;
     return;
@@ -558,14 +599,33 @@ struct Vec4<double> {
 template <class T>
 T Network<T>::masked_lateral_xi(std::uint32_t e) const {
   using V4 = typename Vec4<T>::type;
-  const T* c = xi_.data() + irr_cell_[e];
+  // Row (dz, dy) starts at b[dz + 1] + (dy + 1)·s1: three bases and two strides, no per-row offset.
+  const std::int64_t s1 = pix_.stride(1), s2 = pix_.stride(2);
+  const T* b0 = xi_.data() + irr_cell_[e] - 1 - s1 - s2;
+  const T* const b[3] = {b0, b0 + s2, b0 + 2 * s2};
   const std::uint32_t legal = irr_legal_[e];
   const T* w = box_w_.data();
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  if constexpr (std::is_same_v<T, double>) {
+    // AVX-512VL: a row's legal bits are the lane mask of an FMA with the row's full weights (no
+    // weight row to pick). The mask's 4th lane takes the next row's first bit, but that lane's
+    // weight is 0 (the slack lane), as it is below: the same sum, lane by lane.
+    const __m256d zero = _mm256_setzero_pd();
+    __m256d acc = zero;
+    for (int r = 0; r < 9; ++r) {
+      const __m256d x = _mm256_max_pd(_mm256_loadu_pd(b[r / 3] + (r % 3) * s1), zero);
+      const __m256d wr = _mm256_loadu_pd(w + (r * 8 + 7) * 4);
+      acc = _mm256_mask3_fmadd_pd(wr, x, acc, static_cast<__mmask8>(legal >> (3 * r)));
+    }
+    const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(acc), _mm256_extractf128_pd(acc, 1));  // (a0 + a2, a1 + a3)
+    return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
+  }
+#endif
   const V4 zero = {T(0), T(0), T(0), T(0)};
   V4 acc = zero;
   for (int r = 0; r < 9; ++r) {
     V4 x, wr;
-    std::memcpy(&x, c + box_row_[static_cast<std::size_t>(r)], sizeof(V4));
+    std::memcpy(&x, b[r / 3] + (r % 3) * s1, sizeof(V4));
     std::memcpy(&wr, w + (r * 8 + ((legal >> (3 * r)) & 7u)) * 4, sizeof(V4));
     acc += wr * (x > zero ? x : zero);
   }

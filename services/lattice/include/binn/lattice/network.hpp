@@ -155,6 +155,9 @@ class Network {
   // so a masked cell's sum reads its 3×3×3 window as nine 4-wide rows with a weight row
   // chosen by three mask bits each (box_w_: row r, bits, lane), no connection lists.
   std::vector<std::uint32_t> irr_legal_;             // legal bits per masked cell
+  std::vector<std::int64_t> irr_scratch_cell_;       // the lists' scratch while the masked cells are collected
+  std::vector<std::uint32_t> irr_scratch_legal_;
+  std::array<std::uint32_t, 27> box_dependents_{};      // per window position: the positions it masks
   std::array<std::uint32_t, 72> box_row_dependents_{};  // row r, its 3 occupancy bits: the positions they mask
   std::array<std::uint32_t, 6> box_side_{};          // positions with d_a = −1 (2a) and +1 (2a + 1)
   std::array<std::int64_t, 9> box_row_{};            // padded offset of row (dz, dy)'s dx = −1 cell
