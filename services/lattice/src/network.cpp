@@ -9,7 +9,7 @@
 #include <limits>
 #include <type_traits>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if (defined(__AVX512F__) && defined(__AVX512VL__)) || defined(__BMI2__)
 #include <immintrin.h>
 #endif
 #if defined(__SSE__) || defined(__x86_64__)
@@ -119,6 +119,7 @@ void Network<T>::init() {
     }
     stamp_.assign(dix_.total(), 0);
     xi_.resize(n + 4, T(0));  // slack: a masked cell's last 4-wide row read ends 1 past the lattice
+    blocked_.resize(n + 4, 0);  // and box_illegal()'s 4-byte row reads
   }
   row_irr_.assign(static_cast<std::size_t>(shape_.size(1)) * shape_.size(2) + 1, 0);
   use_masks_ = nb_.size() <= 32 && !nb_.spec().corner_cutting;
@@ -273,9 +274,14 @@ template <class T>
 std::uint32_t Network<T>::box_illegal(const Cell& c) const {
   const std::uint8_t* b = blocked_.data() + pix_.index(c);
   std::uint32_t occ = 0;
-  for (int r = 0; r < 9; ++r) {
-    const std::uint8_t* row = b + box_row_[static_cast<std::size_t>(r)];
-    occ |= static_cast<std::uint32_t>(row[0] | (row[1] << 1) | (row[2] << 2)) << (3 * r);
+  for (int r = 0; r < 9; ++r) {  // a row's three occupancy bytes (0 or 1) in one 4-byte read
+    std::uint32_t w;
+    std::memcpy(&w, b + box_row_[static_cast<std::size_t>(r)], sizeof w);
+#if defined(__BMI2__)
+    occ |= _pext_u32(w, 0x00010101u) << (3 * r);
+#else
+    occ |= ((w & 1u) | ((w >> 7) & 2u) | ((w >> 14) & 4u)) << (3 * r);
+#endif
   }
   std::uint32_t ill = 0;
   for (int r = 0; r < 9; ++r) ill |= box_row_dependents_[static_cast<std::size_t>(r * 8) + ((occ >> (3 * r)) & 7u)];
@@ -304,8 +310,33 @@ void Network<T>::update_box_masks() {
   for (int a = 0; a < 3; ++a) per[a] = shape_.axis(a).periodic;
   auto along = [&](int a, int v) { return !per[a] ? v : v < 0 ? v + n[a] : v >= n[a] ? v - n[a] : v; };  // no division
   const std::int64_t s1 = dix_.stride(1), s2 = dix_.stride(2);
+  std::int64_t off[27];  // dense offset of window position q
+  for (int q = 0; q < 27; ++q) off[q] = (q % 3 - 1) + (q / 3 % 3 - 1) * s1 + (q / 9 - 1) * s2;
+  // A cell this far from every face has its window inside the lattice and no neighbour on a
+  // non-periodic face: no wrapping, no ghost connections to keep legal.
+  auto deep = [&](const Cell& c) {
+    for (int a = 0; a < 3; ++a) {
+      const int m = per[a] ? 1 : 2;
+      if (c[a] < m || c[a] > n[a] - 1 - m) return false;
+    }
+    return true;
+  };
   for (const auto& c : dirty_) {
     const bool now_blocked = blocked_[static_cast<std::size_t>(pix_.index(c))] != 0;
+    if (deep(c)) {
+      const std::int64_t ci = dix_.index(c);
+      for (int q = 0; q < 27; ++q) {
+        if (q == 13) continue;
+        const auto i = static_cast<std::size_t>(ci + off[q]);
+        if (now_blocked) {
+          mask_[i] |= box_dependents_[static_cast<std::size_t>(26 - q)];  // c sits at −d in the window of c + d
+        } else if (stamp_[i] != stamp_round_) {
+          stamp_[i] = stamp_round_;
+          touched_.push_back({c[0] + q % 3 - 1, c[1] + q / 3 % 3 - 1, c[2] + q / 9 - 1});
+        }
+      }
+      continue;
+    }
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = along(2, c[2] + dz);
       if (z < 0 || z >= n[2]) continue;
@@ -374,7 +405,7 @@ void Network<T>::rebuild_irregular() {
           i += static_cast<std::size_t>(n0);
           continue;
         }
-        if (inplace_) {  // without a branch per cell: every cell written, the count advanced by the masked ones
+        if (inplace_) {
           if (irr_scratch_cell_.size() < k + static_cast<std::size_t>(n0)) {
             irr_scratch_cell_.resize(2 * (k + static_cast<std::size_t>(n0)));
             irr_scratch_legal_.resize(irr_scratch_cell_.size());
@@ -382,11 +413,23 @@ void Network<T>::rebuild_irregular() {
           std::int64_t* __restrict cells = irr_scratch_cell_.data() + k;
           std::uint32_t* __restrict legal = irr_scratch_legal_.data() + k;
           std::size_t m = 0;
-          for (int x = 0; x < n0; ++x) {
-            const std::uint32_t bits = row[x];
-            cells[m] = prow + x;
-            legal[m] = ~bits & all;
-            m += bits != 0;
+          for (int x0 = 0; x0 < n0; x0 += 64) {  // a bit per masked cell, then only the set bits visited
+            const int len = std::min(64, n0 - x0);
+            std::uint64_t set = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+            for (int j = 0; j < len; j += 8) {  // eight cells per compare
+              const auto lanes = static_cast<__mmask8>((1u << std::min(8, len - j)) - 1u);
+              const __m256i v = _mm256_maskz_loadu_epi32(lanes, row + x0 + j);
+              set |= static_cast<std::uint64_t>(_mm256_test_epi32_mask(v, v)) << j;
+            }
+#else
+            for (int j = 0; j < len; ++j) set |= static_cast<std::uint64_t>(row[x0 + j] != 0) << j;
+#endif
+            for (; set; set &= set - 1, ++m) {
+              const int x = x0 + std::countr_zero(set);
+              cells[m] = prow + x;
+              legal[m] = ~row[x] & all;
+            }
           }
           k += m;
           i += static_cast<std::size_t>(n0);
