@@ -35,11 +35,12 @@ double distance2(const Vec2& p, const Polygon& poly) {
   const auto& v = poly.v;
   if (v.size() == 1) return (p.x - v[0].x) * (p.x - v[0].x) + (p.y - v[0].y) * (p.y - v[0].y);
   if (v.size() == 2) return segment_distance2(p, v[0], v[1]);
+  const std::size_t n = v.size();  // edge i runs from v[i] to v[i + 1], the last back to v[0] (no %)
   bool inside = true;
-  for (std::size_t i = 0; i < v.size() && inside; ++i) inside = cross(v[i], v[(i + 1) % v.size()], p) >= 0;
+  for (std::size_t i = 0; i < n && inside; ++i) inside = cross(v[i], v[i + 1 < n ? i + 1 : 0], p) >= 0;
   if (inside) return 0.0;
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, segment_distance2(p, v[i], v[(i + 1) % v.size()]));
+  for (std::size_t i = 0; i < n; ++i) d = std::min(d, segment_distance2(p, v[i], v[i + 1 < n ? i + 1 : 0]));
   return d;
 }
 
@@ -71,8 +72,12 @@ Polygon minkowski_sum(const Polygon& a, const Polygon& b) {
     return l;
   };
   const std::size_t na = a.v.size(), nb = b.v.size(), la = lowest(a.v), lb = lowest(b.v);
-  auto A = [&](std::size_t i) { return a.v[(la + i) % na]; };
-  auto B = [&](std::size_t j) { return b.v[(lb + j) % nb]; };
+  auto wrap = [](std::size_t k, std::size_t n) {  // k < 3n; no integer division
+    while (k >= n) k -= n;
+    return k;
+  };
+  auto A = [&](std::size_t i) { return a.v[wrap(la + i, na)]; };
+  auto B = [&](std::size_t j) { return b.v[wrap(lb + j, nb)]; };
   Polygon out;
   out.v.reserve(na + nb);
   std::size_t i = 0, j = 0;

@@ -639,15 +639,16 @@ struct Vec4<double> {
 
 // 3-D box kernel: nine rows (dz, dy) of four ξ each (dx = −1, 0, 1 and a slack lane of
 // weight 0), [ξ]^+ taken, times the row's weights for its three mask bits.
+namespace {
+
+// 3-D box kernel: the masked cell at c (its legal connections' bits, box order), w = box_w_.
 template <class T>
-T Network<T>::masked_lateral_xi(std::uint32_t e) const {
+[[gnu::always_inline]] inline T masked_box_sum(const T* c, std::int64_t s1, std::int64_t s2, std::uint32_t legal,
+                                               const T* w) {
   using V4 = typename Vec4<T>::type;
   // Row (dz, dy) starts at b[dz + 1] + (dy + 1)·s1: three bases and two strides, no per-row offset.
-  const std::int64_t s1 = pix_.stride(1), s2 = pix_.stride(2);
-  const T* b0 = xi_.data() + irr_cell_[e] - 1 - s1 - s2;
+  const T* b0 = c - 1 - s1 - s2;
   const T* const b[3] = {b0, b0 + s2, b0 + 2 * s2};
-  const std::uint32_t legal = irr_legal_[e];
-  const T* w = box_w_.data();
 #if defined(__AVX512F__) && defined(__AVX512VL__)
   if constexpr (std::is_same_v<T, double>) {
     // AVX-512VL: a row's legal bits are the lane mask of an FMA with the row's full weights (no
@@ -674,6 +675,8 @@ T Network<T>::masked_lateral_xi(std::uint32_t e) const {
   }
   return (acc[0] + acc[2]) + (acc[1] + acc[3]);
 }
+
+}  // namespace
 
 template <class T>
 T Network<T>::masked_max(std::uint32_t e) const {
@@ -879,7 +882,13 @@ std::size_t Network<T>::step_box_share(bool steady, bool count, T h, T tol, int 
   // The masked cells' lateral sums of interior plane z, from old ξ (irr_val_).
   auto masked_plane = [&](int z) {
     const auto e1 = row_irr_[static_cast<std::int64_t>(z + 1) * n1];
-    for (auto e = row_irr_[static_cast<std::int64_t>(z) * n1]; e < e1; ++e) irr_val_[e] = masked_lateral_xi(e);
+    const T* __restrict x = xi_.data();
+    const std::int64_t* __restrict cells = irr_cell_.data();
+    const std::uint32_t* __restrict legal = irr_legal_.data();
+    const T* __restrict w = box_w_.data();
+    T* __restrict out = irr_val_.data();
+    for (auto e = row_irr_[static_cast<std::int64_t>(z) * n1]; e < e1; ++e)
+      out[e] = masked_box_sum(x + cells[e], s1, s2, legal[e], w);
   };
   // Ghost columns between the rows of padded plane zp (flat runs compute them too).
   auto ghost_columns = [&](int zp, auto&& f) {

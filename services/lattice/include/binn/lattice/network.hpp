@@ -92,7 +92,6 @@ class Network {
   std::size_t step_box(bool steady, bool count, T h, T tol);
   std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
   T masked_lateral(std::uint32_t e) const;
-  T masked_lateral_xi(std::uint32_t e) const;
   std::uint32_t box_illegal(const Cell& c) const;
   void update_box_masks();
   template <class Lateral>
