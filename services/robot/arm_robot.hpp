@@ -14,6 +14,6 @@ namespace binn::robot {
 /// them. landscape_every > 0: its joint-space activity on binn/robot/landscape (best effort)
 /// every that many ticks. threads: the joint lattice step's OpenMP threads. @returns the exit code.
 int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, const std::string& profile,
-            const std::string& log_dir, int snapshot_every, int landscape_every, int threads = 1);
+            const std::string& log_dir, int snapshot_every, int landscape_every, int threads);
 
 }  // namespace binn::robot

@@ -285,12 +285,20 @@ std::uint32_t Network<T>::box_illegal(const Cell& c) const {
   }
   std::uint32_t ill = 0;
   for (int r = 0; r < 9; ++r) ill |= box_row_dependents_[static_cast<std::size_t>(r * 8) + ((occ >> (3 * r)) & 7u)];
+  return ill & ~box_ghost(c);
+}
+
+// The window positions of cell c whose connection ends in a zero ghost outside a non-periodic
+// axis: such a connection stays legal.
+template <class T>
+std::uint32_t Network<T>::box_ghost(const Cell& c) const {
+  std::uint32_t g = 0;
   for (int a = 0; a < 3; ++a)
     if (!shape_.axis(a).periodic) {
-      if (c[a] == 0) ill &= ~box_side_[static_cast<std::size_t>(2 * a)];
-      if (c[a] == shape_.size(a) - 1) ill &= ~box_side_[static_cast<std::size_t>(2 * a + 1)];
+      if (c[a] == 0) g |= box_side_[static_cast<std::size_t>(2 * a)];
+      if (c[a] == shape_.size(a) - 1) g |= box_side_[static_cast<std::size_t>(2 * a + 1)];
     }
-  return ill;
+  return g;
 }
 
 // The masks after occupancy changes. A cell that became blocked masks, in each neighbour's
@@ -323,18 +331,22 @@ void Network<T>::update_box_masks() {
   };
   for (const auto& c : dirty_) {
     const bool now_blocked = blocked_[static_cast<std::size_t>(pix_.index(c))] != 0;
+    // Neighbour nb (dense index i) of c at window position q; near a face its ghost
+    // connections stay legal (as box_illegal()).
+    auto visit = [&](std::size_t i, int q, const Cell& nb, bool near_face) {
+      if (now_blocked) {  // c sits at −d in the window of c + d
+        const std::uint32_t bits = box_dependents_[static_cast<std::size_t>(26 - q)];
+        mask_[i] |= near_face ? bits & ~box_ghost(nb) : bits;
+      } else if (stamp_[i] != stamp_round_) {
+        stamp_[i] = stamp_round_;
+        touched_.push_back(nb);
+      }
+    };
     if (deep(c)) {
       const std::int64_t ci = dix_.index(c);
-      for (int q = 0; q < 27; ++q) {
-        if (q == 13) continue;
-        const auto i = static_cast<std::size_t>(ci + off[q]);
-        if (now_blocked) {
-          mask_[i] |= box_dependents_[static_cast<std::size_t>(26 - q)];  // c sits at −d in the window of c + d
-        } else if (stamp_[i] != stamp_round_) {
-          stamp_[i] = stamp_round_;
-          touched_.push_back({c[0] + q % 3 - 1, c[1] + q / 3 % 3 - 1, c[2] + q / 9 - 1});
-        }
-      }
+      for (int q = 0; q < 27; ++q)
+        if (q != 13)
+          visit(static_cast<std::size_t>(ci + off[q]), q, {c[0] + q % 3 - 1, c[1] + q / 3 % 3 - 1, c[2] + q / 9 - 1}, false);
       continue;
     }
     for (int dz = -1; dz <= 1; ++dz) {
@@ -348,21 +360,7 @@ void Network<T>::update_box_masks() {
           if (dx == 0 && dy == 0 && dz == 0) continue;  // a cell's own occupancy masks none of its connections
           const int x = along(0, c[0] + dx);
           if (x < 0 || x >= n[0]) continue;
-          const auto i = static_cast<std::size_t>(row + x);
-          if (now_blocked) {  // c sits at (−dx, −dy, −dz) in the window of (x, y, z)
-            std::uint32_t bits = box_dependents_[static_cast<std::size_t>((1 - dz) * 9 + (1 - dy) * 3 + (1 - dx))];
-            const int q[3] = {x, y, z};
-            for (int a = 0; a < 3; ++a)  // connections to a zero ghost stay legal (as box_illegal())
-              if (!per[a]) {
-                if (q[a] == 0) bits &= ~box_side_[static_cast<std::size_t>(2 * a)];
-                if (q[a] == n[a] - 1) bits &= ~box_side_[static_cast<std::size_t>(2 * a + 1)];
-              }
-            mask_[i] |= bits;
-            continue;
-          }
-          if (stamp_[i] == stamp_round_) continue;
-          stamp_[i] = stamp_round_;
-          touched_.push_back({x, y, z});
+          visit(static_cast<std::size_t>(row + x), (dz + 1) * 9 + (dy + 1) * 3 + dx + 1, {x, y, z}, true);
         }
       }
     }
@@ -386,7 +384,7 @@ void Network<T>::rebuild_irregular() {
       for (const auto& c : dirty_) update_masks(c);
     }
     dirty_.clear();
-    irr_cell_.clear();
+    if (!inplace_) irr_cell_.clear();  // the box kernel's lists are overwritten from the start
     irr_begin_.assign(1, 0);
     irr_k_.clear();
     const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
@@ -405,13 +403,13 @@ void Network<T>::rebuild_irregular() {
           i += static_cast<std::size_t>(n0);
           continue;
         }
-        if (inplace_) {
-          if (irr_scratch_cell_.size() < k + static_cast<std::size_t>(n0)) {
-            irr_scratch_cell_.resize(2 * (k + static_cast<std::size_t>(n0)));
-            irr_scratch_legal_.resize(irr_scratch_cell_.size());
+        if (inplace_) {  // the lists grow by a row's room, then keep what it used (resized to k at the end)
+          if (irr_cell_.size() < k + static_cast<std::size_t>(n0)) {
+            irr_cell_.resize(k + static_cast<std::size_t>(n0));
+            irr_legal_.resize(irr_cell_.size());
           }
-          std::int64_t* __restrict cells = irr_scratch_cell_.data() + k;
-          std::uint32_t* __restrict legal = irr_scratch_legal_.data() + k;
+          std::int64_t* __restrict cells = irr_cell_.data() + k;
+          std::uint32_t* __restrict legal = irr_legal_.data() + k;
           std::size_t m = 0;
           for (int x0 = 0; x0 < n0; x0 += 64) {  // a bit per masked cell, then only the set bits visited
             const int len = std::min(64, n0 - x0);
@@ -446,8 +444,8 @@ void Network<T>::rebuild_irregular() {
         }
       }
     if (inplace_) {
-      irr_cell_.assign(irr_scratch_cell_.begin(), irr_scratch_cell_.begin() + static_cast<std::ptrdiff_t>(k));
-      irr_legal_.assign(irr_scratch_legal_.begin(), irr_scratch_legal_.begin() + static_cast<std::ptrdiff_t>(k));
+      irr_cell_.resize(k);
+      irr_legal_.resize(k);
     }
     row_irr_.back() = static_cast<std::uint32_t>(irr_cell_.size());
     irregular_dirty_ = false;
@@ -637,11 +635,11 @@ struct Vec4<double> {
   typedef double type __attribute__((vector_size(32)));
 };
 
-// 3-D box kernel: nine rows (dz, dy) of four ξ each (dx = −1, 0, 1 and a slack lane of
-// weight 0), [ξ]^+ taken, times the row's weights for its three mask bits.
 namespace {
 
-// 3-D box kernel: the masked cell at c (its legal connections' bits, box order), w = box_w_.
+// 3-D box kernel, the masked cell at c (legal: its legal connections' bits in box order;
+// w = box_w_): nine rows (dz, dy) of four ξ each (dx = −1, 0, 1 and a slack lane of weight 0),
+// [ξ]^+ taken, times the row's weights for its three mask bits.
 template <class T>
 [[gnu::always_inline]] inline T masked_box_sum(const T* c, std::int64_t s1, std::int64_t s2, std::uint32_t legal,
                                                const T* w) {

@@ -93,6 +93,7 @@ class Network {
   std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
   T masked_lateral(std::uint32_t e) const;
   std::uint32_t box_illegal(const Cell& c) const;
+  std::uint32_t box_ghost(const Cell& c) const;
   void update_box_masks();
   template <class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
@@ -154,8 +155,6 @@ class Network {
   // so a masked cell's sum reads its 3×3×3 window as nine 4-wide rows with a weight row
   // chosen by three mask bits each (box_w_: row r, bits, lane), no connection lists.
   std::vector<std::uint32_t> irr_legal_;             // legal bits per masked cell
-  std::vector<std::int64_t> irr_scratch_cell_;       // the lists' scratch while the masked cells are collected
-  std::vector<std::uint32_t> irr_scratch_legal_;
   std::array<std::uint32_t, 27> box_dependents_{};      // per window position: the positions it masks
   std::array<std::uint32_t, 72> box_row_dependents_{};  // row r, its 3 occupancy bits: the positions they mask
   std::array<std::uint32_t, 6> box_side_{};          // positions with d_a = −1 (2a) and +1 (2a + 1)
