@@ -27,6 +27,12 @@ TEST(Shape, PaddedIndexerRoundTripsInteriorCells) {
   EXPECT_EQ(ix.index({0, 0, 0}), 1 + 8 * 2);
   const Cell c{5, 4, 0};
   EXPECT_EQ(ix.cell(ix.index(c)), c);
+  // 3-D with a pad on every axis (the lattice kernels' indexer): every cell back from its index.
+  const Shape s3({Axis{7, 1.0, false}, Axis{6, 1.0, false}, Axis{5, 0.9, true}});
+  const Indexer ix3(s3, {1, 1, 1});
+  for (int z = 0; z < 5; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 7; ++x) ASSERT_EQ(ix3.cell(ix3.index({x, y, z})), (Cell{x, y, z}));
 }
 
 TEST(Shape, PeriodicAxesWrapOthersDoNot) {

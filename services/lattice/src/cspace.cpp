@@ -35,13 +35,16 @@ double distance2(const Vec2& p, const Polygon& poly) {
   const auto& v = poly.v;
   if (v.size() == 1) return (p.x - v[0].x) * (p.x - v[0].x) + (p.y - v[0].y) * (p.y - v[0].y);
   if (v.size() == 2) return segment_distance2(p, v[0], v[1]);
-  const std::size_t n = v.size();  // edge i runs from v[i] to v[i + 1], the last back to v[0] (no %)
-  bool inside = true;
-  for (std::size_t i = 0; i < n && inside; ++i) inside = cross(v[i], v[i + 1 < n ? i + 1 : 0], p) >= 0;
-  if (inside) return 0.0;
+  // Edge i runs from v[i] to v[i + 1], the last back to v[0] (no %). Outside, the nearest
+  // boundary point lies on an edge that p is strictly outside of (at a vertex: on one of its
+  // two edges), so only those edges are measured: typically 1–3 of them, a division each.
+  const std::size_t n = v.size();
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) d = std::min(d, segment_distance2(p, v[i], v[i + 1 < n ? i + 1 : 0]));
-  return d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& b = v[i + 1 < n ? i + 1 : 0];
+    if (cross(v[i], b, p) < 0) d = std::min(d, segment_distance2(p, v[i], b));
+  }
+  return d == std::numeric_limits<double>::infinity() ? 0.0 : d;  // outside no edge: inside or on the boundary
 }
 
 }  // namespace

@@ -77,6 +77,12 @@ Indexer::Indexer(const Shape& shape, std::array<int, kMaxAxes> pad) : pad_(pad) 
 }
 
 Cell Indexer::cell(std::int64_t index) const {
+  if (index >= 0 && index <= 0xffffffff) {  // 32-bit divisions: a 64-bit one costs up to 3x on some CPUs
+    const auto i = static_cast<std::uint32_t>(index);
+    const auto s1 = static_cast<std::uint32_t>(stride_[1]), s2 = static_cast<std::uint32_t>(stride_[2]);
+    const std::uint32_t z = i / s2, r = i - z * s2, y = r / s1;
+    return {static_cast<int>(r - y * s1) - pad_[0], static_cast<int>(y) - pad_[1], static_cast<int>(z) - pad_[2]};
+  }
   Cell c{};
   c[2] = static_cast<int>(index / stride_[2]) - pad_[2];
   index %= stride_[2];
