@@ -555,11 +555,15 @@ class FlushSubnormals {
 
 // The linearly-implicit (backward-Euler in ξ_i) update of dξ/dt = −aξ + b: a convex
 // combination of ξ_i and its equilibrium b/a, stable for every h > 0. Steady: h = ∞.
-template <class T, bool Steady>
-inline T advance(T a, T b, T xi, T h) {
-  const T v = Steady ? b / a : (xi + h * b) / (T(1) + h * a);
+template <class T>
+inline T flushed(T v) {
   if constexpr (BINN_HW_FLUSH) return v;  // flushed by the FPU mode (FlushSubnormals)
   return std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
+}
+
+template <class T, bool Steady>
+inline T advance(T a, T b, T xi, T h) {
+  return flushed(Steady ? b / a : (xi + h * b) / (T(1) + h * a));
 }
 
 // One neuron of eq. (2.7), the default model (the fast box kernel's update).
@@ -577,36 +581,30 @@ inline bool changed_by(T v, T old, T tol) { return std::abs(v - old) > tol * std
 template <class T, bool Steady, bool Count, bool WritePos, class Lateral>
 std::size_t update_run(std::int64_t n, Lateral&& lateral, const std::int8_t* __restrict in, T E, T* __restrict xi,
                        T* __restrict pos, T A, T B, T D, T h, T tol) {
+  // Finite steps: eq. (2.7)'s linearly-implicit step with I = E·s (s ∈ {−1, 0, 1}, eq. 2.4)
+  // folded into constants: with L = Σ w [ξ_j]^+, [I]^+ = E·(|s| + s)/2, [I]^− = E·(|s| − s)/2,
+  //   ξ' = (ξ + h·B·L + h·(B[I]^+ − D[I]^−)) / (1 + h·A + h·L + h·E·|s|),
+  // the quotient of advance(a, b) with a = A + [I]^+ + L + [I]^−, b = B([I]^+ + L) − D[I]^−
+  // (rounded differently), in about a third fewer vector operations: the update is bound by
+  // them on CPUs with little floating-point throughput (docs/performance.md).
+  const T hB = h * B, hE = h * E, d0 = T(1) + h * A;
+  const T k1 = hE * (B + D) / T(2), k2 = hE * (B - D) / T(2);
   std::size_t changed = 0;
-  if constexpr (Steady) {
 #pragma omp simd reduction(+ : changed)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const T v = neuron<T, Steady>(E * T(in[i]), lateral(i), xi[i], A, B, D, h);
-      if constexpr (Count) changed += changed_by(v, xi[i], tol) ? 1u : 0u;
-      xi[i] = v;
-      if constexpr (WritePos) pos[i] = std::max(v, T(0));
+  for (std::int64_t i = 0; i < n; ++i) {
+    const T L = lateral(i);
+    T v;
+    if constexpr (Steady) {
+      v = neuron<T, Steady>(E * T(in[i]), L, xi[i], A, B, D, h);
+    } else {
+      const T s = T(in[i]), as = std::abs(s);
+      v = flushed((xi[i] + hB * L + (s * k1 + as * k2)) / (d0 + h * L + as * hE));
     }
-    return changed;
-  } else {
-    // eq. (2.7)'s linearly-implicit step with I = E·s (s ∈ {−1, 0, 1}, eq. 2.4) folded into
-    // constants: with L = Σ w [ξ_j]^+, [I]^+ = E·(|s| + s)/2 and [I]^− = E·(|s| − s)/2,
-    //   ξ' = (ξ + h·B·L + h·(B[I]^+ − D[I]^−)) / (1 + h·A + h·L + h·E·|s|),
-    // the quotient of advance(a, b) with a = A + [I]^+ + L + [I]^−, b = B([I]^+ + L) − D[I]^−
-    // (rounded differently), in about a third fewer vector operations: the update is bound by
-    // them on CPUs with little floating-point throughput (docs/performance.md).
-    const T hB = h * B, hE = h * E, d0 = T(1) + h * A;
-    const T k1 = hE * (B + D) / T(2), k2 = hE * (B - D) / T(2);
-#pragma omp simd reduction(+ : changed)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const T L = lateral(i), s = T(in[i]), as = std::abs(s);
-      T v = (xi[i] + hB * L + (s * k1 + as * k2)) / (d0 + h * L + as * hE);
-      if constexpr (!BINN_HW_FLUSH) v = std::abs(v) < std::numeric_limits<T>::min() ? T(0) : v;
-      if constexpr (Count) changed += changed_by(v, xi[i], tol) ? 1u : 0u;
-      xi[i] = v;
-      if constexpr (WritePos) pos[i] = std::max(v, T(0));
-    }
-    return changed;
+    if constexpr (Count) changed += changed_by(v, xi[i], tol) ? 1u : 0u;
+    xi[i] = v;
+    if constexpr (WritePos) pos[i] = std::max(v, T(0));
   }
+  return changed;
 }
 
 }  // namespace
