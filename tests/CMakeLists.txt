@@ -15,6 +15,7 @@ add_executable(binn_unit_tests
   unit/scenario_test.cpp
   unit/run_pictures_test.cpp
   unit/arm_world_test.cpp
+  unit/coordination_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
@@ -52,6 +53,35 @@ foreach(scenario ${BINN_SCENARIO_FILES})
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-runs/${name}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario_check.cmake)
   set_tests_properties(scenario.${name} PROPERTIES LABELS "dds;scenario" TIMEOUT 300)
+  math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+endforeach()
+
+# A feature removed on purpose: the shuttling-carts aisle with eq. (2.7)'s transient for freed
+# cells (model: {freed: recover}) must miss the shipped file's arrival bound (docs/models.md
+# "Freed cells"). The copy is made from the shipped file here, so the two cannot drift.
+file(READ ${PROJECT_SOURCE_DIR}/world/scenarios/warehouse_aisle_shuttling.yaml binn_shuttling)
+string(REPLACE "target: dock, speed: 1.0}" "target: dock, speed: 1.0, model: {freed: recover}}" binn_recover "${binn_shuttling}")
+string(REPLACE "name: warehouse_aisle_shuttling" "name: warehouse_aisle_shuttling_recover" binn_recover "${binn_recover}")
+if(binn_recover STREQUAL binn_shuttling)
+  message(FATAL_ERROR "tests/CMakeLists.txt: warehouse_aisle_shuttling.yaml no longer has the robot line this test edits")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/warehouse_aisle_shuttling_recover.yaml "${binn_recover}")
+add_test(NAME scenario.warehouse_aisle_shuttling_recover_misses_its_bound
+         COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DSCENARIO=${CMAKE_CURRENT_BINARY_DIR}/warehouse_aisle_shuttling_recover.yaml
+                 -DDOMAIN=${binn_scenario_domain} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-runs/warehouse_aisle_shuttling_recover
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario_check.cmake)
+set_tests_properties(scenario.warehouse_aisle_shuttling_recover_misses_its_bound PROPERTIES LABELS "dds;scenario" TIMEOUT 300
+                     WILL_FAIL TRUE)
+math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+
+# Many robots in one map (docs/multi-robot.md): the four MovingAI MAPF maps at k = 16, the
+# first 16 rows of each *-random-1.scen, every robot its own binn-robot process, through
+# `binn mapf`: every robot on its goal at once, no collision of any kind. Larger k: the bench.
+foreach(map random-32-32-10 random-32-32-20 room-32-32-4 maze-32-32-2)
+  add_test(NAME mapf.${map}.k16
+           COMMAND $<TARGET_FILE:binn> mapf ${BINN_DATA_DIR}/${map}.map ${BINN_DATA_DIR}/${map}-random-1.scen --agents 16
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/${map} --domain ${binn_scenario_domain})
+  set_tests_properties(mapf.${map}.k16 PROPERTIES LABELS "dds;mapf" TIMEOUT 900 RUN_SERIAL TRUE)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
 

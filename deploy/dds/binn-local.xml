@@ -16,8 +16,9 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- initial peers are tried on the ports of participant ids 0..N-1: a world, robots, tools -->
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <!-- initial peers are tried on the ports of participant ids 0..N-1: a world, robots, tools
+             (128: a world and 64 robots fill 65 ids, docs/multi-robot.md) -->
+        <maxInitialPeersRange>128</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -10,6 +10,7 @@ add_library(binn_lattice
   src/scene.cpp
   src/cspace.cpp
   src/arm.cpp
+  src/coordination.cpp
 )
 add_library(binn::lattice ALIAS binn_lattice)
 target_include_directories(binn_lattice PUBLIC

@@ -20,6 +20,7 @@
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 #include "binn/world/service.hpp"
+#include "binn/lattice/coordination.hpp"
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/scene.hpp"
@@ -98,13 +99,41 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, int> obstacle_ids;             // moving obstacle -> its obstacle in the C-space
   std::set<std::string> bad_shapes;
   std::optional<m::Pose2D> pose;
-  spdlog::info("robot {}: {}x{}{} lattice, model {}, {} thread{}, waiting for ticks", id, nx, ny,
+  // Coordination (docs/multi-robot.md): this robot and its coordinating peers decide their next
+  // cells jointly, every one of them running the same rule on the same intents of the tick.
+  const bool coordinating = sc.coordinates(me);
+  std::vector<std::size_t> team;  // scenario indices of the coordinating robots, this one included
+  std::size_t my_slot = 0;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i)
+    if (sc.coordinates(sc.robots[i])) {
+      if (sc.robots[i].id == id) my_slot = team.size();
+      team.push_back(i);
+    }
+  std::map<std::string, m::Intent> intents;  // latest intent of every coordinating robot
+  std::set<std::string> silent;              // peers whose intents stopped coming (not waited for)
+  std::optional<lat::Cell> commanded;        // the cell this robot last commanded
+  std::uint64_t off_goal_since = 0;          // tick since which it has been off its target (priority)
+  std::size_t pushed_ticks = 0, vetoes = 0;
+  spdlog::info("robot {}: {}x{}{} lattice, model {}, {} thread{}, {}, waiting for ticks", id, nx, ny,
                holonomic ? fmt::format("x{}", me.headings) : std::string(), lat::to_string(me.model.model), threads,
-               threads == 1 ? "" : "s");
+               threads == 1 ? "" : "s",
+               coordinating ? fmt::format("coordinating with {} peer(s) over binn/robot/intent", team.size() - 1)
+                            : std::string("peers as moving obstacles"));
   // Ready: once the world's clock and poses reach this robot and its target is known, say so
   // (the world starts on it; a target arriving a few ticks late would change the run).
-  if (!io.clock.wait_for_writers(1, 30s) || !io.poses.wait_for_writers(1, 30s)) {
-    spdlog::error("robot {}: no world on domain {} within 30 s", id, domain);
+  // As long as the world waits for its robots (30 s + 1.5 s per robot: discovery of many
+  // processes on few cores takes its time).
+  const auto start_wait = std::chrono::milliseconds(30000 + 1500 * static_cast<long>(sc.robots.size()));
+  if (!io.clock.wait_for_writers(1, start_wait) || !io.poses.wait_for_writers(1, start_wait)) {
+    spdlog::error("robot {}: no world on domain {} within {} s", id, domain, start_wait.count() / 1000);
+    return 3;
+  }
+  // Coordinating: every teammate's intent writer and reader matched before the first tick (the
+  // topic is volatile: an intent sent before the match would never arrive). Its own count too.
+  const int team_n = static_cast<int>(team.size());
+  if (coordinating && !binn::dds::wait_until([&] { return io.intents.matched() >= team_n && io.intent.matched() >= team_n; }, start_wait)) {
+    spdlog::error("robot {}: only {} of {} coordinating robots' intents matched within {} s", id, io.intents.matched(), team_n,
+                  start_wait.count() / 1000);
     return 3;
   }
   const bool have_target = binn::dds::wait_until([&] {
@@ -133,6 +162,100 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     hello.next(hello.pose());
     io.state.write(hello);
   }
+  // One step of the coordination rule at tick k from cell `cur`: publish this robot's intent;
+  // in transit it goes on to the cell it commanded; at rest it waits for every coordinating
+  // peer's intent of tick k (a silent peer is an obstacle where the world has it, and not
+  // waited for again until it speaks) and takes its own part of the joint decision.
+  auto coordinate = [&](const lat::Cell& cur, bool on_target, std::uint64_t k) -> lat::Cell {
+    const auto here = binn::dds::to_pose(shape, cur);
+    const bool at_centre = std::hypot(pose->x() - here.x(), pose->y() - here.y()) < 1e-3 * res;
+    const bool at_rest = at_centre && (!commanded || ((*commanded)[0] == cur[0] && (*commanded)[1] == cur[1]));
+    m::Intent own;
+    own.robot_id(id);
+    own.tick(k);
+    own.at_rest(at_rest);
+    own.at().x(at_rest ? here.x() : pose->x());
+    own.at().y(at_rest ? here.y() : pose->y());
+    const auto dest = at_rest ? here : binn::dds::to_pose(shape, *commanded);
+    own.to().x(dest.x());
+    own.to().y(dest.y());
+    if (at_rest)
+      for (const auto& mv : planner.network().ranked_moves(cur)) {
+        const auto q = binn::dds::to_pose(shape, mv.to);
+        m::Vec2 v;
+        v.x(q.x());
+        v.y(q.y());
+        own.candidates().push_back(v);
+      }
+    // PIBT's priority: how long it has been off its target, and a fixed tie-break in (0, 1).
+    const double tie = static_cast<double>(team.size() - my_slot) / static_cast<double>(team.size() + 1);
+    own.priority((on_target ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since))) + tie);
+    io.intent.write(own);
+    intents[id] = own;
+    if (!at_rest) return *commanded;
+    auto complete = [&] {
+      for (const auto& x : io.intents.take()) {
+        if (x.robot_id() == id) continue;  // its own, echoed by its reader
+        const auto it = intents.find(x.robot_id());
+        if (it != intents.end() && it->second.tick() > x.tick()) continue;  // never back in time
+        if (x.tick() >= k && silent.erase(x.robot_id())) spdlog::info("robot {}: peer {} coordinates again", id, x.robot_id());
+        intents[x.robot_id()] = x;
+      }
+      for (const std::size_t i : team) {
+        const auto& pid = sc.robots[i].id;
+        if (silent.count(pid)) continue;
+        const auto it = intents.find(pid);
+        if (it == intents.end() || it->second.tick() < k) return false;
+      }
+      return true;
+    };
+    // A slow peer on a loaded host is waited for (lockstep: the world waits for this robot's
+    // answer); it counts as silent once the world has moved on without this robot (a newer
+    // tick is in: the world's late timeout), or after 10 s.
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    bool all = complete();
+    while (!all && std::chrono::steady_clock::now() < deadline && !g_stop && io.clock.get()->get_unread_count() == 0) {
+      io.intents.wait(2ms);
+      all = complete();
+    }
+    std::vector<lat::coord::Agent> agents;
+    for (const std::size_t i : team) {
+      const auto& r = sc.robots[i];
+      lat::coord::Agent a;
+      a.radius = r.radius;
+      a.speed = r.speed;
+      a.grid_speed = r.grid_speed;
+      const auto it = intents.find(r.id);
+      if (it != intents.end() && it->second.tick() >= k) {
+        const auto& x = it->second;
+        a.at = {x.at().x(), x.at().y()};
+        a.at_rest = x.at_rest();
+        a.to = {x.to().x(), x.to().y()};
+        for (const auto& c : x.candidates()) a.candidates.push_back({c.x(), c.y()});
+        a.priority = x.priority();
+      } else {  // silent: a fixed obstacle where the world has it
+        if (!silent.count(r.id)) {
+          silent.insert(r.id);
+          spdlog::warn("robot {}: tick {}: no intent from peer {} (latest: {}); keeping clear of it where it stands", id, k,
+                       r.id, it == intents.end() ? std::string("none") : "tick " + std::to_string(it->second.tick()));
+        }
+        const auto pit = poses.find(r.id);
+        a.at = pit != poses.end() ? lat::Vec2{pit->second.pose().x(), pit->second.pose().y()} : lat::Vec2{r.start.x, r.start.y};
+        a.at_rest = false;
+        a.to = a.at;
+      }
+      agents.push_back(std::move(a));
+    }
+    const auto d = lat::coord::decide(agents, binn::world::Scenario::kCoordinationMargin);
+    vetoes += d.vetoed;
+    if (d.pushed[my_slot]) ++pushed_ticks;
+    m::Pose2D q;
+    q.x(d.next[my_slot].x);
+    q.y(d.next[my_slot].y);
+    q.theta(0.0);
+    const auto c = binn::dds::to_cell(shape, q);
+    return c ? *c : cur;
+  };
   bool ticking = false;
   std::vector<double> answer_ms;  // per tick: the tick taken -> the command written
   bool summary_seen = false;
@@ -204,7 +327,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // (they will have moved by the time they matter, and a peer parked on this robot's
     // target must not erase the whole landscape: two robots swapping places would deadlock).
     for (const auto& r : sc.robots) {
-      if (r.id == id) continue;
+      if (r.id == id || (coordinating && sc.coordinates(r))) continue;  // the rule keeps clear of those
       const auto it = poses.find(r.id);
       if (it == poses.end() || !std::isfinite(it->second.pose().x()) || !std::isfinite(it->second.pose().y())) continue;
       const double px = it->second.pose().x(), py = it->second.pose().y(), pth = it->second.pose().theta();
@@ -235,12 +358,30 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     st.footprint(binn::dds::to_wire(body));
     st.status(m::ROBOT_IDLE);
     if (pose) {
-      const auto cur = binn::dds::to_cell(shape, *pose);
+      auto cur = binn::dds::to_cell(shape, *pose);
+      // Half-way between two cell centres the pose is as near the one it heads to as the one it
+      // left: it plans from the one it heads to, as the world drives it (Simulation::command).
+      if (cur && commanded && *cur != *commanded) {
+        const auto a = binn::dds::to_pose(shape, *cur), b = binn::dds::to_pose(shape, *commanded);
+        if (std::hypot(pose->x() - b.x(), pose->y() - b.y()) <= std::hypot(pose->x() - a.x(), pose->y() - a.y()) + 1e-4 * res) {
+          (*cur)[0] = (*commanded)[0];
+          (*cur)[1] = (*commanded)[1];
+        }
+      }
       m::Pose2D next = *pose;
       if (cur) {
-        const lat::Move mv = planner.next_move(*cur);
-        next = binn::dds::to_pose(shape, mv.stay() ? *cur : mv.to);
-        st.status(std::find(target_cells.begin(), target_cells.end(), *cur) != target_cells.end() ? m::ROBOT_REACHED : (mv.stay() ? m::ROBOT_STUCK : m::ROBOT_MOVING));
+        const bool on_target = std::find(target_cells.begin(), target_cells.end(), *cur) != target_cells.end();
+        if (on_target) off_goal_since = tick.tick() + 1;
+        lat::Cell to = *cur;
+        if (coordinating) {
+          to = coordinate(*cur, on_target, tick.tick());
+        } else {
+          const lat::Move mv = planner.next_move(*cur);
+          if (!mv.stay()) to = mv.to;
+        }
+        commanded = to;
+        next = binn::dds::to_pose(shape, to);
+        st.status(on_target ? m::ROBOT_REACHED : (to == *cur ? m::ROBOT_STUCK : m::ROBOT_MOVING));
       }
       cmd.next(next);
       st.pose(*pose);
@@ -298,6 +439,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       }
     }
   }
+  if (coordinating)
+    spdlog::info("robot {}: coordination: pushed aside in {} decision(s), {} move(s) vetoed by the safety pass", id,
+                 pushed_ticks, vetoes);
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
                  answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));

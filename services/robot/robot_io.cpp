@@ -22,7 +22,9 @@ RobotTopics::RobotTopics(int domain, const std::string& profile)
       summary(participant, "binn/world/summary"),
       command(participant, "binn/robot/command"),
       state(participant, "binn/robot/state"),
-      landscape(participant, "binn/robot/landscape") {}
+      landscape(participant, "binn/robot/landscape"),
+      intents(participant, "binn/robot/intent"),
+      intent(participant, "binn/robot/intent") {}
 
 std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<bool>& stop) {
   while (!stop) {

@@ -29,6 +29,8 @@ struct RobotTopics {
   binn::dds::Writer<binn::msg::Command> command;
   binn::dds::Writer<binn::msg::RobotState> state;
   binn::dds::Writer<binn::msg::LandscapeSlice> landscape;
+  binn::dds::Reader<binn::msg::Intent> intents;  ///< peers' (and its own) intents, binn/robot/intent
+  binn::dds::Writer<binn::msg::Intent> intent;
 
   /// The map (transient-local: there even if the world started first); nullopt if a stop
   /// was requested first.

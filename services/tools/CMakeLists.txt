@@ -1,10 +1,10 @@
 # binn::tools_core — file formats and pictures for the user CLI; `binn` — the CLI itself.
 add_library(binn_tools_core
-  movingai.cpp
   render.cpp
   plan_command.cpp
   echo_command.cpp
   launch_command.cpp
+  mapf_command.cpp
   track_command.cpp
   plot.cpp
   run_pictures.cpp

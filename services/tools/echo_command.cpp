@@ -75,6 +75,12 @@ json j(const m::LandscapeSlice& x) {
   return {{"robot_id", x.robot_id()}, {"tick", x.tick()},       {"width", x.width()},
           {"height", x.height()},     {"heading", x.heading()}, {"activity", x.activity()}};
 }
+json j(const m::Intent& x) {
+  json c = json::array();
+  for (const auto& v : x.candidates()) c.push_back(j(v));
+  return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"at_rest", x.at_rest()}, {"at", j(x.at())},
+          {"to", j(x.to())},          {"candidates", c},  {"priority", x.priority()}};
+}
 
 struct EchoArgs {
   std::string topic;
@@ -128,6 +134,7 @@ int run(const EchoArgs& a) {
   if (type == "binn::msg::RobotState") return echo<m::RobotState>(a);
   if (type == "binn::msg::CollisionEvent") return echo<m::CollisionEvent>(a);
   if (type == "binn::msg::RunSummary") return echo<m::RunSummary>(a);
+  if (type == "binn::msg::Intent") return echo<m::Intent>(a);
   return echo<m::LandscapeSlice>(a);
 }
 

@@ -3,6 +3,9 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
+#include <fcntl.h>
+#include <cerrno>
+#include <cstring>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,23 +26,26 @@ namespace {
 volatile sig_atomic_t g_interrupted = 0;
 void on_interrupt(int) { g_interrupted = 1; }
 
-struct LaunchArgs {
-  std::string scenario, profile, out;
-  int domain{0};
-  double real_time{0.0};  // > 0: binn-world --real-time FACTOR
-  int snapshot_every{100};  // ticks between landscape snapshots in the run folder; 0: none
-  int robot_threads{1};     // binn-robot --threads
-};
 
 std::string exe(const char* env, const char* built) {
   const char* e = std::getenv(env);
   return e && *e ? e : built;
 }
 
-pid_t spawn(const std::vector<std::string>& argv) {
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a Ctrl-C reaches the launcher, which stops the children
+    if (!log.empty()) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (fd < 0) {
+        std::fprintf(stderr, "binn launch: cannot write %s: %s\n", log.c_str(), std::strerror(errno));
+        _exit(127);
+      }
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
     std::vector<char*> a;
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
@@ -86,7 +92,9 @@ void clean_shared_memory() {
   else std::printf("binn launch: cleaned the shared-memory segments of the processes that were killed\n");
 }
 
-int run(const LaunchArgs& a) {
+}  // namespace
+
+int launch_scenario(const LaunchOptions& a) {
   const auto sc = world::load_scenario(a.scenario);  // bad input: exit 2, nothing started
   std::vector<std::string> common{"--domain", std::to_string(a.domain)};
   if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
@@ -107,9 +115,9 @@ int run(const LaunchArgs& a) {
     if (a.robot_threads != 1) argv.insert(argv.end(), {"--threads", std::to_string(a.robot_threads)});
     if (!a.out.empty() && a.snapshot_every > 0)
       argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
-    robots.push_back(spawn(argv));
+    robots.push_back(spawn(argv, a.log));
   }
-  pid_t world = spawn(w);
+  pid_t world = spawn(w, a.log);
   int code = 1;
   bool signalled = false;
   // A child that ended: noted (signalled?), and taken off the robots still running.
@@ -159,7 +167,7 @@ int run(const LaunchArgs& a) {
   std::vector<pid_t> all = robots;
   all.push_back(world);
   if (stop_all(all) || signalled) clean_shared_memory();
-  if (!a.out.empty()) {
+  if (!a.out.empty() && a.pictures) {
     std::printf("binn launch: run folder %s\n", a.out.c_str());
     // Pictures of the run (the world wrote summary.json unless it failed before the end).
     if (std::filesystem::exists(std::filesystem::path(a.out) / "summary.json")) {
@@ -176,10 +184,8 @@ int run(const LaunchArgs& a) {
   return code;
 }
 
-}  // namespace
-
 void add_launch_command(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<LaunchArgs>();
+  auto args = std::make_shared<LaunchOptions>();
   CLI::App* cmd = app.add_subcommand(
       "launch",
       "Run a scenario: binn-world and one binn-robot per robot as separate processes over DDS, in lockstep "
@@ -205,7 +211,7 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->callback([args, exit_code]() {
     try {
-      *exit_code = run(*args);
+      *exit_code = launch_scenario(*args);
     } catch (const world::ScenarioError& e) {
       spdlog::error("launch: {}", e.what());
       *exit_code = 2;

@@ -7,6 +7,7 @@
 
 #include "echo_command.hpp"
 #include "launch_command.hpp"
+#include "mapf_command.hpp"
 #include "plan_command.hpp"
 #include "run_pictures.hpp"
 #include "track_command.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   binn::tools::add_plan_command(app, &code);
   binn::tools::add_echo_command(app, &code);
   binn::tools::add_launch_command(app, &code);
+  binn::tools::add_mapf_command(app, &code);
   binn::tools::add_track_command(app, &code);
   binn::tools::add_render_command(app, &code);
   try {

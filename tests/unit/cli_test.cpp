@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -225,6 +227,67 @@ TEST(Cli, TrackWritesTheFiguresAndReportsDivergence) {
   r = run("track --law c");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--law: c not in {a,b}"), std::string::npos) << r.out;
+}
+
+}  // namespace
+
+namespace {
+
+// `binn mapf` refuses bad instances before starting anything: exit 2, the file, the line.
+TEST(Cli, MapfBadInputIsAUsageErrorNamingTheRow) {
+  const std::string map = kData + "/random-32-32-10.map", scen = kData + "/random-32-32-10-random-1.scen";
+  const auto dir = std::filesystem::temp_directory_path() / "binn-cli-mapf";
+  std::filesystem::create_directories(dir);
+  Result r = run("mapf " + map + " " + scen + " --agents 8,64 --rows 420 --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--agents 64 from row 420 needs 64 rows; the file has 42 from there"), std::string::npos) << r.out;
+  // A row whose start is a blocked cell, and two rows with one goal.
+  std::ifstream in(scen);
+  std::string version, row1, row2;
+  std::getline(in, version);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  auto field = [](const std::string& row, int i) {
+    std::istringstream s(row);
+    std::string f;
+    for (int k = 0; k <= i; ++k) std::getline(s, f, '\t');
+    return f;
+  };
+  auto with = [&](std::string row, int i, const std::string& v) {
+    std::vector<std::string> f;
+    std::istringstream s(row);
+    for (std::string x; std::getline(s, x, '\t');) f.push_back(x);
+    f[static_cast<std::size_t>(i)] = v;
+    std::string out;
+    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "\t" : "") + f[k];
+    return out;
+  };
+  const std::string blocked_scen = (dir / "blocked.scen").string();
+  // The first blocked cell of the map, as row 2's start.
+  std::ifstream m(map);
+  std::string line;
+  int y = -4, bx = -1, by = -1;
+  while (std::getline(m, line) && bx < 0) {
+    if (y >= 0)
+      for (std::size_t x = 0; x < line.size(); ++x)
+        if (line[x] == '@') {
+          bx = static_cast<int>(x), by = y;
+          break;
+        }
+    ++y;
+  }
+  ASSERT_GE(bx, 0);
+  std::ofstream(blocked_scen) << version << "\n" << row1 << "\n" << with(with(row2, 4, std::to_string(bx)), 5, std::to_string(by)) << "\n";
+  r = run("mapf " + map + " " + blocked_scen + " --agents 2 --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(blocked_scen + ":3: start (" + std::to_string(bx) + ", " + std::to_string(by) + ") is a blocked cell"), std::string::npos) << r.out;
+  const std::string twice = (dir / "twice.scen").string();
+  std::ofstream(twice) << version << "\n" << row1 << "\n" << with(with(row2, 6, field(row1, 6)), 7, field(row1, 7)) << "\n";
+  r = run("mapf " + map + " " + twice + " --agents 2 --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(twice + ":3: two agents end on cell"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(also line 2)"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "twice-k2")) << "nothing started";
 }
 
 }  // namespace

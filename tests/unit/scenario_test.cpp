@@ -304,6 +304,7 @@ TEST(Scenario, TheFormatDocumentsExampleLoads) {
 TEST(Scenario, FuzzedFilesAreRejectedWithAMessageNeverACrash) {
   std::vector<std::string> seeds;
   for (const auto& e : std::filesystem::directory_iterator(BINN_SCENARIOS)) {
+    if (e.path().extension() != ".yaml") continue;  // maps/
     std::ifstream f(e.path());
     seeds.emplace_back(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   }
@@ -355,6 +356,80 @@ TEST(Scenario, FuzzedFilesAreRejectedWithAMessageNeverACrash) {
   }
   EXPECT_GT(rejected, 1000) << "accepted " << accepted;
   std::printf("fuzz: %d rejected with a message, %d still valid\n", rejected, accepted);
+}
+
+}  // namespace
+}  // namespace binn::world
+
+namespace binn::world {
+namespace {
+
+// map: a MovingAI grid sets the world, its blocked runs become static rectangles; errors name
+// the scenario's line and the map's.
+TEST(Scenario, AMapSetsTheWorldAndItsBlockedCellsAreObstacles) {
+  const std::string map = write("m1.map", "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n...@\n");
+  const std::string f = write("m1.yaml", "name: m\nmap: {file: m1.map, cell: 0.5}\ntargets:\n  - {id: g, at: [0.5, 1.5]}\n"
+                                         "robots:\n  - {id: r1, radius: 0.2, start: [2, 1.5], target: g}\n");
+  const Scenario s = load_scenario(f);
+  ASSERT_TRUE(s.map.has_value());
+  EXPECT_DOUBLE_EQ(s.width, 2.5);   // (4 + 1) cells of 0.5 m
+  EXPECT_DOUBLE_EQ(s.height, 2.0);  // (3 + 1) cells
+  EXPECT_DOUBLE_EQ(s.resolution, 0.5);
+  // Row 1's run of two cells is one rectangle, row 2's single cell another.
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].id, "map_1_1");
+  const auto& r = std::get<lattice::Polygon>(s.obstacles[0].shape);
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const auto& v : r.v) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  EXPECT_DOUBLE_EQ(x0, 0.75);  // cell (1, 1): centre ((1 + 1)·0.5, (3 − 1)·0.5) = (1, 1)
+  EXPECT_DOUBLE_EQ(x1, 1.75);  // to cell (2, 1)'s far edge
+  EXPECT_DOUBLE_EQ(y0, 0.75);
+  EXPECT_DOUBLE_EQ(y1, 1.25);
+  EXPECT_EQ(s.obstacles[1].id, "map_3_2");
+  EXPECT_DOUBLE_EQ(s.map->centre(3, 2).x, 2.0);
+  EXPECT_DOUBLE_EQ(s.map->centre(3, 2).y, 0.5);
+  // A start on a blocked cell is refused like any start inside an obstacle.
+  const std::string bad = write("m2.yaml", "name: m\nmap: {file: m1.map, cell: 0.5}\ntargets:\n  - {id: g, at: [0.5, 1.5]}\n"
+                                           "robots:\n  - {id: r1, radius: 0.2, start: [1, 1], target: g}\n");
+  EXPECT_NE(error_of(bad).find("robot 'r1': starts inside obstacle 'map_1_1'"), std::string::npos) << error_of(bad);
+}
+
+TEST(Scenario, MapCoordinationAndTogetherErrorsNameTheirPlace) {
+  write("m3.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n");
+  std::string f = write("m3.yaml", "name: m\nmap: {file: m3.map}\ntargets:\n  - {id: g, at: [1, 1]}\nrobots:\n  - {id: r1, start: [1, 2], target: g}\n");
+  EXPECT_NE(error_of(f).find(f + ":2:13: map.file: "), std::string::npos) << error_of(f);
+  EXPECT_NE(error_of(f).find("m3.map:6: "), std::string::npos) << error_of(f);  // the map's own line
+  f = write("m4.yaml", "name: m\nmap: {file: nothere.map}\ntargets:\n  - {id: g, at: [1, 1]}\nrobots:\n  - {id: r1, start: [1, 2], target: g}\n");
+  EXPECT_NE(error_of(f).find(f + ":2:13: map.file: "), std::string::npos) << error_of(f);
+  EXPECT_NE(error_of(f).find("nothere.map: no such file; expected a MovingAI .map file"), std::string::npos) << error_of(f);
+  write("m5.map", "type octile\nheight 2\nwidth 3\nmap\n...\n...\n");
+  f = write("m5.yaml", "name: m\nmap: {file: m5.map}\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: g, at: [1, 1]}\n"
+                       "robots:\n  - {id: r1, start: [1, 2], target: g}\n");
+  EXPECT_NE(error_of(f).find(f + ":3:8: world: not with 'map'"), std::string::npos) << error_of(f);
+  f = write("m6.yaml", kHead + "coordination: leader\nrobots:\n  - {id: r1, start: [1, 1], target: g}\n");
+  EXPECT_NE(error_of(f).find(f + ":5:15: coordination = leader: expected pibt (the default) or none"), std::string::npos) << error_of(f);
+  f = write("m7.yaml", kHead + "  - {id: h, at: [2, 2]}\nrobots:\n  - {id: r1, start: [1, 2], targets: [g, h]}\nsuccess: {together: true}\n");
+  EXPECT_NE(error_of(f).find("success.together: robot 'r1' has 2 targets; expected mobile robots with one target each"), std::string::npos)
+      << error_of(f);
+  f = write("m8.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {freed: sometimes}}\n");
+  EXPECT_NE(error_of(f).find("model.freed = sometimes: expected reset (binn's default) or recover"), std::string::npos) << error_of(f);
+}
+
+// Who coordinates: point robots that fit a cell of their lattice, under pibt only.
+TEST(Scenario, PointRobotsThatFitACellCoordinate) {
+  const std::string f = write("c1.yaml", "name: c\nworld: {width: 6, height: 4, resolution: 1.0}\ntargets:\n  - {id: g, at: [1, 1]}\n"
+                                         "robots:\n  - {id: small, radius: 0.45, start: [1, 2], target: g}\n"
+                                         "  - {id: big, radius: 0.48, start: [3, 2], target: g}\n"
+                                         "  - {id: fine, radius: 0.3, resolution: 0.5, start: [5, 2], target: g}\n"
+                                         "  - {id: box, kind: holonomic, footprint: [0.6, 0.4], start: [3, 3, 0], target: g}\n");
+  Scenario s = load_scenario(f);
+  EXPECT_EQ(s.coordination, Scenario::Coordination::Pibt);
+  EXPECT_TRUE(s.coordinates(s.robot("small")));   // 0.9 + 0.05 <= 1
+  EXPECT_FALSE(s.coordinates(s.robot("big")));    // 0.96 + 0.05 > 1
+  EXPECT_FALSE(s.coordinates(s.robot("fine")));   // its own 0.5 m lattice
+  EXPECT_FALSE(s.coordinates(s.robot("box")));
+  s.coordination = Scenario::Coordination::None;
+  EXPECT_FALSE(s.coordinates(s.robot("small")));
 }
 
 }  // namespace

@@ -9,5 +9,5 @@ targets:
   - {id: t1, at: [6, 6], path: [[13, 5], [17, 17], [21, 22], [26, 26]], speed: 25}
 robots:
   - {id: r1, radius: 0.2, start: [1, 1], target: t1, speed: 10, grid_speed: true, model: {A: 10, mu: 0.2}}
-expect:  # against fig2_3_tracking_v10.yaml (path 37.8 m)
-  - {robot: r1, path_longer_than: 38.3}       # more steps: measured 38.9 m
+expect:  # against fig2_3_tracking_v10.yaml (path 39.1 m)
+  - {robot: r1, path_longer_than: 39.6}       # more steps: measured 40.2 m

@@ -2,7 +2,7 @@
 # Micromouse maze; binn a perfect 8 x 8-cell maze carved by a seeded depth-first search, as
 # tests/unit/test_maps.hpp maze17). Thesis: the network finds the globally optimal route, with
 # no local minimum to trap it. The shortest route is 84 moves (breadth-first search); the
-# robot's path is checked against it (the body rounds the corners: 73.4 m).
+# robot's path is checked against it (the body follows the lattice's cell-to-cell segments: 83.5 m).
 # A detour into any dead end adds at least 2 m. Thesis parameters (A = 10, B = D = 1, mu = 1, E = 100);
 # one block = 1 m; maze coordinates + 1.
 name: fig2_2_maze
@@ -96,4 +96,4 @@ targets:
 robots:
   - {id: r1, radius: 0.2, start: [2, 2], target: centre, speed: 5, grid_speed: true}
 expect:
-  - {robot: r1, path_shorter_than: 75.5}   # no detour into a dead end: 84 moves, the body rounding each corner (measured 73.4 m)
+  - {robot: r1, path_shorter_than: 85.5}   # no detour into a dead end: 84 moves (measured 83.5 m)

@@ -33,7 +33,7 @@ namespace m = binn::msg;
 
 // real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
-        double late_timeout, double real_time) {
+        double late_timeout, double real_time, double ready_wait) {
   // The run folder holds its own copy of the scenario (binn render draws from it).
   if (!out_dir.empty()) {
     namespace fs = std::filesystem;
@@ -124,7 +124,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         if (!alive[i] || writer_of[i] != ch.writer) continue;  // an old writer of a restarted robot: no news
         alive[i] = false;
         if (sim.is_arm(i)) sim.brake(i);  // an arm's joints brake and hold
-        else sim.command(i, sim.position(i), sim.heading(i));  // its body holds where it stands
+        else sim.hold(i);  // its body holds where it stands
         lost.push_back({{"robot", sc.robots[i].id}, {"tick", tick}, {"time", t}});
         spdlog::warn("world: robot {} lost at tick {} (t = {:.2f} s): liveliness expired; its body holds at ({:.2f}, {:.2f})",
                      sc.robots[i].id, tick, t, sim.position(i).x, sim.position(i).y);
@@ -148,8 +148,16 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           last_announce = std::chrono::steady_clock::now();
         }
         return ready() >= n && cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n;
-      }, 30s) || g_stop) {
-    spdlog::error("world: only {} of {} robots ready within 30 s", ready(), n);
+      }, std::chrono::milliseconds(static_cast<long>(ready_wait * 1000))) || g_stop) {
+    std::string missing;
+    int shown = 0;
+    for (std::size_t i = 0; i < sc.robots.size(); ++i)
+      if (!writer_of[i]) {
+        if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + sc.robots[i].id;
+      }
+    if (shown > 20) missing += fmt::format(" and {} more", shown - 20);
+    spdlog::error("world: only {} of {} robots ready within {} s{}{}; matched: {} command writer(s), {} clock and {} pose reader(s)",
+                  ready(), n, ready_wait, missing.empty() ? "" : "; not ready: ", missing, cmd_r.matched(), clock_w.matched(), pose_w.matched());
     return 3;
   }
   auto last_progress = std::chrono::steady_clock::now();
@@ -220,6 +228,22 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         for (const auto& o : sc.obstacles)
           if (o.moving() || (o.switched ? present.at(o.id) : o.present))
             least_clearance[i] = std::min(least_clearance[i], binn::world::clearance(rb, q, jq[0], jq[1], o.at(t)));
+      if (sc.success.together) {  // on its (one) target now, or not
+        const binn::lattice::Vec2 at = sc.target(rb.targets[0]).position(t);
+        // At its target's cell centre (a tenth of a cell): arrived, not passing by.
+        const bool on = std::hypot(q.x - at.x, q.y - at.y) <= 0.1 * rb.cell_size(sc.resolution) &&
+                        (!rb.has_heading() || std::abs(std::remainder(sim.heading(i) - sc.target(rb.targets[0]).heading, 2 * std::numbers::pi)) <=
+                                                  std::numbers::pi / rb.headings);
+        if (on && !reached[i]) {
+          reached[i] = true, reached_at[i] = t;
+          if (caught[i].empty()) caught[i].push_back(rb.targets[0]);
+          catches.push_back({{"robot", rb.id}, {"target", rb.targets[0]}, {"tick", k}, {"time", t}});
+        } else if (!on && reached[i]) {
+          reached[i] = false, reached_at[i] = -1.0;
+          catches.push_back({{"robot", rb.id}, {"target", rb.targets[0]}, {"tick", k}, {"time", t}, {"left", true}});
+        }
+        continue;
+      }
       if (reached[i]) continue;
       for (const auto& tid : rb.targets) {
         const auto& tg = sc.target(tid);
@@ -361,6 +385,10 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
     j["trajectories"] = robots;
+    nlohmann::json ra = nlohmann::json::object();  // when each robot reached (together: last arrived at) its target
+    for (std::size_t i = 0; i < sc.robots.size(); ++i)
+      if (reached[i]) ra[sc.robots[i].id] = reached_at[i];
+    j["reached_at"] = ra;
     if (!arm_joints.empty()) j["joints"] = arm_joints;
     nlohmann::json cl = nlohmann::json::object();  // arms and point robots: least clearance from the obstacles, m
     for (std::size_t i = 0; i < sc.robots.size(); ++i)
@@ -395,9 +423,15 @@ int main(int argc, char** argv) {
                  "run folder: scenario.yaml (a copy) and summary.json (trajectories, collisions, the checks of the "
                  "scenario's success criteria and expectations, events)");
   app.add_option("--late-timeout", late, "lockstep: seconds to wait for a robot's answer to a tick")->capture_default_str();
+  double ready_wait = 0;
+  app.add_option("--ready-timeout", ready_wait,
+                 "seconds to wait for every robot to be discovered and ready before the first tick (default: 30 + 1.5 per robot)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--real-time", real_time,
                  "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock; a robot "
                  "that has not answered keeps its last command); default: lockstep")
       ->check(CLI::PositiveNumber);
-  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) { return run(sc, domain, profile, out, late, real_time); });
+  return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    return run(sc, domain, profile, out, late, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * static_cast<double>(sc.robots.size()));
+  });
 }

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "binn/lattice/error.hpp"
+#include "binn/world/movingai.hpp"
 
 namespace binn::world {
 namespace {
@@ -302,15 +303,65 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   const Ctx c{file};
   Scenario s;
   s.file = file;
-  c.keys(root, "scenario", {"name", "world", "time", "obstacles", "targets", "robots", "events", "success", "expect"});
+  c.keys(root, "scenario", {"name", "world", "map", "time", "obstacles", "targets", "robots", "events", "success", "expect",
+                            "coordination"});
   s.name = c.text(c.required(root, "name", "scenario"), "name");
-  const auto w = c.required(root, "world", "scenario");
-  c.keys(w, "world", {"width", "height", "resolution"});
-  s.width = c.number(c.required(w, "width", "world"), "world.width", 0.1, 1000);
-  s.height = c.number(c.required(w, "height", "world"), "world.height", 0.1, 1000);
-  s.resolution = c.number(c.required(w, "resolution", "world"), "world.resolution", 0.01, 10);
-  if (s.width / s.resolution > 2000 || s.height / s.resolution > 2000)
-    c.fail(w, "world: more than 2000 cells along an axis; use a coarser resolution");
+  if (root["coordination"]) {
+    const auto v = c.text(root["coordination"], "coordination");
+    if (v != "pibt" && v != "none") c.fail(root["coordination"], "coordination = " + v + ": expected pibt (the default) or none");
+    s.coordination = v == "pibt" ? Scenario::Coordination::Pibt : Scenario::Coordination::None;
+  }
+  std::vector<ScenarioObstacle> map_cells;  // a map's blocked cells, as static rectangles
+  if (root["map"]) {
+    // map: {file: F.map, cell: metres}: a MovingAI grid; it sets the world (docs/scenario-format.md).
+    const auto mp = root["map"];
+    if (root["world"]) c.fail(root["world"], "world: not with 'map' (the map sets the world's size and resolution)");
+    c.keys(mp, "map", {"file", "cell"});
+    const auto name = c.text(c.required(mp, "file", "map"), "map.file");
+    const double cell = mp["cell"] ? c.number(mp["cell"], "map.cell (m)", 0.01, 10) : 1.0;
+    const auto path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
+                                                                : std::filesystem::path(file).parent_path() / name;
+    GridMap g;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      c.fail(mp["file"], "map.file: " + path.string() + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file") +
+                             "; expected a MovingAI .map file");
+    try {
+      g = load_map(path.string());
+    } catch (const InputError& e) {
+      c.fail(mp["file"], std::string("map.file: ") + e.what());
+    } catch (const std::exception& e) {
+      c.fail(mp["file"], "map.file: " + path.string() + ": " + e.what());
+    }
+    s.map = MapInfo{path.string(), g.width, g.height, cell};
+    s.width = (g.width + 1) * cell;
+    s.height = (g.height + 1) * cell;
+    s.resolution = cell;
+    if (g.width + 1 > 2000 || g.height + 1 > 2000) c.fail(mp, "map: more than 2000 cells along an axis");
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width;) {
+        if (!g.is_blocked(x, y)) {
+          ++x;
+          continue;
+        }
+        int e = x;
+        while (e < g.width && g.is_blocked(e, y)) ++e;  // one rectangle per run of a row
+        const auto lo = s.map->centre(x, y), hi = s.map->centre(e - 1, y);
+        ScenarioObstacle o;
+        o.id = "map_" + std::to_string(x) + "_" + std::to_string(y);
+        o.shape = lattice::rectangle(lo.x - cell / 2, lo.y - cell / 2, hi.x + cell / 2, hi.y + cell / 2);
+        map_cells.push_back(std::move(o));
+        x = e;
+      }
+  } else {
+    const auto w = c.required(root, "world", "scenario");
+    c.keys(w, "world", {"width", "height", "resolution"});
+    s.width = c.number(c.required(w, "width", "world"), "world.width", 0.1, 1000);
+    s.height = c.number(c.required(w, "height", "world"), "world.height", 0.1, 1000);
+    s.resolution = c.number(c.required(w, "resolution", "world"), "world.resolution", 0.01, 10);
+    if (s.width / s.resolution > 2000 || s.height / s.resolution > 2000)
+      c.fail(w, "world: more than 2000 cells along an axis; use a coarser resolution");
+  }
   if (root["time"]) {
     const auto t = root["time"];
     c.keys(t, "time", {"dt", "max", "step"});
@@ -319,6 +370,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (t["step"]) s.step = c.number(t["step"], "time.step", 1e-5, 1);
   }
   std::set<std::string> ids;
+  for (auto& o : map_cells) {
+    ids.insert(o.id);
+    s.obstacles.push_back(std::move(o));
+  }
   // path: [[x, y], ...] (the waypoints after the start), speed (m/s, > 0), delay (s), mode.
   auto motion = [&](const YAML::Node& n, const std::string& what, lattice::Vec2 start) -> std::optional<Motion> {
     if (!n["path"]) {
@@ -539,8 +594,13 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
     if (r["model"]) {
       const auto m = r["model"];
-      c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "allow_supercritical"});
+      c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "allow_supercritical", "freed"});
       try {
+        if (m["freed"]) {
+          const auto f = c.text(m["freed"], "model.freed");
+          if (f != "reset" && f != "recover") c.fail(m["freed"], "model.freed = " + f + ": expected reset (binn's default) or recover (eq. 2.7's transient)");
+          sr.model.freed = f == "reset" ? lattice::ModelParams::Freed::Reset : lattice::ModelParams::Freed::Recover;
+        }
         if (m["name"]) sr.model.model = lattice::model_from_string(c.text(m["name"], "model.name"));
         if (m["A"]) sr.model.A = c.number(m["A"], "model.A", 1e-6, 1e6);
         if (m["B"]) sr.model.B = c.number(m["B"], "model.B", 1e-6, 1e6);
@@ -683,7 +743,14 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
   }
   if (root["success"]) {
     const auto n = root["success"];
-    c.keys(n, "success", {"reach", "by", "max_collisions"});
+    c.keys(n, "success", {"reach", "by", "max_collisions", "together"});
+    if (n["together"]) {
+      s.success.together = c.boolean(n["together"], "success.together");
+      for (const auto& r : s.robots)
+        if (s.success.together && (r.targets.size() != 1 || r.is_arm()))
+          c.fail(n["together"], "success.together: robot '" + r.id + "' has " + (r.is_arm() ? "a joint target" : std::to_string(r.targets.size()) + " targets") +
+                                    "; expected mobile robots with one target each");
+    }
     if (n["reach"]) {
       const auto r = n["reach"];
       if (r.IsSequence()) {

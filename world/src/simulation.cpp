@@ -38,6 +38,8 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     b->CreateFixture(&fd);
     bodies_.push_back(b);
     goal_.push_back(r.start);
+    via_.push_back(std::nullopt);
+    anchor_.push_back(r.start);
     goal_heading_.push_back(r.start_heading);
     primitive_.push_back({});
   }
@@ -142,8 +144,34 @@ void Simulation::add_arm(const ScenarioRobot& r) {
   a.elbow = joint(a.link1, a.link2, elbow);
   bodies_.push_back(a.link2);
   goal_.push_back(r.start);
+  via_.push_back(std::nullopt);
+  anchor_.push_back(r.start);
   goal_heading_.push_back(0.0);
   primitive_.push_back({});
+}
+
+void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) {
+  const auto& r = sc_.robots[i];
+  if (!is_arm(i) && r.kind != "car" && (p.x != goal_[i].x || p.y != goal_[i].y)) {
+    const double tol = 1e-4 * r.cell_size(sc_.resolution);
+    const lattice::Vec2 at = position(i);
+    auto dist = [&](const lattice::Vec2& q) { return std::hypot(at.x - q.x, at.y - q.y); };
+    if (via_[i]) {  // still on its way to a via: that leg's far end is the via
+      goal_[i] = *via_[i];
+      via_[i].reset();
+    }
+    // Between anchor and goal: on via the nearer end (a tie: the goal).
+    const lattice::Vec2 end = dist(goal_[i]) <= dist(anchor_[i]) + tol ? goal_[i] : anchor_[i];
+    if (dist(end) > tol && (end.x != p.x || end.y != p.y)) via_[i] = end;
+  }
+  goal_[i] = p;
+  goal_heading_[i] = heading;
+}
+
+void Simulation::hold(std::size_t i) {
+  goal_[i] = anchor_[i] = position(i);
+  goal_heading_[i] = heading(i);
+  via_[i].reset();
 }
 
 void Simulation::torque(std::size_t i, double tau1, double tau2) {
@@ -183,7 +211,14 @@ std::vector<Contact> Simulation::step(double dt) {
       continue;
     }
     const lattice::Vec2 p = position(i);
-    const double dx = goal_[i].x - p.x, dy = goal_[i].y - p.y, d = std::hypot(dx, dy);
+    const double tol = 1e-4 * r.cell_size(sc_.resolution);
+    if (via_[i] && std::hypot(via_[i]->x - p.x, via_[i]->y - p.y) < tol) {  // there: on to the goal
+      anchor_[i] = *via_[i];
+      via_[i].reset();
+    }
+    if (!via_[i] && std::hypot(goal_[i].x - p.x, goal_[i].y - p.y) < tol) anchor_[i] = goal_[i];
+    const lattice::Vec2 to = via_[i] ? *via_[i] : goal_[i];
+    const double dx = to.x - p.x, dy = to.y - p.y, d = std::hypot(dx, dy);
     if (r.kind == "car") {
       // Only along its heading (no sideways velocity), one whole motion primitive at a time:
       // the commanded configuration picks forward or backward (the goal ahead or behind) and

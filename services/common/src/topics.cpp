@@ -12,7 +12,7 @@ using D = Durability;
 
 // The table of ARCHITECTURE.md. Liveliness lease for robot states: 2 s, so a killed robot is
 // noticed within 4 s (2× the lease).
-constexpr std::array<TopicSpec, 10> kTopics{{
+constexpr std::array<TopicSpec, 11> kTopics{{
     {"binn/world/map", "binn::msg::WorldMap", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world", "all"},
     {"binn/world/obstacles", "binn::msg::Obstacle", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robots"},
     {"binn/world/targets", "binn::msg::Target", R::Reliable, D::TransientLocal, 1, true, 0, 0, "world", "robots"},
@@ -25,6 +25,7 @@ constexpr std::array<TopicSpec, 10> kTopics{{
      "launcher, tools"},
     {"binn/robot/landscape", "binn::msg::LandscapeSlice", R::BestEffort, D::Volatile, 1, true, 0, 0, "robot",
      "viewers"},
+    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, 0, true, 0, 0, "robot", "peers"},
 }};
 
 }  // namespace

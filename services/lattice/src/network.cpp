@@ -1082,6 +1082,19 @@ std::vector<double> Network<T>::activity() const {
 }
 
 template <class T>
+void Network<T>::rest(std::span<const Cell> cells) {
+  if (cells.empty()) return;
+  for (const auto& c : cells) {
+    if (!shape_.contains(c)) throw ParameterError("rest: cell outside the lattice");
+    const auto p = pix_.index(c);
+    xi_[static_cast<std::size_t>(p)] = T(0);
+    if (!inplace_) pos_[static_cast<std::size_t>(p)] = T(0);
+  }
+  refresh_ghosts(xi_);
+  if (has_neg_) init_neg();
+}
+
+template <class T>
 void Network<T>::set_activity(std::span<const double> xi) {
   if (xi.size() != dix_.total()) throw ParameterError("activity: wrong number of cells");
   const bool clamp = bounded(params_.model);
@@ -1130,6 +1143,37 @@ Move Network<T>::next_move(const Cell& c) const {
   const T here = xi_[pix_.index(c)];
   if (best.offset < 0 || !(down ? best_v < here : best_v > here)) return {c, -1};  // eq. (2.8), stay
   return best;
+}
+
+template <class T>
+std::vector<Move> Network<T>::ranked_moves(const Cell& c) const {
+  const bool down = descends(params_.model);
+  const bool weighted = params_.model == Model::MaxLateral;
+  struct Scored {
+    Move m;
+    T score, v;  // next_move's score and the raw activity it compares with staying
+  };
+  std::vector<Scored> moves;
+  for (std::size_t k = 0; k < nb_.size(); ++k) {
+    if (!legal_move(c, k)) continue;
+    const Cell j = shifted(shape_, c, nb_.offsets(c[2])[k].delta);
+    const T v = xi_[pix_.index(j)];
+    moves.push_back({{j, static_cast<int>(k)}, down ? -v : (weighted ? w_[plane_base(c[2]) + k] * v : v), v});
+  }
+  std::stable_sort(moves.begin(), moves.end(), [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  // Staying goes before the first move that is not strictly better than it (eq. 2.8).
+  const T here = xi_[pix_.index(c)];
+  std::vector<Move> out;
+  bool stay_placed = false;
+  for (const auto& s : moves) {
+    if (!stay_placed && !(down ? s.v < here : s.v > here)) {
+      out.push_back({c, -1});
+      stay_placed = true;
+    }
+    out.push_back(s.m);
+  }
+  if (!stay_placed) out.push_back({c, -1});
+  return out;
 }
 
 template class Network<float>;

@@ -25,21 +25,30 @@ void DynamicPlanner::set_blocked(std::span<const std::uint8_t> blocked) {
     throw ParameterError("obstacles: " + std::to_string(blocked.size()) + " cells given, lattice has " +
                          std::to_string(blocked_.size()));
   const Indexer ix(net_.shape());
+  std::vector<Cell> freed;
   for (std::size_t i = 0; i < blocked.size(); ++i) {
     const std::uint8_t b = blocked[i] ? 1 : 0;
     if (b == blocked_[i]) continue;
     blocked_[i] = b;
-    net_.set_obstacle(ix.cell(static_cast<std::int64_t>(i)), b != 0);
+    const Cell c = ix.cell(static_cast<std::int64_t>(i));
+    net_.set_obstacle(c, b != 0);
+    if (!b) freed.push_back(c);
   }
+  if (net_.params().freed == ModelParams::Freed::Reset) net_.rest(freed);
 }
 
 void DynamicPlanner::apply_changes(std::span<const std::int64_t> changed, std::span<const std::uint8_t> blocked) {
   const Indexer ix(net_.shape());
+  std::vector<Cell> freed;
   for (const auto c : changed) {
     const auto i = static_cast<std::size_t>(c);
+    const bool was = blocked_[i] != 0;
     blocked_[i] = blocked[i] ? 1 : 0;
-    net_.set_obstacle(ix.cell(c), blocked_[i] != 0);
+    const Cell cell = ix.cell(c);
+    net_.set_obstacle(cell, blocked_[i] != 0);
+    if (was && !blocked_[i]) freed.push_back(cell);
   }
+  if (net_.params().freed == ModelParams::Freed::Reset) net_.rest(freed);  // no stalling wake
 }
 
 std::vector<Cell> blocked_cells(const Shape& shape, std::span<const std::uint8_t> blocked) {

@@ -115,6 +115,10 @@ struct SuccessCriteria {
   std::vector<std::string> robots;  ///< Listed
   std::optional<double> by;         ///< s
   int max_collisions{0};
+  /// Every robot on its target at the same time (the multi-agent path finding goal): a robot
+  /// that leaves its target again (stepping aside for another) is no longer there; the run
+  /// ends when all are, and a robot's reach time is when it last arrived.
+  bool together{false};
 };
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
@@ -128,9 +132,33 @@ struct Expectation {
   std::string text;   ///< as written, e.g. "r1 passes [0, 0, 4, 4]"
 };
 
+/// A scenario's `map:` (a MovingAI grid): map cell (x = column, y = row, row 0 at the top) has
+/// its centre at ((x + 1)·cell, (rows − y)·cell), so the world is (columns + 1) × (rows + 1)
+/// cells, north up, lattice cell k at k·cell, and the outer ring of lattice cells lies on the
+/// world's boundary (blocked).
+struct MapInfo {
+  std::string file;
+  int width{0}, height{0};  ///< columns, rows
+  double cell{1.0};         ///< m
+  lattice::Vec2 centre(int x, int y) const { return {(x + 1) * cell, (height - y) * cell}; }
+};
+
 struct Scenario {
   std::string file;
+  std::optional<MapInfo> map;
   std::string name;
+  /// How robots deal with each other (docs/multi-robot.md). Pibt (default): point robots
+  /// coordinate over binn/robot/intent and keep each other out of their lattices; robots with
+  /// a footprint, and every robot under None (the thesis' ch. 4.3.4), see their peers as moving
+  /// obstacles within their peer horizon.
+  enum class Coordination { Pibt, None } coordination{Coordination::Pibt};
+  /// Whether robot r takes part in the coordination rule: under Pibt, a point robot that fits
+  /// one cell of its lattice (2·radius + kCoordinationMargin <= cell), the rule's model of one
+  /// robot per cell; the others see their peers as moving obstacles.
+  bool coordinates(const ScenarioRobot& r) const {
+    return coordination == Coordination::Pibt && r.kind == "point" && 2 * r.radius + kCoordinationMargin <= r.cell_size(resolution) + 1e-12;
+  }
+  static constexpr double kCoordinationMargin = 0.05;  ///< m, added to two robots' radii by the rule
   double width{10}, height{10}, resolution{0.5};
   double dt{0.05}, max_time{60};
   /// Longest lattice integration step (s): a tick longer than it is integrated in equal sub-steps.

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,10 +30,13 @@ class Simulation : public b2ContactListener {
   double heading(std::size_t i) const;
   /// Drive robot i toward p (it stops there) at its speed; holonomic robots also turn toward
   /// `heading` (radians), their far corner moving at most at their speed.
-  void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0) {
-    goal_[i] = p;
-    goal_heading_[i] = heading;
-  }
+  /// The body moves along the lattice's cell-to-cell segments, never cutting a corner: a
+  /// command that changes while the body is between two cell centres first takes it to the
+  /// nearer end of the segment it is on (a tie: the end it was heading to — the cell its robot
+  /// planned from, binn-robot's rule), then on to p.
+  void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0);
+  /// Robot i holds where its body stands (its robot was lost).
+  void hold(std::size_t i);
   /// Arm robot i: its joint torques (N·m), applied by the joints' motors until the next command.
   void torque(std::size_t i, double tau1, double tau2);
   /// Arm robot i: its joints' motors brake it to a stop (viscous torques, ~0.1 s; its robot was
@@ -65,6 +69,8 @@ class Simulation : public b2ContactListener {
   };
   std::vector<Arm> arms_;
   std::vector<lattice::Vec2> goal_;
+  std::vector<std::optional<lattice::Vec2>> via_;  // a cell centre to reach before goal_
+  std::vector<lattice::Vec2> anchor_;              // the last cell centre the body was at
   std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
   std::vector<Contact> pending_;

@@ -30,6 +30,7 @@ BINN_DDS_TYPE(RobotState)
 BINN_DDS_TYPE(CollisionEvent)
 BINN_DDS_TYPE(RunSummary)
 BINN_DDS_TYPE(LandscapeSlice)
+BINN_DDS_TYPE(Intent)
 #undef BINN_DDS_TYPE
 
 /// @throws DdsError when T is not the topic's type.

@@ -52,6 +52,11 @@ struct ModelParams {
   double sigma{-0.7}; ///< safety: threshold of the inhibitory connections, eq. (3.4), in [−10, 0]
   double gamma{0.1};  ///< glasius: slope of g, eq. (2.35), in (0, 1]
   double lambda{0.1}; ///< max-lateral: decay per unit of path length, weight e^(−λ d), in (0, 10]
+  /// What a cell freed of an obstacle starts from (binn's choice, docs/models.md "Freed cells"):
+  /// Reset puts it at the resting level 0, so it passes the landscape's excitation on within
+  /// one step; Recover keeps eq. (2.7)'s transient (it climbs back from ≈ −D at rate ~A and
+  /// passes nothing on until it is positive: a wake that stalls robots behind moving obstacles).
+  enum class Freed { Reset, Recover } freed{Freed::Reset};
   /// Accept a super-critical gain >= 1 (the activity saturates to a plateau and the gradient
   /// no longer points at the target; the thesis' A = 2 example does this on purpose).
   bool allow_supercritical{false};

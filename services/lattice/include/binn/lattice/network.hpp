@@ -72,6 +72,10 @@ class Network {
   std::vector<double> activity() const;            ///< dense snapshot
   void set_activity(std::span<const double> xi);    ///< dense; values are clamped to [−D, B]
   void reset();                                     ///< all activity to zero
+  /// Puts cells at the resting level ξ = 0 (a cell just freed of an obstacle: binn's
+  /// ModelParams::freed = Reset, docs/models.md). Their [ξ]^+ was 0 already, so only their own
+  /// dynamics change: from 0 the lateral input raises them at once.
+  void rest(std::span<const Cell> cells);
 
   // --- motion -------------------------------------------------------------------------
   /// True when the robot may move from c along offset k: the destination is inside the lattice
@@ -82,6 +86,10 @@ class Network {
   /// Inhibitory variants descend instead, eq. (2.18). Max-lateral takes the neighbour whose
   /// connection delivers the strongest input, max_j w_ij ξ_j (docs/models.md), if it is higher.
   Move next_move(const Cell& c) const;
+  /// Staying and every legal move from c, best first by the score next_move() uses (ties:
+  /// staying first, then Neighbourhood order), so the first is next_move(c). The candidate
+  /// order of the multi-robot rule (coordination.hpp).
+  std::vector<Move> ranked_moves(const Cell& c) const;
 
  private:
   void rebuild_irregular();

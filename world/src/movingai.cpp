@@ -1,10 +1,10 @@
-#include "movingai.hpp"
+#include "binn/world/movingai.hpp"
 
 #include <charconv>
 #include <fstream>
 #include <sstream>
 
-namespace binn::tools {
+namespace binn::world {
 namespace {
 
 [[noreturn]] void fail(const std::string& file, int line, const std::string& what) {
@@ -125,4 +125,4 @@ std::vector<ScenRow> load_scen(const std::string& path) {
   return rows;
 }
 
-}  // namespace binn::tools
+}  // namespace binn::world

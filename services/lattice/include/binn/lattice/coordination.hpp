@@ -1,0 +1,59 @@
+#pragma once
+/// Multi-robot coordination: one decision step of binn's decentralised rule (docs/multi-robot.md).
+///
+/// PIBT (Okumura et al., "Priority inheritance with backtracking for iterative multi-agent path
+/// finding", AIJ 2022) with two changes: each robot's candidate cells are ordered by its own
+/// activity landscape (not a distance table), and conflicts are geometric — two robots conflict
+/// when their discs, moving along their straight cell-to-cell segments at their speeds from now
+/// on (and holding at the end), come closer than their radii plus a margin. That covers the
+/// vertex, swap, crossing-diagonal and corner conflicts of a grid and works for robots larger
+/// than a cell or on different lattices. Robots in transit between cell centres are not
+/// re-planned: their motions are fixed and everyone else keeps clear of them.
+///
+/// Every robot runs this same function on the same inputs (the intents of tick k: every
+/// robot's position, candidates and priority) and executes its own result, so the joint
+/// decision is the same in every process without a leader. Pure C++: no DDS.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "binn/lattice/cspace.hpp"
+
+namespace binn::lattice::coord {
+
+struct Agent {
+  Vec2 at;             ///< where it is now (m)
+  double radius{0.25}; ///< m
+  double speed{1.0};   ///< m/s
+  bool grid_speed{false};  ///< a diagonal step takes as long as a straight one (the world's grid_speed)
+  bool at_rest{true};  ///< at a cell centre, free to decide; false: in transit to `to`
+  Vec2 to;             ///< in transit: the cell centre it is moving to
+  /// At rest: the positions it would go to, best first (its own landscape's order); staying
+  /// (== at) is one of them. Empty: it stays.
+  std::vector<Vec2> candidates;
+  double priority{0.0};  ///< higher decides first; ties: lower index first
+};
+
+/// A straight motion from `from` to `to` at `speed`, starting now, holding at `to` after.
+struct Motion {
+  Vec2 from, to;
+  double speed{1.0};
+};
+
+/// The motion of agent a to position p under the world's speed rule (grid_speed: the
+/// Euclidean speed scaled by d / max(|dx|, |dy|)).
+Motion motion_of(const Agent& a, const Vec2& p);
+/// Least distance between two discs' centres moving along m1 and m2 from now on.
+double least_distance(const Motion& m1, const Motion& m2);
+
+struct Decision {
+  std::vector<Vec2> next;        ///< per agent: where it goes (in transit: its `to`)
+  std::vector<bool> pushed;      ///< per agent: decided inside another's recursion (priority inheritance)
+  std::size_t vetoed{0};         ///< moves the final safety pass turned into stays (0 unless the rule has a bug)
+};
+
+/// One decision step over all agents. `margin` (m) is added to every pair's radii.
+Decision decide(const std::vector<Agent>& agents, double margin = 0.05);
+
+}  // namespace binn::lattice::coord
