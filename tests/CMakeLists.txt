@@ -109,7 +109,7 @@ gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 
 add_executable(binn_launch_tests dds/launch_test.cpp)
 target_link_libraries(binn_launch_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios" BINN_DATA_DIR="${BINN_DATA_DIR}")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
 gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;launch" TIMEOUT 180)
