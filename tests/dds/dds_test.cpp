@@ -27,7 +27,10 @@ constexpr auto kMatch = 10s;  // an upper bound: every wait returns as soon as m
 TEST(DdsTopics, TableHasEveryTopicOnceWithItsType) {
   std::set<std::string> names;
   for (const auto& t : topics()) EXPECT_TRUE(names.insert(t.name).second) << t.name;
-  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(names.size(), 11u);
+  EXPECT_EQ(topic("binn/robot/intent").depth, 0) << "keep-all: no robot's intent of a tick replaced before it is taken";
+  EXPECT_EQ(topic("binn/robot/intent").reliability, Reliability::Reliable);
+  EXPECT_EQ(std::string(topic("binn/robot/intent").type), "binn::msg::Intent");
   EXPECT_EQ(std::string(topic("binn/world/collisions").type), "binn::msg::CollisionEvent");
   EXPECT_EQ(topic("binn/world/collisions").depth, 0) << "keep-all: no collision event lost";
   EXPECT_EQ(topic("binn/robot/landscape").reliability, Reliability::BestEffort);
@@ -201,6 +204,23 @@ TEST(DdsRoundTrip, EveryTypeArrivesIntact) {
     const auto got = round_trip(a, b, "binn/robot/landscape", l);
     EXPECT_EQ(got.activity().size(), 6u);
     EXPECT_EQ(got.activity()[3], -1.f);
+  }
+  {
+    binn::msg::Intent in;
+    in.robot_id("a7");
+    in.tick(42);
+    in.at_rest(true);
+    in.at().x(3);
+    in.at().y(4);
+    in.to(in.at());
+    in.candidates(square.vertices());
+    in.priority(17.5);
+    const auto got = round_trip(a, b, "binn/robot/intent", in);
+    EXPECT_EQ(got.robot_id(), "a7");
+    EXPECT_EQ(got.tick(), 42u);
+    ASSERT_EQ(got.candidates().size(), 4u);
+    EXPECT_EQ(got.candidates()[2].x(), 1.0);
+    EXPECT_EQ(got.priority(), 17.5);
   }
 }
 
