@@ -85,6 +85,15 @@ foreach(map random-32-32-10 random-32-32-20 room-32-32-4 maze-32-32-2)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
 
+# Coordinated lockstep runs are reproducible: eight robots in the room map through `binn mapf`,
+# twice; every robot runs the rule on the same intents, so the two runs are the same run.
+add_test(NAME mapf.room-32-32-4.k8.reproducible
+         COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DMAP=${BINN_DATA_DIR}/room-32-32-4.map
+                 -DSCEN=${BINN_DATA_DIR}/room-32-32-4-random-1.scen -DDOMAIN=${binn_scenario_domain}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/reproducible -P ${CMAKE_CURRENT_SOURCE_DIR}/mapf_reproducible.cmake)
+set_tests_properties(mapf.room-32-32-4.k8.reproducible PROPERTIES LABELS "dds;mapf" TIMEOUT 600 RUN_SERIAL TRUE)
+math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+
 # The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
 add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
 target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
@@ -109,7 +118,7 @@ gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 
 add_executable(binn_launch_tests dds/launch_test.cpp)
 target_link_libraries(binn_launch_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios" BINN_DATA_DIR="${BINN_DATA_DIR}")
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
 gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;launch" TIMEOUT 180)

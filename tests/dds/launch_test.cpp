@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -61,28 +60,6 @@ TEST(Launch, LockstepRunsAreReproducible) {
   EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
   EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
   EXPECT_EQ(runs[0].at("trajectories"), runs[2].at("trajectories")) << "two threads per robot: the same run";
-}
-
-// Eight coordinating robots in the room map (binn mapf, every robot its own process): every
-// robot runs the rule on the same intents, so two lockstep runs are the same run, tick for
-// tick, and each robot logs that it coordinated with its seven peers.
-TEST(Launch, CoordinatedRunsAreReproducible) {
-  nlohmann::json runs[2];
-  for (int i = 0; i < 2; ++i) {
-    const auto out = fresh_dir("binn-launch-mapf" + std::to_string(i));
-    const std::string data = BINN_DATA_DIR;
-    const Result r = run("mapf " + data + "/room-32-32-4.map " + data + "/room-32-32-4-random-1.scen --agents 8 --domain 85 --out " + out.string());
-    ASSERT_EQ(r.code, 0) << r.out;
-    runs[i] = read_json(out / "room-32-32-4-random-1-k8" / "summary.json");
-    std::ifstream log(out / "room-32-32-4-random-1-k8" / "log.txt");
-    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    EXPECT_NE(text.find("robot a1: 34x34 lattice, model shunting, 1 thread, coordinating with 7 peer(s)"), std::string::npos) << text;
-  }
-  EXPECT_EQ(runs[0].at("late_ticks"), 0);
-  EXPECT_EQ(runs[0].at("collisions").size(), 0u);
-  EXPECT_EQ(runs[0].at("reached").size(), 8u);
-  EXPECT_EQ(runs[0].at("ticks"), runs[1].at("ticks"));
-  EXPECT_EQ(runs[0].at("trajectories"), runs[1].at("trajectories"));
 }
 
 // The arm as a robot of the world (figs. 3.9/3.10): binn-robot plans in its joint lattice and
