@@ -16,9 +16,12 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- initial peers are tried on the ports of participant ids 0..N-1: a world, robots, tools
-             (128: a world and 64 robots fill 65 ids, docs/multi-robot.md) -->
-        <maxInitialPeersRange>128</maxInitialPeersRange>
+        <!-- initial peers are tried on the ports of participant ids 0..N-1: a world, robots, tools.
+             At most 119: a domain's ports are 250 apart, and participant id N's unicast port is
+             10 + 2N above its domain's base, so 128 reached the next domain's participants
+             (measured: parallel tests on neighbouring domains drove each other's robots).
+             A participant beyond the range still sends to every id below it and is found. -->
+        <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 

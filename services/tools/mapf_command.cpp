@@ -48,7 +48,7 @@ std::string fmt2(double v) {
 
 // The instance as a scenario file: the map, a static target at each goal, k point robots.
 std::string scenario_yaml(const MapfArgs& a, const GridMap& g, const std::vector<ScenRow>& rows, int k, const std::string& name) {
-  const world::MapInfo mi{a.map, g.width, g.height, a.cell};
+  const world::MapInfo mi{a.map, a.map, g.width, g.height, a.cell};
   double longest = 0;
   for (int i = 0; i < k; ++i) longest = std::max(longest, rows[static_cast<std::size_t>(i)].optimal * a.cell);
   std::ostringstream y;

@@ -39,7 +39,16 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     namespace fs = std::filesystem;
     fs::create_directories(out_dir);
     const fs::path copy = fs::path(out_dir) / "scenario.yaml";
-    if (!fs::exists(copy) || !fs::equivalent(sc.file, copy)) fs::copy_file(sc.file, copy, fs::copy_options::overwrite_existing);
+    if (!fs::exists(copy) || !fs::equivalent(sc.file, copy)) {
+      fs::copy_file(sc.file, copy, fs::copy_options::overwrite_existing);
+      // Its map beside it, where the copy's relative `map.file` points (binn render reads it).
+      const auto& w = sc.map ? fs::path(sc.map->written) : fs::path();
+      if (sc.map && w.is_relative() && std::find(w.begin(), w.end(), fs::path("..")) == w.end()) {
+        const fs::path m = fs::path(out_dir) / sc.map->written;
+        fs::create_directories(m.parent_path());
+        if (!fs::exists(m) || !fs::equivalent(sc.map->file, m)) fs::copy_file(sc.map->file, m, fs::copy_options::overwrite_existing);
+      }
+    }
   }
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");

@@ -333,7 +333,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     } catch (const std::exception& e) {
       c.fail(mp["file"], "map.file: " + path.string() + ": " + e.what());
     }
-    s.map = MapInfo{path.string(), g.width, g.height, cell};
+    s.map = MapInfo{path.string(), name, g.width, g.height, cell};
     s.width = (g.width + 1) * cell;
     s.height = (g.height + 1) * cell;
     s.resolution = cell;

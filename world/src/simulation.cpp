@@ -40,6 +40,7 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     goal_.push_back(r.start);
     via_.push_back(std::nullopt);
     anchor_.push_back(r.start);
+    seg_to_.push_back(r.start);
     goal_heading_.push_back(r.start_heading);
     primitive_.push_back({});
   }
@@ -146,30 +147,32 @@ void Simulation::add_arm(const ScenarioRobot& r) {
   goal_.push_back(r.start);
   via_.push_back(std::nullopt);
   anchor_.push_back(r.start);
+  seg_to_.push_back(r.start);
   goal_heading_.push_back(0.0);
   primitive_.push_back({});
 }
 
 void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) {
   const auto& r = sc_.robots[i];
-  if (!is_arm(i) && r.kind != "car" && (p.x != goal_[i].x || p.y != goal_[i].y)) {
+  if (!is_arm(i) && r.kind != "car" && (p.x != seg_to_[i].x || p.y != seg_to_[i].y)) {
     const double tol = 1e-4 * r.cell_size(sc_.resolution);
     const lattice::Vec2 at = position(i);
     auto dist = [&](const lattice::Vec2& q) { return std::hypot(at.x - q.x, at.y - q.y); };
-    if (via_[i]) {  // still on its way to a via: that leg's far end is the via
-      goal_[i] = *via_[i];
-      via_[i].reset();
+    // On the segment anchor -> seg_to: on via its nearer end (a tie: seg_to), then to p. On
+    // the way to a via already, it stays: the body reaches that cell centre first.
+    if (!via_[i]) {
+      const lattice::Vec2 end = dist(seg_to_[i]) <= dist(anchor_[i]) + tol ? seg_to_[i] : anchor_[i];
+      if (dist(end) > tol && (end.x != p.x || end.y != p.y)) via_[i] = end;
+      else if (dist(end) <= tol) anchor_[i] = end;
     }
-    // Between anchor and goal: on via the nearer end (a tie: the goal).
-    const lattice::Vec2 end = dist(goal_[i]) <= dist(anchor_[i]) + tol ? goal_[i] : anchor_[i];
-    if (dist(end) > tol && (end.x != p.x || end.y != p.y)) via_[i] = end;
+    seg_to_[i] = p;
   }
   goal_[i] = p;
   goal_heading_[i] = heading;
 }
 
 void Simulation::hold(std::size_t i) {
-  goal_[i] = anchor_[i] = position(i);
+  goal_[i] = position(i);  // the segment (anchor, seg_to) stays: a later command leaves by one of its ends
   goal_heading_[i] = heading(i);
   via_[i].reset();
 }
@@ -216,7 +219,8 @@ std::vector<Contact> Simulation::step(double dt) {
       anchor_[i] = *via_[i];
       via_[i].reset();
     }
-    if (!via_[i] && std::hypot(goal_[i].x - p.x, goal_[i].y - p.y) < tol) anchor_[i] = goal_[i];
+    if (!via_[i] && goal_[i].x == seg_to_[i].x && goal_[i].y == seg_to_[i].y && std::hypot(goal_[i].x - p.x, goal_[i].y - p.y) < tol)
+      anchor_[i] = goal_[i];
     const lattice::Vec2 to = via_[i] ? *via_[i] : goal_[i];
     const double dx = to.x - p.x, dy = to.y - p.y, d = std::hypot(dx, dy);
     if (r.kind == "car") {

@@ -137,7 +137,8 @@ struct Expectation {
 /// cells, north up, lattice cell k at k·cell, and the outer ring of lattice cells lies on the
 /// world's boundary (blocked).
 struct MapInfo {
-  std::string file;
+  std::string file;         ///< resolved (relative to the scenario file's folder)
+  std::string written;      ///< as the scenario file has it
   int width{0}, height{0};  ///< columns, rows
   double cell{1.0};         ///< m
   lattice::Vec2 centre(int x, int y) const { return {(x + 1) * cell, (height - y) * cell}; }

@@ -70,7 +70,8 @@ class Simulation : public b2ContactListener {
   std::vector<Arm> arms_;
   std::vector<lattice::Vec2> goal_;
   std::vector<std::optional<lattice::Vec2>> via_;  // a cell centre to reach before goal_
-  std::vector<lattice::Vec2> anchor_;              // the last cell centre the body was at
+  std::vector<lattice::Vec2> anchor_;              // the segment the body is on: the cell centre it left ...
+  std::vector<lattice::Vec2> seg_to_;              // ... and the one it was commanded to (not a hold point)
   std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
   std::vector<Contact> pending_;
