@@ -34,12 +34,17 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
+            <!-- A participant is dropped when it has not been heard for 6 s; it announces itself
+                 every second. A robot killed with SIGKILL is noticed by this lease (measured:
+                 its state writer's automatic liveliness goes with its participant). With a 2 s
+                 lease and 0.5 s announcements, 65 participants (a world and 64 robots) on two
+                 cores never finished discovery: under the load leases expired and participants
+                 were dropped and found again (docs/performance.md). -->
             <leaseDuration>
-              <sec>2</sec>
+              <sec>6</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>0</sec>
-              <nanosec>500000000</nanosec>
+              <sec>1</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>

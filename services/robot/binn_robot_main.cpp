@@ -56,7 +56,22 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::optional<m::RobotState> last_state;  // the latest state, written or not
   bool state_written = false;
   const auto& me = sc.robot(id);
-  binn::robot::RobotTopics io(domain, profile);
+  // The poses and states this robot plans from: its own and those of the peers it treats as
+  // moving obstacles. A coordinating robot knows its coordinating peers from their intents, so
+  // it does not read their poses or footprints: their writers filter them out (k, not k²,
+  // samples per tick; docs/performance.md).
+  std::vector<std::string> pose_ids;  // empty: every robot's
+  std::size_t team_size = 0;
+  if (sc.coordinates(me))
+    for (const auto& r : sc.robots) {
+      if (r.id == id || !sc.coordinates(r)) pose_ids.push_back(r.id);
+      if (sc.coordinates(r)) ++team_size;
+    }
+  binn::robot::RobotTopics io(domain, profile, binn::dds::one_of("robot_id", pose_ids),
+                              binn::robot::intent_heartbeat_for(team_size));
+  auto reads_pose_of = [&](const std::string& rid) {
+    return pose_ids.empty() || std::find(pose_ids.begin(), pose_ids.end(), rid) != pose_ids.end();
+  };
   const auto map = io.wait_for_map(g_stop);
   if (!map) return 0;
   const m::WorldMap& wm = *map;
@@ -110,6 +125,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       team.push_back(i);
     }
   std::map<std::string, m::Intent> intents;  // latest intent of every coordinating robot
+  std::map<std::string, std::pair<std::uint64_t, lat::Vec2>> decided;  // each teammate's latest joint decision: tick, cell
   std::set<std::string> silent;              // peers whose intents stopped coming (not waited for)
   std::optional<lat::Cell> commanded;        // the cell this robot last commanded
   std::uint64_t off_goal_since = 0;          // tick since which it has been off its target (priority)
@@ -141,9 +157,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       if (mine(t.id())) my_targets[t.id()] = t;
     refresh_target_cells();
     return my_targets.size() == me.targets.size() && !target_cells.empty();
-  }, 30s);
+  }, start_wait);  // the world announces them every second until the run starts
   if (!have_target) {
-    spdlog::error("robot {}: its target(s) not published within 30 s", id);
+    spdlog::error("robot {}: its target(s) not published within {} s", id, start_wait.count() / 1000);
     return 3;
   }
   m::RobotState hello;
@@ -212,7 +228,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // A slow peer on a loaded host is waited for (lockstep: the world waits for this robot's
     // answer); it counts as silent once the world has moved on without this robot (a newer
     // tick is in: the world's late timeout), or after 10 s.
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    // (The first tick as long as the start may take: the world waits as long for it.)
+    const auto deadline = std::chrono::steady_clock::now() + (k == 0 ? std::max<std::chrono::milliseconds>(start_wait, 10s) : 10s);
     bool all = complete();
     while (!all && std::chrono::steady_clock::now() < deadline && !g_stop && io.clock.get()->get_unread_count() == 0) {
       io.intents.wait(2ms);
@@ -233,20 +250,27 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         a.to = {x.to().x(), x.to().y()};
         for (const auto& c : x.candidates()) a.candidates.push_back({c.x(), c.y()});
         a.priority = x.priority();
-      } else {  // silent: a fixed obstacle where the world has it
+      } else {  // silent: a fixed obstacle on its last known way (it may be going on to it)
         if (!silent.count(r.id)) {
           silent.insert(r.id);
-          spdlog::warn("robot {}: tick {}: no intent from peer {} (latest: {}); keeping clear of it where it stands", id, k,
+          spdlog::warn("robot {}: tick {}: no intent from peer {} (latest: {}); keeping clear of where it is going", id, k,
                        r.id, it == intents.end() ? std::string("none") : "tick " + std::to_string(it->second.tick()));
         }
-        const auto pit = poses.find(r.id);
-        a.at = pit != poses.end() ? lat::Vec2{pit->second.pose().x(), pit->second.pose().y()} : lat::Vec2{r.start.x, r.start.y};
         a.at_rest = false;
-        a.to = a.at;
+        if (it != intents.end()) {
+          a.at = {it->second.at().x(), it->second.at().y()};
+          a.to = {it->second.to().x(), it->second.to().y()};
+          // At rest in its last intent: it went where the joint decision of that tick sent it.
+          if (const auto dit = decided.find(r.id); it->second.at_rest() && dit != decided.end() && dit->second.first == it->second.tick())
+            a.to = dit->second.second;
+        } else {
+          a.at = a.to = lat::Vec2{r.start.x, r.start.y};
+        }
       }
       agents.push_back(std::move(a));
     }
     const auto d = lat::coord::decide(agents, binn::world::Scenario::kCoordinationMargin);
+    for (std::size_t j = 0; j < team.size(); ++j) decided[sc.robots[team[j]].id] = {k, d.next[j]};
     vetoes += d.vetoed;
     if (d.pushed[my_slot]) ++pushed_ticks;
     m::Pose2D q;
@@ -284,6 +308,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       for (const auto& t : io.targets.take())
         if (mine(t.id())) my_targets[t.id()] = t;
       for (const auto& r : sc.robots) {
+        if (!reads_pose_of(r.id)) continue;
         const auto it = poses.find(r.id);
         if (it == poses.end() || it->second.tick() < tick.tick()) return false;
       }

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <variant>
 
@@ -11,20 +12,25 @@ namespace binn::robot {
 
 using namespace std::chrono_literals;
 
-RobotTopics::RobotTopics(int domain, const std::string& profile)
+RobotTopics::RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter,
+                         std::chrono::milliseconds intent_heartbeat)
     : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile),
       map(participant, "binn/world/map"),
       targets(participant, "binn/world/targets"),
       obstacles(participant, "binn/world/obstacles"),
       clock(participant, "binn/clock"),
-      poses(participant, "binn/world/robot_pose"),
-      peers(participant, "binn/robot/state"),
+      poses(participant, "binn/world/robot_pose", false, peer_filter),
+      peers(participant, "binn/robot/state", false, peer_filter),
       summary(participant, "binn/world/summary"),
       command(participant, "binn/robot/command"),
       state(participant, "binn/robot/state"),
       landscape(participant, "binn/robot/landscape"),
       intents(participant, "binn/robot/intent"),
-      intent(participant, "binn/robot/intent") {}
+      intent(participant, "binn/robot/intent", intent_heartbeat) {}
+
+std::chrono::milliseconds intent_heartbeat_for(std::size_t team) {
+  return std::chrono::milliseconds(std::clamp<long>(15 * static_cast<long>(team), 50, 1000));
+}
 
 std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<bool>& stop) {
   while (!stop) {

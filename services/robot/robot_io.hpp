@@ -17,7 +17,11 @@ namespace binn::robot {
 
 /// The readers and writers of one robot, on one participant from the profile (empty: the default).
 struct RobotTopics {
-  RobotTopics(int domain, const std::string& profile);
+  /// peer_filter: which robots' poses and states to read (binn::dds::one_of on robot_id;
+  /// empty: all).
+  /// intent_heartbeat: the intent writer's heartbeat period (intent_heartbeat_for).
+  RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter = {},
+              std::chrono::milliseconds intent_heartbeat = std::chrono::milliseconds(50));
   binn::dds::Participant participant;
   binn::dds::Reader<binn::msg::WorldMap> map;
   binn::dds::Reader<binn::msg::Target> targets;
@@ -44,6 +48,12 @@ struct RobotTopics {
   /// with one log line.
   void take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints);
 };
+
+/// The intent writer's heartbeat period for a team of `team` coordinating robots: 15 ms per
+/// robot, in [50 ms, 1 s]. Every intent waits for its acks until a heartbeat asks for them, and
+/// k writers heartbeat to k readers: a period near the lockstep tick's duration (which grows
+/// with k on a host) asks once per intent. A lost intent waits that long for its repair.
+std::chrono::milliseconds intent_heartbeat_for(std::size_t team);
 
 /// The map's static obstacles; a malformed one is dropped with one log line for robot `id`.
 std::vector<binn::lattice::Obstacle> static_obstacles(const binn::msg::WorldMap& map, const std::string& id);

@@ -28,7 +28,7 @@ TEST(DdsTopics, TableHasEveryTopicOnceWithItsType) {
   std::set<std::string> names;
   for (const auto& t : topics()) EXPECT_TRUE(names.insert(t.name).second) << t.name;
   EXPECT_EQ(names.size(), 11u);
-  EXPECT_EQ(topic("binn/robot/intent").depth, 0) << "keep-all: no robot's intent of a tick replaced before it is taken";
+  EXPECT_EQ(topic("binn/robot/intent").depth, 100) << "no robot's intent of a tick replaced before it is taken";
   EXPECT_EQ(topic("binn/robot/intent").reliability, Reliability::Reliable);
   EXPECT_EQ(std::string(topic("binn/robot/intent").type), "binn::msg::Intent");
   EXPECT_EQ(std::string(topic("binn/world/collisions").type), "binn::msg::CollisionEvent");
@@ -262,6 +262,44 @@ TEST(DdsRoundTrip, KeyedTopicsTakeManyInstances) {
     for (const auto& o : r.take()) ids.insert(o.id());
   }
   EXPECT_EQ(ids.size(), 40u);
+}
+
+// A coordinating robot reads only its own pose (and those of the robots it treats as
+// obstacles): a content-filtered reader on robot_id. Every other sample stays with the writer.
+TEST(DdsRoundTrip, FilteredReaderTakesOnlyTheRobotsItNames) {
+  EXPECT_TRUE(one_of("robot_id", {}).expression.empty()) << "no names: every sample";
+  const Filter two = one_of("robot_id", {"a2", "b 7"});
+  EXPECT_EQ(two.expression, "robot_id = %0 OR robot_id = %1");
+  EXPECT_EQ(two.parameters, (std::vector<std::string>{"'a2'", "'b 7'"}));
+  EXPECT_TRUE(one_of("robot_id", {"it's"}).expression.empty()) << "a quote cannot be a DDS-SQL string: every sample";
+  EXPECT_TRUE(one_of("robot_id", std::vector<std::string>(101, "a")).expression.empty()) << "over 100 parameters";
+
+  Participant world(78);
+  Writer<binn::msg::RobotPose> w(world, "binn/world/robot_pose");
+  Participant robot(78);
+  Reader<binn::msg::RobotPose> mine(robot, "binn/world/robot_pose", false, one_of("robot_id", {"a2", "b 7"}));
+  Reader<binn::msg::RobotPose> all(robot, "binn/world/robot_pose");
+  ASSERT_TRUE(w.wait_for_readers(2, kMatch));
+  for (const char* id : {"a1", "a2", "a3", "b 7", "a20"}) {
+    binn::msg::RobotPose q;
+    q.robot_id(id);
+    q.tick(5);
+    ASSERT_NO_THROW(w.write(q)) << id;
+  }
+  std::multiset<std::string> got_mine, got_all;
+  const auto end = std::chrono::steady_clock::now() + kMatch;
+  while (got_all.size() < 5 && std::chrono::steady_clock::now() < end) {
+    all.wait(100ms);
+    for (const auto& q : all.take()) got_all.insert(q.robot_id());
+  }
+  ASSERT_EQ(got_all.size(), 5u);
+  // Reliable, sent before the last sample the unfiltered reader got: whatever passes is in.
+  ASSERT_TRUE(binn::dds::wait_until([&] {
+    for (const auto& q : mine.take()) got_mine.insert(q.robot_id());
+    return got_mine.size() >= 2;
+  }, kMatch));
+  for (const auto& q : mine.take()) got_mine.insert(q.robot_id());
+  EXPECT_EQ(got_mine, (std::multiset<std::string>{"a2", "b 7"}));
 }
 
 // The writer half of BetweenProcesses, run as a fresh process (exec of this binary), so no

@@ -20,7 +20,10 @@ namespace {
 
 using namespace binn_test;
 
-constexpr double kLeaseSeconds = 2.0;  // binn/robot/state liveliness lease (services/common/src/topics.cpp)
+// binn/robot/state liveliness lease (services/common/src/topics.cpp). A SIGKILLed robot is
+// noticed when its participant's lease expires (6 s, deploy/dds/binn-local.xml: Fast DDS's
+// automatic liveliness goes with the participant; a 10 s lease gave 10.0 s): within 2 leases.
+constexpr double kLeaseSeconds = 4.0;
 
 // `binn echo binn/clock --count N`: returns once N more ticks have been published (a real
 // DDS subscriber; the world is live and not stuck waiting).
@@ -258,3 +261,32 @@ TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
 }
 
 }  // namespace
+
+// The coordination rule under loss: every robot decides from every teammate's intent of the
+// tick (binn/robot/intent: reliable without positive acks, a lost sample asked for again), so
+// a run with 20 % of the DATA messages dropped is the same run as without loss: the same
+// trajectories, success, no collision, no intent given up on.
+TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
+  const fs::path out = fresh_dir("binn-lossy-coordination");
+  const std::string scenario = (fs::path(BINN_SCENARIOS) / "mapf_three_cycle.yaml").string();
+  auto run = [&](const std::string& name, int domain, const char* drop) {
+    if (drop) setenv("BINN_DDS_TEST_DROP_PERCENT", drop, 1);
+    const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", std::to_string(domain), "--out",
+                                       (out / name).string()},
+                                      out / (name + ".log"));
+    unsetenv("BINN_DDS_TEST_DROP_PERCENT");
+    EXPECT_EQ(wait_exit(launch, std::chrono::seconds(240)), 0) << slurp(out / (name + ".log"));
+    std::ifstream f(out / name / "summary.json");
+    EXPECT_TRUE(f.good()) << slurp(out / (name + ".log"));
+    return f.good() ? nlohmann::json::parse(f) : nlohmann::json{};
+  };
+  const auto clean = run("lossless", 94, nullptr);
+  const auto lossy = run("lossy", 95, "20");
+  ASSERT_TRUE(clean.contains("trajectories") && lossy.contains("trajectories"));
+  EXPECT_TRUE(lossy.at("success").get<bool>()) << lossy.dump(1);
+  EXPECT_EQ(lossy.at("collisions").size(), 0u);
+  EXPECT_EQ(lossy.at("late_ticks").get<int>(), 0);
+  EXPECT_EQ(lossy.at("trajectories"), clean.at("trajectories")) << "the same joint decisions, tick by tick";
+  const std::string log = slurp(out / "lossy.log");
+  EXPECT_EQ(log.find("no intent from peer"), std::string::npos) << "no intent was given up on";
+}

@@ -289,12 +289,15 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     clock_w.write(tick);
     std::vector<bool> answered(sc.robots.size(), false);
     int answers = 0;
-    // Lockstep: wait for every live robot (up to the late timeout). Real time: until the next
-    // tick is due on the wall clock; whoever has not answered by then keeps its last command.
+    // Lockstep: wait for every live robot (up to the late timeout; tick 0 as long as the start
+    // may take: the first samples between every pair of 64 robots took over 5 s on two cores,
+    // and a robot late at tick 0 was decided for as a fixed obstacle by its peers). Real time:
+    // until the next tick is due on the wall clock; whoever has not answered keeps its last command.
+    const double patience = k == 0 ? std::max(late_timeout, ready_wait) : late_timeout;
     const auto deadline = real_time > 0 ? run_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                           std::chrono::duration<double>((t + sc.dt) / real_time))
                                         : std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                                 std::chrono::duration<double>(late_timeout));
+                                                                                 std::chrono::duration<double>(patience));
     follow_robots(k, t);
     while (answers < live_count() && std::chrono::steady_clock::now() < deadline && !g_stop) {
       cmd_r.wait(5ms);
@@ -424,14 +427,17 @@ int main(int argc, char** argv) {
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
   std::string scenario, profile, out;
   int domain = 0;
-  double late = 2.0, real_time = 0.0;
+  double late = 0.0, real_time = 0.0;
   app.add_option("scenario", scenario, "scenario file (YAML)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   app.add_option("--out", out,
                  "run folder: scenario.yaml (a copy) and summary.json (trajectories, collisions, the checks of the "
                  "scenario's success criteria and expectations, events)");
-  app.add_option("--late-timeout", late, "lockstep: seconds to wait for a robot's answer to a tick")->capture_default_str();
+  app.add_option("--late-timeout", late,
+                 "lockstep: seconds to wait for a robot's answer to a tick (default: 2 + 0.05 per robot: a tick of many "
+                 "robot processes on few cores takes longer)")
+      ->check(CLI::PositiveNumber);
   double ready_wait = 0;
   app.add_option("--ready-timeout", ready_wait,
                  "seconds to wait for every robot to be discovered and ready before the first tick (default: 30 + 1.5 per robot)")
@@ -441,6 +447,7 @@ int main(int argc, char** argv) {
                  "that has not answered keeps its last command); default: lockstep")
       ->check(CLI::PositiveNumber);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
-    return run(sc, domain, profile, out, late, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * static_cast<double>(sc.robots.size()));
+    const auto n = static_cast<double>(sc.robots.size());
+    return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n);
   });
 }

@@ -72,11 +72,20 @@ void apply(const TopicSpec& s, Q& q) {
 fdds::DataWriterQos writer_qos(const TopicSpec& spec) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply(spec, q);
-  // Eight assertions per lease: a lossy link must lose eight in a row to fake a dead robot.
-  if (spec.liveliness_lease_ms > 0) q.liveliness().announcement_period = ms(spec.liveliness_lease_ms / 8);
+  // Four assertions per lease: a lossy link must lose four in a row to fake a dead robot.
+  // (Every participant sends them to every participant: k² messages each period.)
+  if (spec.liveliness_lease_ms > 0) q.liveliness().announcement_period = ms(spec.liveliness_lease_ms / 4);
   // A lost sample is repaired at the writer's next heartbeat (Fast DDS's default period is
   // 3 s): in lockstep that stalls a tick, so heartbeats every 50 ms (tiny on loopback).
   q.reliable_writer_qos().times.heartbeatPeriod = ms(50);
+  // Topics from every robot to every robot heartbeat less often (states: 250 ms; intents:
+  // binn-robot sets it from the team's size): every heartbeat goes to every reader and is
+  // answered, k² messages a period while a sample waits for its acks, and they were most of
+  // the traffic from k = 32 on (docs/performance.md). A lost sample waits that long for repair.
+  if (spec.heartbeat_ms > 0) q.reliable_writer_qos().times.heartbeatPeriod = ms(spec.heartbeat_ms);
+  // Every reader may filter on this writer's side (the world's pose writer: each coordinating
+  // robot reads its own pose only); Fast DDS's default is 32 readers, then it sends them all.
+  q.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, kMaxInstances, 1);
   return q;
 }
 
@@ -169,6 +178,25 @@ fdds::Topic* Participant::topic(const TopicSpec& spec, fdds::TopicDataType* data
   if (!t) throw DdsError(std::string("topic ") + spec.name + ": creation failed");
   topics_[spec.name] = t;
   return t;
+}
+
+fdds::ContentFilteredTopic* Participant::filtered(fdds::Topic* topic, const std::string& expression,
+                                                  const std::vector<std::string>& parameters) {
+  const std::string name = topic->get_name() + "/filtered/" + std::to_string(filtered_n_++);
+  fdds::ContentFilteredTopic* t = p_->create_contentfilteredtopic(name, topic, expression, parameters);
+  if (!t) throw DdsError("content filter '" + expression + "' on " + topic->get_name() + ": creation failed");
+  return t;
+}
+
+Filter one_of(const std::string& field, const std::vector<std::string>& values) {
+  if (values.empty() || values.size() > 100) return {};
+  Filter f;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i].find('\'') != std::string::npos) return {};
+    f.expression += (i ? " OR " : "") + field + " = %" + std::to_string(i);
+    f.parameters.push_back("'" + values[i] + "'");
+  }
+  return f;
 }
 
 }  // namespace binn::dds

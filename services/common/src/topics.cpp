@@ -10,8 +10,14 @@ namespace {
 using R = Reliability;
 using D = Durability;
 
-// The table of ARCHITECTURE.md. Liveliness lease for robot states: 2 s, so a killed robot is
-// noticed within 4 s (2× the lease).
+// Intents: keep-last 1 lost a robot's intent of a tick now and then (replaced by the next one
+// before a slow reader took it: the robots' decisions diverged). A reader 100 ticks behind is
+// gone; a bounded history keeps a writer from blocking on it until its lease expires.
+constexpr int kIntentDepth = 100;
+
+// The table of ARCHITECTURE.md. Liveliness lease for robot states: 4 s, so a killed robot is
+// noticed within 8 s (2× the lease). (2 s, asserted 8 times per lease, was 16,000 liveliness
+// messages a second among 64 robots on two cores: docs/performance.md.)
 constexpr std::array<TopicSpec, 11> kTopics{{
     {"binn/world/map", "binn::msg::WorldMap", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world", "all"},
     {"binn/world/obstacles", "binn::msg::Obstacle", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robots"},
@@ -19,13 +25,13 @@ constexpr std::array<TopicSpec, 11> kTopics{{
     {"binn/clock", "binn::msg::ClockTick", R::Reliable, D::Volatile, 1, false, 0, 0, "world", "all"},
     {"binn/world/robot_pose", "binn::msg::RobotPose", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robot"},
     {"binn/robot/command", "binn::msg::Command", R::Reliable, D::Volatile, 1, true, 1000, 0, "robot", "world"},
-    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::Volatile, 1, true, 0, 2000, "robot", "peers, tools"},
+    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::Volatile, 1, true, 0, 4000, "robot", "peers, tools", 250},
     {"binn/world/collisions", "binn::msg::CollisionEvent", R::Reliable, D::TransientLocal, 0, false, 0, 0, "world", "all"},
     {"binn/world/summary", "binn::msg::RunSummary", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world",
      "launcher, tools"},
     {"binn/robot/landscape", "binn::msg::LandscapeSlice", R::BestEffort, D::Volatile, 1, true, 0, 0, "robot",
      "viewers"},
-    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, 0, true, 0, 0, "robot", "peers"},
+    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, kIntentDepth, true, 0, 0, "robot", "peers"},
 }};
 
 }  // namespace

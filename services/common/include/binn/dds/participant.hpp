@@ -21,6 +21,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -55,6 +56,10 @@ class Participant {
   fdds::Subscriber* subscriber();
   /// The topic of `spec`, created (with its type registered) on first use.
   fdds::Topic* topic(const TopicSpec& spec, fdds::TopicDataType* type);
+  /// A content-filtered view of `topic` (DDS-SQL `expression` with `parameters`), a new one
+  /// per call. Its readers announce the filter, so binn's writers filter on their side.
+  fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const std::string& expression,
+                                       const std::vector<std::string>& parameters);
 
  private:
   int domain_;
@@ -62,6 +67,7 @@ class Participant {
   fdds::Publisher* pub_{nullptr};
   fdds::Subscriber* sub_{nullptr};
   std::map<std::string, fdds::Topic*> topics_;
+  int filtered_n_{0};
 };
 
 fdds::DataWriterQos writer_qos(const TopicSpec& spec);
@@ -93,8 +99,12 @@ inline DdsError creation_failed(const char* what, const TopicSpec& spec, const P
 template <class T>
 class Writer {
  public:
-  Writer(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
-    w_ = p.publisher()->create_datawriter(typed_topic<T>(p, spec_), writer_qos(spec_));
+  /// heartbeat: reliable writers' heartbeat period, in place of the topic's (0: the topic's).
+  Writer(Participant& p, std::string_view topic_name, std::chrono::milliseconds heartbeat = std::chrono::milliseconds(0))
+      : p_(p), spec_(topic(topic_name)) {
+    auto qos = writer_qos(spec_);
+    if (heartbeat.count() > 0) qos.reliable_writer_qos().times.heartbeatPeriod = Duration(static_cast<double>(heartbeat.count()) / 1000.0);
+    w_ = p.publisher()->create_datawriter(typed_topic<T>(p, spec_), qos);
     if (!w_) throw creation_failed("DataWriter", spec_, p);
   }
   ~Writer() { p_.publisher()->delete_datawriter(w_); }
@@ -162,19 +172,36 @@ class LivelinessQueue : public fdds::DataReaderListener {
   std::vector<LivelinessChange> events_;
 };
 
+/// Which samples a reader takes: a DDS-SQL expression over the type's fields with its
+/// parameters (%0, %1, ...); an empty expression takes every sample.
+struct Filter {
+  std::string expression;
+  std::vector<std::string> parameters;
+};
+
+/// A filter that passes the samples whose string `field` is one of `values` (none: every
+/// sample). DDS-SQL string parameters are quoted, so a value holding a quote cannot be
+/// expressed: then, and for more values than DDS-SQL's 100 parameters, every sample passes.
+Filter one_of(const std::string& field, const std::vector<std::string>& values);
+
 template <class T>
 class Reader {
  public:
   /// watch_liveliness: queue the writers' liveliness changes (liveliness_changes()).
-  Reader(Participant& p, std::string_view topic_name, bool watch_liveliness = false) : p_(p), spec_(topic(topic_name)) {
+  Reader(Participant& p, std::string_view topic_name, bool watch_liveliness = false, const Filter& filter = {})
+      : p_(p), spec_(topic(topic_name)) {
     if (watch_liveliness) liveliness_ = std::make_unique<LivelinessQueue>();
-    r_ = p.subscriber()->create_datareader(typed_topic<T>(p, spec_), reader_qos(spec_), liveliness_.get(),
+    fdds::TopicDescription* description = typed_topic<T>(p, spec_);
+    if (!filter.expression.empty())
+      description = cft_ = p.filtered(static_cast<fdds::Topic*>(description), filter.expression, filter.parameters);
+    r_ = p.subscriber()->create_datareader(description, reader_qos(spec_), liveliness_.get(),
                                            liveliness_ ? fdds::StatusMask::liveliness_changed() : fdds::StatusMask::none());
     if (!r_) throw creation_failed("DataReader", spec_, p);
   }
   ~Reader() {
     if (liveliness_) r_->set_listener(nullptr);
     p_.subscriber()->delete_datareader(r_);
+    if (cft_) p_.get()->delete_contentfilteredtopic(cft_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -221,6 +248,7 @@ class Reader {
   Participant& p_;
   const TopicSpec& spec_;
   std::unique_ptr<LivelinessQueue> liveliness_;
+  fdds::ContentFilteredTopic* cft_{nullptr};
   fdds::DataReader* r_{nullptr};
 };
 

@@ -22,6 +22,7 @@ struct TopicSpec {
   int liveliness_lease_ms;  ///< 0 = automatic default
   const char* from;      ///< publisher
   const char* to;        ///< subscribers
+  int heartbeat_ms = 0;  ///< reliable writers' heartbeat period while a sample is unacknowledged; 0 = 50 ms
 };
 
 /// Every binn topic.
