@@ -20,8 +20,10 @@
              At most 119: a domain's ports are 250 apart, and participant id N's unicast port is
              10 + 2N above its domain's base, so 128 reached the next domain's participants
              (measured: parallel tests on neighbouring domains drove each other's robots).
-             A participant beyond the range still sends to every id below it and is found. -->
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+             A participant beyond the range still sends to every id below it and is found, but
+             two beyond it never find each other: with 64 (ids 0-63) a world, 64 robots and the
+             launcher's participant left two robots of a k = 64 run unmatched, so 100. -->
+        <maxInitialPeersRange>100</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -34,17 +36,18 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <!-- A participant is dropped when it has not been heard for 6 s; it announces itself
-                 every second. A robot killed with SIGKILL is noticed by this lease (measured:
-                 its state writer's automatic liveliness goes with its participant). With a 2 s
-                 lease and 0.5 s announcements, 65 participants (a world and 64 robots) on two
-                 cores never finished discovery: under the load leases expired and participants
-                 were dropped and found again (docs/performance.md). -->
+            <!-- A participant is dropped when it has not been heard for 2 s; it announces itself
+                 every 0.5 s. A robot killed with SIGKILL is noticed by this lease (measured: its
+                 state writer's automatic liveliness goes with its participant). binn-world and
+                 binn-robot raise it to 2 s + 0.125 s per robot of their run (binn::dds::lease_for):
+                 with 2 s, 65 participants (a world and 64 robots) on two cores never finished
+                 discovery (docs/performance.md). -->
             <leaseDuration>
-              <sec>6</sec>
+              <sec>2</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>

@@ -63,7 +63,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   std::atomic<bool>& stop = binn::world::stop_requested();
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
-  RobotTopics io(domain, profile);
+  RobotTopics io(domain, profile, {}, std::chrono::milliseconds(50), binn::dds::lease_for(sc.robots.size()));
   const auto map = io.wait_for_map(stop);
   if (!map) return 0;
   const std::vector<lat::Obstacle> statics = static_obstacles(*map, id);

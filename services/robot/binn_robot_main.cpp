@@ -68,7 +68,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       if (sc.coordinates(r)) ++team_size;
     }
   binn::robot::RobotTopics io(domain, profile, binn::dds::one_of("robot_id", pose_ids),
-                              binn::robot::intent_heartbeat_for(team_size));
+                              binn::robot::intent_heartbeat_for(team_size), binn::dds::lease_for(sc.robots.size()));
   auto reads_pose_of = [&](const std::string& rid) {
     return pose_ids.empty() || std::find(pose_ids.begin(), pose_ids.end(), rid) != pose_ids.end();
   };
@@ -177,6 +177,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     if (const auto it = poses.find(id); it != poses.end()) hello.pose(it->second.pose());
     hello.next(hello.pose());
     io.state.write(hello);
+    // Until the world's pose of it arrives, it is where it said hello from (a command without
+    // a pose went out as (0, 0): the world drove 26 robots of a k = 64 run at the origin
+    // through the walls, when their own pose of tick 0 came late).
+    pose = hello.pose();
   }
   // One step of the coordination rule at tick k from cell `cur`: publish this robot's intent;
   // in transit it goes on to the cell it commanded; at rest it waits for every coordinating
@@ -324,7 +328,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       }
       return true;
     };
-    io.wait_for_tick(inputs_of_tick, g_stop, id, tick.tick());
+    io.wait_for_tick(inputs_of_tick, g_stop, id, tick.tick(), tick.tick() == 0 ? std::max<std::chrono::milliseconds>(start_wait, 2s) : 2s);
     refresh_target_cells();
     // Dynamic obstacles into the C-space (a malformed shape: dropped, one line, the last
     // stands); one that is not present (a scenario event removed it, or not yet added) out.

@@ -13,8 +13,8 @@ namespace binn::robot {
 using namespace std::chrono_literals;
 
 RobotTopics::RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter,
-                         std::chrono::milliseconds intent_heartbeat)
-    : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile),
+                         std::chrono::milliseconds intent_heartbeat, double lease)
+    : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "binn.local", lease),
       map(participant, "binn/world/map"),
       targets(participant, "binn/world/targets"),
       obstacles(participant, "binn/world/obstacles"),
@@ -42,9 +42,9 @@ std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<b
 }
 
 bool RobotTopics::wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop,
-                                const std::string& id, std::uint64_t tick) {
+                                const std::string& id, std::uint64_t tick, std::chrono::milliseconds patience) {
   // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
-  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  const auto deadline = std::chrono::steady_clock::now() + patience;
   bool done = complete();
   while (!done && std::chrono::steady_clock::now() < deadline && !stop) {
     poses.wait(2ms);

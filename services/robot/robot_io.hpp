@@ -20,8 +20,9 @@ struct RobotTopics {
   /// peer_filter: which robots' poses and states to read (binn::dds::one_of on robot_id;
   /// empty: all).
   /// intent_heartbeat: the intent writer's heartbeat period (intent_heartbeat_for).
+  /// lease: the participant lease at least (binn::dds::lease_for the run's robots; 0: the profile's).
   RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter = {},
-              std::chrono::milliseconds intent_heartbeat = std::chrono::milliseconds(50));
+              std::chrono::milliseconds intent_heartbeat = std::chrono::milliseconds(50), double lease = 0.0);
   binn::dds::Participant participant;
   binn::dds::Reader<binn::msg::WorldMap> map;
   binn::dds::Reader<binn::msg::Target> targets;
@@ -40,10 +41,10 @@ struct RobotTopics {
   /// was requested first.
   std::optional<binn::msg::WorldMap> wait_for_map(const std::atomic<bool>& stop);
   /// Lockstep: polls `complete` (which takes what has arrived and says whether every input of
-  /// the tick is in), woken by each pose, for up to 2 s; logs one line for robot `id` if the
-  /// tick stayed incomplete. @returns whether it completed.
+  /// the tick is in), woken by each pose, for up to `patience`; logs one line for robot `id` if
+  /// the tick stayed incomplete. @returns whether it completed.
   bool wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop, const std::string& id,
-                     std::uint64_t tick);
+                     std::uint64_t tick, std::chrono::milliseconds patience = std::chrono::milliseconds(2000));
   /// Peers' footprints from their states (not robot `id`'s own); a malformed one is dropped
   /// with one log line.
   void take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints);

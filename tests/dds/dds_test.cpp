@@ -67,6 +67,26 @@ TEST(DdsProfile, DefaultProfileIsConfinedToThisHost) {
     EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l), "127.0.0.1");
 }
 
+// A run of many robots raises its participants' lease (2 s + 0.125 s per robot), announced
+// every quarter of it; a shorter one than the profile's 2 s leaves the profile's.
+TEST(DdsProfile, LeaseGrowsWithTheRunsRobotsNeverBelowTheProfiles) {
+  EXPECT_DOUBLE_EQ(lease_for(2), 2.25);
+  EXPECT_DOUBLE_EQ(lease_for(64), 10.0);
+  auto lease = [](const Participant& p) {
+    fdds::DomainParticipantQos q;
+    EXPECT_EQ(p.get()->get_qos(q), RETCODE_OK_);
+    const auto& d = q.wire_protocol().builtin.discovery_config;
+    return std::make_pair(d.leaseDuration.seconds + 1e-9 * d.leaseDuration.nanosec,
+                          d.leaseDuration_announcementperiod.seconds + 1e-9 * d.leaseDuration_announcementperiod.nanosec);
+  };
+  const Participant big(80, default_profile_file(), "binn.local", lease_for(64));
+  EXPECT_NEAR(lease(big).first, 10.0, 1e-6);
+  EXPECT_NEAR(lease(big).second, 2.5, 1e-6);
+  const Participant small(80, default_profile_file(), "binn.local", 1.0);
+  EXPECT_NEAR(lease(small).first, 2.0, 1e-6) << "the profile's lease";
+  EXPECT_NEAR(lease(small).second, 0.5, 1e-6);
+}
+
 TEST(DdsProfile, ClearErrorsForBadProfilesDomainsAndTypes) {
   auto message = [](auto&& f) {
     try {

@@ -21,8 +21,8 @@ namespace {
 using namespace binn_test;
 
 // binn/robot/state liveliness lease (services/common/src/topics.cpp). A SIGKILLed robot is
-// noticed when its participant's lease expires (6 s, deploy/dds/binn-local.xml: Fast DDS's
-// automatic liveliness goes with the participant; a 10 s lease gave 10.0 s): within 2 leases.
+// noticed when its participant's lease expires (2 s + 0.125 s per robot, binn::dds::lease_for:
+// Fast DDS's automatic liveliness goes with the participant; a 10 s lease gave 10.0 s).
 constexpr double kLeaseSeconds = 4.0;
 
 // `binn echo binn/clock --count N`: returns once N more ticks have been published (a real

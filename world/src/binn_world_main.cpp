@@ -50,7 +50,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       }
     }
   }
-  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile);
+  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "binn.local",
+                           binn::dds::lease_for(sc.robots.size()));
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
   binn::dds::Writer<m::Obstacle> obst_w(p, "binn/world/obstacles");

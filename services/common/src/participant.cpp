@@ -95,7 +95,28 @@ fdds::DataReaderQos reader_qos(const TopicSpec& spec) {
   return q;
 }
 
-Participant::Participant(int domain, const std::string& profile_file, const std::string& profile) : domain_(domain) {
+namespace {
+
+// The participant QoS of `profile`, its lease raised to `lease_at_least` seconds (announced
+// every quarter of it) where shorter.
+fdds::DomainParticipantQos profile_qos(const std::string& profile, const std::string& profile_file, double lease_at_least) {
+  fdds::DomainParticipantQos qos;
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile, qos) != RETCODE_OK_)
+    throw DdsError("profile '" + profile + "' from " + profile_file + ": not found");
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  if (lease_at_least > 0 && static_cast<double>(d.leaseDuration.seconds) + 1e-9 * static_cast<double>(d.leaseDuration.nanosec) < lease_at_least) {
+    d.leaseDuration = Duration(lease_at_least);
+    d.leaseDuration_announcementperiod = Duration(lease_at_least / 4);
+  }
+  return qos;
+}
+
+}  // namespace
+
+double lease_for(std::size_t robots) { return 2.0 + 0.125 * static_cast<double>(robots); }
+
+Participant::Participant(int domain, const std::string& profile_file, const std::string& profile, double lease_at_least)
+    : domain_(domain) {
   if (domain < 0 || domain > 232) throw DdsError("domain id " + std::to_string(domain) + ": must be in [0, 232]");
   // The types' TypeObjects are registered locally (content filters, local introspection) but
   // not sent with discovery: Fast DDS 2.9 crashes building a remote TypeObject that holds a
@@ -113,9 +134,7 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
     const long pct = std::strtol(drop, &end, 10);
     if (*end != '\0' || pct < 0 || pct > 100)
       throw DdsError(std::string("BINN_DDS_TEST_DROP_PERCENT='") + drop + "': expected an integer percentage in [0, 100]");
-    fdds::DomainParticipantQos qos;
-    if (factory->get_participant_qos_from_profile(profile, qos) != RETCODE_OK_)
-      throw DdsError("profile '" + profile + "' from " + profile_file + ": not found");
+    fdds::DomainParticipantQos qos = profile_qos(profile, profile_file, lease_at_least);
     auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
     lossy->interfaceWhiteList.push_back("127.0.0.1");
     lossy->maxInitialPeersRange = 64;
@@ -137,6 +156,8 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
       peers.push_back(loc);
     }
     p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+  } else if (lease_at_least > 0) {
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), profile_qos(profile, profile_file, lease_at_least));
   } else {
     p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile);
   }

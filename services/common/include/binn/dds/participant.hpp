@@ -44,8 +44,10 @@ class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates a participant on `domain` with the
   /// participant profile `profile`. @throws DdsError.
+  /// lease_at_least: a participant lease of at least that many seconds (announced every
+  /// quarter of it) where the profile's is shorter; 0: the profile's (lease_for).
   explicit Participant(int domain, const std::string& profile_file = default_profile_file(),
-                       const std::string& profile = "binn.local");
+                       const std::string& profile = "binn.local", double lease_at_least = 0.0);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -69,6 +71,12 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
   int filtered_n_{0};
 };
+
+/// The participant lease of a world or robot in a run of `robots` robots: 2 s + 0.125 s per
+/// robot. The profile's 2 s lets a killed robot be noticed fast in small runs; 65 participants
+/// on two cores never finished discovery with it (leases expired under the load, participants
+/// were dropped and found again), and 10 s at 64 robots did (docs/performance.md).
+double lease_for(std::size_t robots);
 
 fdds::DataWriterQos writer_qos(const TopicSpec& spec);
 fdds::DataReaderQos reader_qos(const TopicSpec& spec);
