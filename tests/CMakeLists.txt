@@ -9,6 +9,8 @@ add_executable(binn_unit_tests
   unit/network_test.cpp
   unit/planner_test.cpp
   unit/movingai_test.cpp
+  unit/occupancy_map_test.cpp
+  unit/simulation_test.cpp
   unit/cspace_test.cpp
   unit/holonomic_test.cpp
   unit/car_test.cpp
@@ -43,9 +45,10 @@ endforeach()
 
 # The scenario library: every shipped scenario through `binn launch` (separate processes over
 # DDS, lockstep), asserting its own success criteria and expectations (the thesis' claim for
-# it). Domains 110 and up, one per file.
+# it). Test domain numbers 50 and up, one per file (tests/test_domain.cmake: the run's domain is
+# BINN_TEST_DOMAIN_BASE from the environment + the number; the C++ tests have 1..49).
 file(GLOB BINN_SCENARIO_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/scenarios/*.yaml)
-set(binn_scenario_domain 110)
+set(binn_scenario_domain 50)
 foreach(scenario ${BINN_SCENARIO_FILES})
   get_filename_component(name ${scenario} NAME_WE)
   add_test(NAME scenario.${name}
@@ -79,8 +82,9 @@ math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 # `binn mapf`: every robot on its goal at once, no collision of any kind. Larger k: the bench.
 foreach(map random-32-32-10 random-32-32-20 room-32-32-4 maze-32-32-2)
   add_test(NAME mapf.${map}.k16
-           COMMAND $<TARGET_FILE:binn> mapf ${BINN_DATA_DIR}/${map}.map ${BINN_DATA_DIR}/${map}-random-1.scen --agents 16
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/${map} --domain ${binn_scenario_domain})
+           COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DMAP=${BINN_DATA_DIR}/${map}.map
+                   -DSCEN=${BINN_DATA_DIR}/${map}-random-1.scen -DAGENTS=16 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/${map}
+                   -DDOMAIN=${binn_scenario_domain} -P ${CMAKE_CURRENT_SOURCE_DIR}/mapf_check.cmake)
   set_tests_properties(mapf.${map}.k16 PROPERTIES LABELS "dds;mapf" TIMEOUT 900 RUN_SERIAL TRUE)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
@@ -93,6 +97,10 @@ add_test(NAME mapf.room-32-32-4.k8.reproducible
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/reproducible -P ${CMAKE_CURRENT_SOURCE_DIR}/mapf_reproducible.cmake)
 set_tests_properties(mapf.room-32-32-4.k8.reproducible PROPERTIES LABELS "dds;mapf" TIMEOUT 600 RUN_SERIAL TRUE)
 math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+# Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow.
+if(binn_scenario_domain GREATER 116)
+  message(FATAL_ERROR "tests/CMakeLists.txt: ${binn_scenario_domain} test domain numbers needed, 115 available (tests/test_domain.cmake)")
+endif()
 
 # The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
 add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
@@ -117,14 +125,14 @@ gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 
 # The services as separate processes, started by `binn launch`.
 add_executable(binn_launch_tests dds/launch_test.cpp)
 target_link_libraries(binn_launch_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
+                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
 gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;launch" TIMEOUT 180)
 
-# Kill -9 of a robot: the world reports it and it rejoins (domain 93); the launcher with a
-# crashed child (domain 96); 30 % packet loss (91); rogue samples (90). Each runs alone
+# Kill -9 of a robot: the world reports it and it rejoins (test domain 33); the launcher with a
+# crashed child (36); 30 % packet loss (31); rogue samples (30); coordination under 20 % loss (40, 41). Each runs alone
 # (RUN_SERIAL): two count zombie shared-memory segments, one times liveliness loss.
 # (DISCOVERY_TIMEOUT goes before PROPERTIES: after it, it would end the property list.)
 add_executable(binn_robustness_tests dds/robustness_test.cpp)

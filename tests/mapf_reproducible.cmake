@@ -1,6 +1,7 @@
 # `binn mapf MAP SCEN --agents 8` twice: both succeed (every robot on its goal, no collision,
 # no late tick), each robot logged that it coordinated with its seven peers, and the two runs'
 # trajectories are identical.
+include(${CMAKE_CURRENT_LIST_DIR}/test_domain.cmake)
 set(inst room-32-32-4-random-1-k8)
 foreach(i 0 1)
   file(REMOVE_RECURSE ${OUT}/${i})

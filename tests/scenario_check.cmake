@@ -2,7 +2,8 @@
 # one process per robot over DDS, lockstep). Fails unless the launch succeeded, the summary
 # lists the scenario's checks (its success criteria and the thesis claim in its `expect`) and
 # every one passed, a scenario with an `expect` list has checks beyond the collision count, and
-# the run's pictures were drawn.
+# the run's pictures were drawn. DOMAIN: the test's number (tests/test_domain.cmake).
+include(${CMAKE_CURRENT_LIST_DIR}/test_domain.cmake)
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${BINN} launch ${SCENARIO} --domain ${DOMAIN} --out ${OUT}
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)

@@ -92,9 +92,15 @@ void clean_shared_memory() {
   else std::printf("binn launch: cleaned the shared-memory segments of the processes that were killed\n");
 }
 
+// How a child ended, for the log: "exit N" or "signal N (NAME)".
+std::string how_it_ended(int st) {
+  if (WIFSIGNALED(st)) return "signal " + std::to_string(WTERMSIG(st)) + " (" + strsignal(WTERMSIG(st)) + ")";
+  return "exit " + std::to_string(WEXITSTATUS(st));
+}
+
 }  // namespace
 
-int launch_scenario(const LaunchOptions& a) {
+LaunchResult launch_scenario(const LaunchOptions& a) {
   const auto sc = world::load_scenario(a.scenario);  // bad input: exit 2, nothing started
   std::vector<std::string> common{"--domain", std::to_string(a.domain)};
   if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
@@ -109,6 +115,17 @@ int launch_scenario(const LaunchOptions& a) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::vector<pid_t> robots;
+  std::vector<std::string> robot_of;  // robot_of[i]: the id of robots[i]
+  const auto started = std::filesystem::file_time_type::clock::now();
+  // The world writes summary.json before it publishes the summary, so a process that ends after
+  // the file of this run exists ended after the run's end (when there is a run folder).
+  const std::filesystem::path summary_file = a.out.empty() ? std::filesystem::path() : std::filesystem::path(a.out) / "summary.json";
+  auto run_has_ended = [&] {
+    std::error_code ec;
+    return !summary_file.empty() && std::filesystem::exists(summary_file, ec) &&
+           std::filesystem::last_write_time(summary_file, ec) >= started && !ec;
+  };
+  LaunchResult result;
   for (const auto& r : sc.robots) {
     std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
@@ -116,17 +133,34 @@ int launch_scenario(const LaunchOptions& a) {
     if (!a.out.empty() && a.snapshot_every > 0)
       argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
     robots.push_back(spawn(argv, a.log));
+    robot_of.push_back(r.id);
   }
   pid_t world = spawn(w, a.log);
   int code = 1;
   bool signalled = false;
-  // A child that ended: noted (signalled?), and taken off the robots still running.
+  // A child that ended: noted (signalled?), and taken off the robots still running. A robot
+  // that fails after the run's end (Fast DDS 2.9.1 can abort in its own participant teardown
+  // when many participants leave at once, docs/multi-robot.md) is reported, and the run's
+  // verdict stands; `failed_robot` names one that failed before.
+  std::string failed_robot;
   auto reap = [&](int& st) {
     const pid_t done = waitpid(-1, &st, WNOHANG);
     if (done <= 0) return done;
     if (WIFSIGNALED(st)) signalled = true;
-    for (pid_t& r : robots)
-      if (r == done) r = -1;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i] != done) continue;
+      robots[i] = -1;
+      if (WIFEXITED(st) && WEXITSTATUS(st) == 0) break;
+      if (world < 0 || run_has_ended()) {
+        spdlog::warn("launch: robot '{}' ended with {} after the run's end; the run's verdict stands",
+                     robot_of[i], how_it_ended(st));
+        result.failed_after_end.push_back(robot_of[i]);
+      } else if (failed_robot.empty()) {
+        failed_robot = robot_of[i];
+        spdlog::error("launch: robot '{}' failed ({}) before the run's end; stopping the run", robot_of[i], how_it_ended(st));
+      }
+      break;
+    }
     return done;
   };
   while (true) {
@@ -137,15 +171,11 @@ int launch_scenario(const LaunchOptions& a) {
       world = -1;
       break;
     }
-    if (done > 0) {
-      // A robot ends by itself (status 0) once the world has published its summary; any other
-      // end before the world's is a crash, and the run stops.
-      if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
-        spdlog::error("launch: a robot process failed ({}); stopping the run",
-                      WIFSIGNALED(st) ? "signal " + std::to_string(WTERMSIG(st)) : "exit " + std::to_string(WEXITSTATUS(st)));
-        code = 1;
-        break;
-      }
+    // A robot ends by itself (status 0) once the world has published its summary; any other
+    // end before the run's end is a crash, and the run stops.
+    if (!failed_robot.empty()) {
+      code = 1;
+      break;
     }
     if (g_interrupted) {
       spdlog::warn("launch: interrupted; stopping every process");
@@ -180,8 +210,12 @@ int launch_scenario(const LaunchOptions& a) {
       }
     }
   }
+  if (!result.failed_after_end.empty())
+    std::printf("binn launch: %zu robot process(es) failed after the run's end (see the log above); the verdict is the world's\n",
+                result.failed_after_end.size());
   std::printf("binn launch: %s\n", code == 0 ? "success" : "FAILED");
-  return code;
+  result.code = code;
+  return result;
 }
 
 void add_launch_command(CLI::App& app, int* exit_code) {
@@ -211,7 +245,7 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->callback([args, exit_code]() {
     try {
-      *exit_code = launch_scenario(*args);
+      *exit_code = launch_scenario(*args).code;
     } catch (const world::ScenarioError& e) {
       spdlog::error("launch: {}", e.what());
       *exit_code = 2;

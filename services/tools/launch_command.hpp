@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 #include <CLI/CLI.hpp>
 
 namespace binn::tools {
@@ -15,10 +16,18 @@ struct LaunchOptions {
   bool pictures{true};      ///< draw the run folder's pictures at the end
 };
 
+/// How a launched run ended.
+struct LaunchResult {
+  int code{1};  ///< the world's exit code (0: the scenario succeeded); 1 also when a robot failed before the end; 130 interrupted
+  /// Robots that ended with a failure or a signal after the run's end (only known with a run
+  /// folder: after the world wrote summary.json). They do not change the verdict.
+  std::vector<std::string> failed_after_end;
+};
+
 /// Starts binn-world and one binn-robot per robot, waits for the run's end and stops what is
-/// left. @returns the world's exit code (0: the scenario succeeded), 130 when interrupted.
+/// left. A robot that fails before the run's end stops the run (code 1).
 /// @throws world::ScenarioError for a bad scenario (nothing started).
-int launch_scenario(const LaunchOptions& a);
+LaunchResult launch_scenario(const LaunchOptions& a);
 
 /// `binn launch SCENARIO [--domain N] [--profile FILE] [--out DIR]`: binn-world and one
 /// binn-robot per robot as separate processes; exit code 0 only when the scenario succeeded.

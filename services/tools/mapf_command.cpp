@@ -48,7 +48,7 @@ std::string fmt2(double v) {
 
 // The instance as a scenario file: the map, a static target at each goal, k point robots.
 std::string scenario_yaml(const MapfArgs& a, const GridMap& g, const std::vector<ScenRow>& rows, int k, const std::string& name) {
-  const world::MapInfo mi{a.map, a.map, g.width, g.height, a.cell};
+  const world::MapInfo mi{a.map, a.map, g.width, g.height, a.cell, false, {0.0, 0.0}, "", "", 0};
   double longest = 0;
   for (int i = 0; i < k; ++i) longest = std::max(longest, rows[static_cast<std::size_t>(i)].optimal * a.cell);
   std::ostringstream y;
@@ -141,9 +141,11 @@ int run(const MapfArgs& a) {
     lo.pictures = false;
     std::printf("binn mapf: %s: %d agents, world + %d robot processes (log: %s)\n", name.c_str(), k, k, lo.log.c_str());
     std::fflush(stdout);
-    const int code = launch_scenario(lo);
+    const LaunchResult launched = launch_scenario(lo);
+    const int code = launched.code;
     if (code == 130) return 130;
-    json r{{"instance", name}, {"map", a.map}, {"scen", a.scen}, {"first_row", a.first_row}, {"agents", k}, {"exit", code}};
+    json r{{"instance", name}, {"map", a.map}, {"scen", a.scen}, {"first_row", a.first_row}, {"agents", k}, {"exit", code},
+           {"robots_failed_after_end", launched.failed_after_end}};
     const fs::path sum = fs::path(dir) / "summary.json";
     if (!fs::exists(sum)) {
       r["error"] = "no summary.json (see " + lo.log + ")";
@@ -184,6 +186,9 @@ int run(const MapfArgs& a) {
     std::printf("%-34s %6d %5d/%-3d %5d %6d %8.1fs %10s %10s %9s %8.0f%s\n", name.c_str(), k, reached, k, rr, rw, makespan,
                 fmt2(r["makespan_over_longest_optimal"].get<double>()).c_str(), fmt2(r["length_over_optimal"].get<double>()).c_str(),
                 fmt2(r["simulated_over_wall"].get<double>()).c_str(), mib, ok ? "" : "  FAILED");
+    if (!launched.failed_after_end.empty())
+      std::printf("%-34s %6s   %zu robot process(es) failed after the run's end (log: %s)\n", "", "",
+                  launched.failed_after_end.size(), lo.log.c_str());
     std::fflush(stdout);
   }
   const std::string out_json = (fs::path(a.out) / (stem + ".json")).string();

@@ -1,5 +1,6 @@
 // binn::dds on this host: the topic table, the confined default profile, and a round trip of
-// every binn type between two participants. Each test has its own domain id (ctest -j2).
+// every binn type between two participants. Each test has its own domain id (ctest -j2):
+// BINN_TEST_DOMAIN_BASE + 11..21 (test_domain.hpp).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +18,10 @@
 
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "test_domain.hpp"
+
+using binn_test::domain_arg;
+using binn_test::test_domain;
 
 namespace binn::dds {
 namespace {
@@ -48,7 +53,7 @@ TEST(DdsTopics, TableHasEveryTopicOnceWithItsType) {
 // The default profile keeps every packet on this host: no builtin transports, UDP only on
 // the 127.0.0.1 interface, discovery and user traffic by unicast to 127.0.0.1.
 TEST(DdsProfile, DefaultProfileIsConfinedToThisHost) {
-  Participant p(71);
+  Participant p(test_domain(11));
   fdds::DomainParticipantQos q;
   ASSERT_EQ(p.get()->get_qos(q), RETCODE_OK_);
   EXPECT_FALSE(q.transport().use_builtin_transports);
@@ -79,10 +84,10 @@ TEST(DdsProfile, LeaseGrowsWithTheRunsRobotsNeverBelowTheProfiles) {
     return std::make_pair(d.leaseDuration.seconds + 1e-9 * d.leaseDuration.nanosec,
                           d.leaseDuration_announcementperiod.seconds + 1e-9 * d.leaseDuration_announcementperiod.nanosec);
   };
-  const Participant big(80, default_profile_file(), "binn.local", lease_for(64));
+  const Participant big(test_domain(20), default_profile_file(), "binn.local", lease_for(64));
   EXPECT_NEAR(lease(big).first, 10.0, 1e-6);
   EXPECT_NEAR(lease(big).second, 2.5, 1e-6);
-  const Participant small(80, default_profile_file(), "binn.local", 1.0);
+  const Participant small(test_domain(20), default_profile_file(), "binn.local", 1.0);
   EXPECT_NEAR(lease(small).first, 2.0, 1e-6) << "the profile's lease";
   EXPECT_NEAR(lease(small).second, 0.5, 1e-6);
 }
@@ -96,12 +101,12 @@ TEST(DdsProfile, ClearErrorsForBadProfilesDomainsAndTypes) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([] { Participant p(72, "/nonexistent/binn.xml"); }).find("/nonexistent/binn.xml: not found"),
+  EXPECT_NE(message([] { Participant p(test_domain(12), "/nonexistent/binn.xml"); }).find("/nonexistent/binn.xml: not found"),
             std::string::npos);
-  EXPECT_NE(message([] { Participant p(72, default_profile_file(), "no.such.profile"); }).find("'no.such.profile'"),
+  EXPECT_NE(message([] { Participant p(test_domain(12), default_profile_file(), "no.such.profile"); }).find("'no.such.profile'"),
             std::string::npos);
   EXPECT_NE(message([] { Participant p(400); }).find("domain id 400"), std::string::npos);
-  Participant p(72);
+  Participant p(test_domain(12));
   EXPECT_NE(message([&] { Writer<binn::msg::ClockTick> w(p, "binn/robot/state"); })
                 .find("binn/robot/state carries binn::msg::RobotState, not binn::msg::ClockTick"),
             std::string::npos);
@@ -121,7 +126,7 @@ T round_trip(Participant& a, Participant& b, const char* name, const T& sample) 
 }
 
 TEST(DdsRoundTrip, EveryTypeArrivesIntact) {
-  Participant a(73), b(73);
+  Participant a(test_domain(13)), b(test_domain(13));
   binn::msg::Shape2 square;
   square.kind(binn::msg::SHAPE_POLYGON);
   for (auto [x, y] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}) {
@@ -246,12 +251,12 @@ TEST(DdsRoundTrip, EveryTypeArrivesIntact) {
 
 // Transient-local topics reach a late joiner: the map written before the reader existed.
 TEST(DdsRoundTrip, LateJoinerGetsTheMap) {
-  Participant world(74);
+  Participant world(test_domain(14));
   Writer<binn::msg::WorldMap> w(world, "binn/world/map");
   binn::msg::WorldMap m;
   m.scenario("late");
   w.write(m);
-  Participant robot(74);
+  Participant robot(test_domain(14));
   Reader<binn::msg::WorldMap> r(robot, "binn/world/map");
   ASSERT_TRUE(r.wait(kMatch));
   const auto got = r.take();
@@ -262,9 +267,9 @@ TEST(DdsRoundTrip, LateJoinerGetsTheMap) {
 // Keyed topics hold an instance per robot or obstacle: Fast DDS's default limit (10 per writer
 // and reader) rejected the 11th obstacle's write. 40 instances, all delivered.
 TEST(DdsRoundTrip, KeyedTopicsTakeManyInstances) {
-  Participant world(77);
+  Participant world(test_domain(17));
   Writer<binn::msg::Obstacle> w(world, "binn/world/obstacles");
-  Participant robot(77);
+  Participant robot(test_domain(17));
   Reader<binn::msg::Obstacle> r(robot, "binn/world/obstacles");
   ASSERT_TRUE(w.wait_for_readers(1, std::chrono::seconds(10)));
   for (int i = 0; i < 40; ++i) {
@@ -294,9 +299,9 @@ TEST(DdsRoundTrip, FilteredReaderTakesOnlyTheRobotsItNames) {
   EXPECT_TRUE(one_of("robot_id", {"it's"}).expression.empty()) << "a quote cannot be a DDS-SQL string: every sample";
   EXPECT_TRUE(one_of("robot_id", std::vector<std::string>(101, "a")).expression.empty()) << "over 100 parameters";
 
-  Participant world(78);
+  Participant world(test_domain(18));
   Writer<binn::msg::RobotPose> w(world, "binn/world/robot_pose");
-  Participant robot(78);
+  Participant robot(test_domain(18));
   Reader<binn::msg::RobotPose> mine(robot, "binn/world/robot_pose", false, one_of("robot_id", {"a2", "b 7"}));
   Reader<binn::msg::RobotPose> all(robot, "binn/world/robot_pose");
   ASSERT_TRUE(w.wait_for_readers(2, kMatch));
@@ -326,7 +331,7 @@ TEST(DdsRoundTrip, FilteredReaderTakesOnlyTheRobotsItNames) {
 // DDS state is inherited through fork. Skipped unless BINN_DDS_CHILD is set.
 TEST(DdsChild, ClockWriter) {
   if (!std::getenv("BINN_DDS_CHILD")) GTEST_SKIP() << "run by DdsRoundTrip.BetweenProcesses";
-  Participant p(75);
+  Participant p(test_domain(15));
   Writer<binn::msg::ClockTick> w(p, "binn/clock");
   ASSERT_TRUE(w.wait_for_readers(1, kMatch));
   binn::msg::ClockTick t;
@@ -344,7 +349,7 @@ TEST(DdsRoundTrip, BetweenProcesses) {
     execl("/proc/self/exe", "binn_dds_tests", "--gtest_filter=DdsChild.ClockWriter", static_cast<char*>(nullptr));
     _exit(127);
   }
-  Participant p(75);
+  Participant p(test_domain(15));
   Reader<binn::msg::ClockTick> r(p, "binn/clock");
   // The child is a fresh process that must start, discover and write: more than a match.
   ASSERT_TRUE(r.wait(std::chrono::seconds(30)));
@@ -395,7 +400,7 @@ TEST(DdsProfile, DiscoveryServerProfileOnLoopback) {
 TEST(DdsProfile, MultiHostProfileInAnIsolatedNetwork) {
   const std::string file = std::string(BINN_DDS_DIR) + "/binn-multihost.xml";
   if (std::getenv("BINN_DDS_NETNS")) {
-    Participant a(76, file, "binn.multihost"), b(76, file, "binn.multihost");
+    Participant a(test_domain(16), file, "binn.multihost"), b(test_domain(16), file, "binn.multihost");
     binn::msg::ClockTick t;
     t.tick(7);
     EXPECT_EQ(round_trip(a, b, "binn/clock", t).tick(), 7u);
@@ -458,11 +463,11 @@ namespace {
 
 // `binn echo` as a user runs it: a separate process printing JSON lines of what this test writes.
 TEST(DdsEcho, PrintsSamplesOfAnyTopicAsJsonLines) {
-  const std::string cmd = std::string(BINN_EXE) + " echo binn/robot/state --count 2 --timeout 20 --domain 79 2>/dev/null";  // stdout: JSON only
+  const std::string cmd = std::string(BINN_EXE) + " echo binn/robot/state --count 2 --timeout 20 --domain " + domain_arg(19) + " 2>/dev/null";  // stdout: JSON only
   FILE* out = popen(cmd.c_str(), "r");
   ASSERT_NE(out, nullptr);
   {
-    Participant p(79);
+    Participant p(test_domain(19));
     Writer<binn::msg::RobotState> w(p, "binn/robot/state");
     ASSERT_TRUE(w.wait_for_readers(1, kMatch));
     for (const char* id : {"r1", "r2"}) {

@@ -1,4 +1,5 @@
-// `binn launch` end to end over DDS; every test on its own domain id (84, 86-88, 92, 94-99).
+// `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 24-29,
+// 32, 34-39).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 
 TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   const auto out = fresh_dir("binn-launch-swap");
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 94 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(34) + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("every robot reached its target without collision"), std::string::npos) << r.out;
   std::ifstream f(out / "summary.json");
@@ -39,7 +40,46 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   EXPECT_GT(closest, 0.5) << "two 0.25 m discs";
   EXPECT_GT(a.back()[1].get<double>(), 4.0);
   EXPECT_LT(b.back()[1].get<double>(), 2.0);
-  EXPECT_FALSE(services_left(94)) << "the launcher left a service running";
+  EXPECT_FALSE(services_left(test_domain(34))) << "the launcher left a service running";
+}
+
+// A robot that fails after the run's end (Fast DDS 2.9.1 can abort in its own teardown when
+// many participants leave at once, while the world still waits for its last acknowledgements)
+// leaves the run's verdict as the world gave it; the launcher names it. The robot here is the
+// real binn-robot, then SIGABRT once it has ended by itself; the world is the real binn-world,
+// whose process stays until the launcher has reaped both robots (so the order is the one of
+// the real case, not a race).
+TEST(Launch, RobotFailingAfterTheEndLeavesTheVerdict) {
+  const auto out = fresh_dir("binn-launch-abort-after-end");
+  const fs::path robot = out / "robot-then-abort.sh", world = out / "world-until-robots-reaped.sh";
+  std::ofstream(robot) << "#!/bin/sh\nulimit -c 0\n'" << BINN_ROBOT_EXE << "' \"$@\" || exit $?\n"
+                       << "echo $$ > \"" << out.string() << "/robot-$$.pid\"\nkill -ABRT $$\n";
+  std::ofstream(world) << "#!/bin/sh\n'" << BINN_WORLD_EXE << "' \"$@\"\nrc=$?\n"
+                       << "for i in $(seq 600); do\n"
+                       << "  left=0; n=0\n"
+                       << "  for f in '" << out.string() << "'/robot-*.pid; do [ -f \"$f\" ] || continue; n=$((n+1));"
+                       << " [ -e /proc/$(cat \"$f\") ] && left=1; done\n"
+                       << "  [ $n -eq 2 ] && [ $left -eq 0 ] && exit $rc\n  sleep 0.1\ndone\nexit 99\n";
+  fs::permissions(robot, fs::perms::owner_all);
+  fs::permissions(world, fs::perms::owner_all);
+  ::setenv("BINN_ROBOT_EXE", robot.c_str(), 1);
+  ::setenv("BINN_WORLD_EXE", world.c_str(), 1);
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(25) + " --out " + (out / "run").string());
+  ::unsetenv("BINN_WORLD_EXE");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("robot 'r1' ended with signal 6 (Aborted) after the run's end"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("robot 'r2' ended with signal 6 (Aborted) after the run's end"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 robot process(es) failed after the run's end"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("binn launch: success"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "run" / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "run" / "summary.json.part"));
+  // A robot failing at its start is a crash before the end: the run fails and says who.
+  std::ofstream(robot) << "#!/bin/sh\nulimit -c 0\nkill -ABRT $$\n";
+  const Result c = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(25) + " --out " + (out / "crash").string());
+  ::unsetenv("BINN_ROBOT_EXE");
+  EXPECT_EQ(c.code, 1) << c.out;
+  EXPECT_NE(c.out.find("failed (signal 6 (Aborted)) before the run's end; stopping the run"), std::string::npos) << c.out;
+  EXPECT_FALSE(services_left(test_domain(25))) << "the launcher left a service running";
 }
 
 // Lockstep: two runs of one scenario are the same run (trajectories equal to the last bit),
@@ -48,7 +88,7 @@ TEST(Launch, LockstepRunsAreReproducible) {
   nlohmann::json runs[3];
   for (int i = 0; i < 3; ++i) {
     const auto out = fresh_dir("binn-launch-det" + std::to_string(i));
-    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 97 --out " + out.string() +
+    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(37) + " --out " + out.string() +
                          (i == 2 ? " --robot-threads 2" : ""));
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find(i == 2 ? "robot r1: 25x17 lattice, model shunting, 2 threads" : "robot r1: 25x17 lattice, model shunting, 1 thread,"),
@@ -71,7 +111,7 @@ TEST(Launch, ArmTracksItsPlanByJointTorquesReproducibly) {
   fs::path out;
   for (int i = 0; i < 2; ++i) {
     out = fresh_dir("binn-launch-arm" + std::to_string(i));
-    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/fig3_9_arm_sudden_obstacle.yaml --domain 84 --out " + out.string());
+    const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/fig3_9_arm_sudden_obstacle.yaml --domain " + domain_arg(24) + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.out;
     runs[i] = read_json(out / "summary.json");
   }
@@ -106,7 +146,7 @@ TEST(Launch, ArmTracksItsPlanByJointTorquesReproducibly) {
   ASSERT_GT(n, 500);
   EXPECT_LT(std::sqrt(sq / n), 0.06);
   EXPECT_GT(tau / n, 0.5) << "N m per tick on average";
-  EXPECT_FALSE(services_left(84));
+  EXPECT_FALSE(services_left(test_domain(24)));
 }
 
 // Thesis fig. 4.6: four holonomic robots (x, y, θ lattices), five processes over DDS, each
@@ -115,7 +155,7 @@ TEST(Launch, ArmTracksItsPlanByJointTorquesReproducibly) {
 TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
   const auto out = fresh_dir("binn-launch-fig4_6");
   const Result r =
-      run("launch " + std::string(BINN_SCENARIOS) + "/fig4_6_four_robots.yaml --domain 99 --out " + out.string());
+      run("launch " + std::string(BINN_SCENARIOS) + "/fig4_6_four_robots.yaml --domain " + domain_arg(39) + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = read_json(out / "summary.json");
   EXPECT_TRUE(j.at("success").get<bool>());
@@ -145,7 +185,7 @@ TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
       EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".png"))) << name;
     }
   EXPECT_NE(r.out.find("binn launch: pictures: " + (out / "trajectories.png").string()), std::string::npos) << r.out;
-  EXPECT_FALSE(services_left(99));
+  EXPECT_FALSE(services_left(test_domain(39)));
 }
 
 // Real-time mode: the world paces the ticks on the wall clock (here 4x), so a run can never
@@ -153,7 +193,7 @@ TEST(Launch, Fig4_6_FourHolonomicRobotsCrossWithoutCollision) {
 TEST(Launch, RealTimeModePacesTicksOnTheWallClock) {
   const auto out = fresh_dir("binn-launch-realtime");
   const Result r =
-      run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 98 --real-time 4 --out " + out.string());
+      run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(38) + " --real-time 4 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("real-time mode, 4x the wall clock"), std::string::npos) << r.out;
   const auto j = read_json(out / "summary.json");
@@ -162,17 +202,17 @@ TEST(Launch, RealTimeModePacesTicksOnTheWallClock) {
   const double sim = j.at("time").get<double>(), wall = j.at("wall_s").get<double>();
   EXPECT_GE(wall, 0.99 * sim / 4) << "ticks came no faster than the clock allows";
   EXPECT_GT(sim, 3.0) << "the robots needed a few seconds to swap";
-  EXPECT_FALSE(services_left(98));
+  EXPECT_FALSE(services_left(test_domain(38)));
 }
 
 // Landscape slices (best effort, every 10 ticks by default): a viewer subscribed during a run
 // gets each robot's activity plane, sized like its lattice, highest at its target's cell.
 TEST(Launch, RobotsPublishTheirLandscapeSlices) {
-  const std::string echo = std::string(BINN_EXE) + " echo binn/robot/landscape --domain 92 --count 4 --timeout 60 2>/dev/null";
+  const std::string echo = std::string(BINN_EXE) + " echo binn/robot/landscape --domain " + domain_arg(32) + " --count 4 --timeout 60 2>/dev/null";
   FILE* viewer = popen(echo.c_str(), "r");
   ASSERT_NE(viewer, nullptr);
   // At twice the wall clock (~3 s) the viewer has time to discover the robots on a loaded machine.
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 92 --real-time 2");
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(32) + " --real-time 2");
   ASSERT_EQ(r.code, 0) << r.out;
   std::vector<nlohmann::json> slices;
   char buf[1 << 16];
@@ -205,7 +245,7 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
 // body in Box2D): the robot swerves off its straight line around it and arrives, no collision.
 TEST(Launch, RobotSwervesAroundAMovingObstacle) {
   const auto out = fresh_dir("binn-launch-mover");
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain 88 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_obstacle.yaml --domain " + domain_arg(28) + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = read_json(out / "summary.json");
   EXPECT_EQ(j.at("collisions").size(), 0u);
@@ -226,7 +266,7 @@ TEST(Launch, RobotSwervesAroundAMovingObstacle) {
 // A target on a route (binn/world/targets every tick): the robot catches it where it has gone.
 TEST(Launch, RobotCatchesATargetOnARoute) {
   const auto out = fresh_dir("binn-launch-runner");
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain 87 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/moving_target.yaml --domain " + domain_arg(27) + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = read_json(out / "summary.json");
   const auto& last = j.at("trajectories").at("r1").back();
@@ -241,7 +281,7 @@ TEST(Launch, RobotCatchesATargetOnARoute) {
 // minimum turning radius (1.9 m).
 TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
   const auto out = fresh_dir("binn-launch-car");
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain 86 --out " + out.string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/car_park.yaml --domain " + domain_arg(26) + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = read_json(out / "summary.json");
   EXPECT_EQ(j.at("collisions").size(), 0u);
@@ -266,10 +306,10 @@ TEST(Launch, CarReachesItsBayOnPrimitiveMotionOnly) {
 // sees each robot's first state, its states at multiples of 10, its changes, and its last.
 TEST(Launch, RobotStatesOnChangeEveryTenTicksAndAtTheEnd) {
   const auto out = fresh_dir("binn-launch-states");
-  const pid_t viewer = spawn_logged({BINN_EXE, "echo", "binn/robot/state", "--domain", "89"}, out / "states.jsonl");
+  const pid_t viewer = spawn_logged({BINN_EXE, "echo", "binn/robot/state", "--domain", domain_arg(29)}, out / "states.jsonl");
   ASSERT_GT(viewer, 0);
   ASSERT_GE(wait_for_log(out / "states.jsonl", "listening on", std::chrono::seconds(30)), 0.0);
-  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 89 --out " + (out / "run").string());
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(29) + " --out " + (out / "run").string());
   ASSERT_EQ(r.code, 0) << r.out;
   kill(viewer, SIGTERM);
   EXPECT_EQ(wait_exit(viewer, std::chrono::seconds(10)), 0);
@@ -293,7 +333,7 @@ TEST(Launch, RobotStatesOnChangeEveryTenTicksAndAtTheEnd) {
     }
     EXPECT_EQ(v.back().first, ticks - 1) << id << ": the last tick's state";
   }
-  EXPECT_FALSE(services_left(89));
+  EXPECT_FALSE(services_left(test_domain(29)));
 }
 
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
@@ -301,18 +341,18 @@ TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {
   std::ofstream(file) << "name: bad\nworld: {width: 6, height: 4, resolution: 0.25}\n"
                          "targets:\n  - {id: g, at: [1, 1]}\n"
                          "robots:\n  - {id: r1, start: [1, 1], target: g, speed: 1, colour: red}\n";
-  const Result r = run("launch " + file.string() + " --domain 95");
+  const Result r = run("launch " + file.string() + " --domain " + domain_arg(35));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(file.string() + ":6:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("unknown key 'colour'"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("world + "), std::string::npos) << "nothing may start";
-  EXPECT_FALSE(services_left(95));
+  EXPECT_FALSE(services_left(test_domain(35)));
   // A thread count out of range: the option named, exit 2, nothing started.
-  const Result t = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain 95 --robot-threads 0");
+  const Result t = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(35) + " --robot-threads 0");
   EXPECT_EQ(t.code, 2) << t.out;
   EXPECT_NE(t.out.find("--robot-threads: Value 0 not in range 1 to 64"), std::string::npos) << t.out;
   EXPECT_EQ(t.out.find("world + "), std::string::npos) << "nothing may start";
-  EXPECT_FALSE(services_left(95));
+  EXPECT_FALSE(services_left(test_domain(35)));
 }
 
 }  // namespace

@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "test_domain.hpp"
+
 extern char** environ;
 
 namespace binn_test {

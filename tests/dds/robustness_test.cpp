@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (domains 93, 96):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40, 41; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -34,7 +34,7 @@ int ticks_pass(int domain, int n) {
 }
 
 TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
-  const int domain = 93;
+  const int domain = test_domain(33);
   const std::string d = std::to_string(domain);
   const fs::path out = fresh_dir("binn-robustness");
   // swap.yaml with room for a restart: in lockstep the world runs as fast as its live robots
@@ -105,13 +105,13 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   const std::string scenario = std::string(BINN_SCENARIOS) + "/swap.yaml";
   // At half the wall clock the swap lasts ~10 s: a lockstep run can end (< 1 s) before the
   // echo below has discovered the world on a loaded machine, and then there is nothing to kill.
-  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain 96 --real-time 0.5 2>&1";
+  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain " + domain_arg(36) + " --real-time 0.5 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   // Once the run is under way (a tick line from the world or a robot's first plan), kill r2.
-  const std::string kill_r2 = "pkill -KILL -f 'binn-robot .*--id r2 --domain 96( |$)'";
+  const std::string kill_r2 = "pkill -KILL -f 'binn-robot .*--id r2 --domain " + domain_arg(36) + "( |$)'";
   const std::string mid = std::string(BINN_EXE) +
-                          " echo binn/world/robot_pose --domain 96 --count 5 --timeout 60 > /dev/null 2>&1";
+                          " echo binn/world/robot_pose --domain " + domain_arg(36) + " --count 5 --timeout 60 > /dev/null 2>&1";
   ASSERT_EQ(std::system(mid.c_str()), 0);
   ASSERT_EQ(std::system(kill_r2.c_str()), 0);
   std::string out;
@@ -119,9 +119,9 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   while (std::fgets(buf, sizeof buf, p)) out += buf;
   const int st = pclose(p);
   EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 1) << out;
-  EXPECT_NE(out.find("a robot process failed (signal 9)"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot 'r2' failed (signal 9 (Killed)) before the run's end; stopping the run"), std::string::npos) << out;
   EXPECT_NE(out.find("cleaned the shared-memory segments"), std::string::npos) << out;
-  EXPECT_FALSE(services_left(96)) << out;
+  EXPECT_FALSE(services_left(test_domain(36))) << out;
   std::string clean;
   FILE* c = popen("fastdds shm clean 2>&1", "r");
   while (std::fgets(buf, sizeof buf, c)) clean += buf;
@@ -137,7 +137,7 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
 // over the same lossy links still gets every collision event the world recorded and each
 // robot's final state (reliable QoS repairs the losses).
 TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollision) {
-  const int domain = 91;
+  const int domain = test_domain(31);
   const std::string d = std::to_string(domain);
   const fs::path out = fresh_dir("binn-lossy");
   // Four blind robots cross a 6 m room to the opposite corners: they pile up in the middle.
@@ -207,7 +207,7 @@ TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollisi
 // shape. Each is dropped with one log line naming it; nothing crashes and the run succeeds.
 TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
   namespace m = binn::msg;
-  const int domain = 90;
+  const int domain = test_domain(30);
   const std::string d = std::to_string(domain);
   const fs::path out = fresh_dir("binn-rogue");
   std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
@@ -280,8 +280,8 @@ TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
     EXPECT_TRUE(f.good()) << slurp(out / (name + ".log"));
     return f.good() ? nlohmann::json::parse(f) : nlohmann::json{};
   };
-  const auto clean = run("lossless", 94, nullptr);
-  const auto lossy = run("lossy", 95, "20");
+  const auto clean = run("lossless", test_domain(40), nullptr);
+  const auto lossy = run("lossy", test_domain(41), "20");
   ASSERT_TRUE(clean.contains("trajectories") && lossy.contains("trajectories"));
   EXPECT_TRUE(lossy.at("success").get<bool>()) << lossy.dump(1);
   EXPECT_EQ(lossy.at("collisions").size(), 0u);

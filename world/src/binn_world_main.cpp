@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -47,11 +48,25 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         const fs::path m = fs::path(out_dir) / sc.map->written;
         fs::create_directories(m.parent_path());
         if (!fs::exists(m) || !fs::equivalent(sc.map->file, m)) fs::copy_file(sc.map->file, m, fs::copy_options::overwrite_existing);
+        // A Nav2 map's image beside its YAML, where the YAML's relative `image` points.
+        const fs::path iw(sc.map->image_written);
+        if (sc.map->occupancy && iw.is_relative() && std::find(iw.begin(), iw.end(), fs::path("..")) == iw.end()) {
+          const fs::path im = m.parent_path() / iw;
+          fs::create_directories(im.parent_path());
+          if (!fs::exists(im) || !fs::equivalent(sc.map->image, im)) fs::copy_file(sc.map->image, im, fs::copy_options::overwrite_existing);
+        }
       }
     }
   }
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "binn.local",
                            binn::dds::lease_for(sc.robots.size()));
+  if (sc.map && sc.map->occupancy)
+    spdlog::info("world: map {}: {}x{} cells of {} m; a point of the map's frame is this world's point + ({}, {}) m",
+                 sc.map->written, sc.map->width, sc.map->height, sc.map->cell, sc.map->frame_offset.x, sc.map->frame_offset.y);
+  if (sc.map && sc.map->unknown_grey_read_as_free > 0)
+    spdlog::warn("world: map {}: {} pixel(s) of map_saver's unknown grey (205) read as free, as Nav2 reads them with its "
+                 "free_thresh above 0.196; set free_thresh: 0.196 in the map's YAML to keep unexplored space blocked",
+                 sc.map->written, sc.map->unknown_grey_read_as_free);
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
   binn::dds::Writer<m::Obstacle> obst_w(p, "binn/world/obstacles");
@@ -89,6 +104,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   // Which state writer speaks for which robot (the latest hello wins: a restarted robot).
   std::vector<std::optional<binn::dds::WriterKey>> writer_of(sc.robots.size());
   std::vector<bool> alive(sc.robots.size(), true);
+  std::vector<int> refused(sc.robots.size(), 0);  // commands that were not one lattice step
   spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
   binn::world::Simulation sim(sc);
   std::vector<bool> reached(sc.robots.size(), false);
@@ -317,8 +333,22 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         if (c.tick() != k || answered[it->second] || !alive[it->second]) continue;
         answered[it->second] = true;
         ++answers;
-        if (sim.is_arm(it->second)) sim.torque(it->second, tq[0], tq[1]);
-        else sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
+        if (sim.is_arm(it->second)) {
+          sim.torque(it->second, tq[0], tq[1]);
+        } else if (!sim.one_step(it->second, {c.next().x(), c.next().y()})) {
+          // Not one lattice step from where its body is: a planner's fault (or a stranger's
+          // sample); executing it would drive the body straight through whatever lies between.
+          // The body holds, the command is counted, and the run fails.
+          if (refused[it->second]++ < 3) {
+            const auto at = sim.position(it->second);
+            spdlog::error("world: tick {}: refused a command of '{}' to ({:.3f}, {:.3f}): not a neighbouring cell of its body's at "
+                          "({:.3f}, {:.3f}); it holds",
+                          k, c.robot_id(), c.next().x(), c.next().y(), at.x, at.y);
+          }
+          sim.hold(it->second);
+        } else {
+          sim.command(it->second, {c.next().x(), c.next().y()}, c.next().theta());
+        }
       }
     }
     if (answers >= live_count())
@@ -362,9 +392,17 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   record.caught = caught;
   record.clearance = least_clearance;
   const auto verdict = binn::world::judge(sc, record);
-  const bool success = verdict.success;
+  const int refused_total = std::accumulate(refused.begin(), refused.end(), 0);
+  const bool success = verdict.success && refused_total == 0;
   nlohmann::json checks = nlohmann::json::array();
   std::string failed;
+  nlohmann::json refused_by = nlohmann::json::object();
+  for (std::size_t i = 0; i < sc.robots.size(); ++i)
+    if (refused[i] > 0) refused_by[sc.robots[i].id] = refused[i];
+  if (refused_total > 0) {
+    failed = std::to_string(refused_total) + " command(s) refused: not one lattice step (" + refused_by.dump() + ")";
+    spdlog::warn("world: {}", failed);
+  }
   for (const auto& c : verdict.checks) {
     checks.push_back({{"check", c.what}, {"passed", c.passed}, {"measured", c.detail}});
     if (c.passed) spdlog::info("world: check passed: {} ({})", c.what, c.detail);
@@ -384,13 +422,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   s.detail(success ? (done == n && collisions.empty() ? std::string("every robot reached its target without collision")
                                                       : tally + "; every check passed")
                    : tally + "; failed: " + failed);
-  sum_w.write(s);
-  spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
-                     {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()}};
+                     {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()},
+                     {"refused_commands", refused_by}};
     j["round_trip_ms"] = {{"median", binn::world::percentile(round_trip_ms, 50)},
                           {"p99", binn::world::percentile(round_trip_ms, 99)},
                           {"max", binn::world::percentile(round_trip_ms, 100)},
@@ -410,8 +447,14 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     j["checks"] = checks;
     j["events"] = events_fired;
     j["catches"] = catches;
-    std::ofstream(out_dir + "/summary.json") << j.dump(2) << "\n";
+    // Written whole (a temporary file, renamed) before the summary is published: a launcher
+    // that finds this run's summary.json knows the run has ended.
+    const std::filesystem::path file = std::filesystem::path(out_dir) / "summary.json", part = file.string() + ".part";
+    std::ofstream(part) << j.dump(2) << "\n";
+    std::filesystem::rename(part, file);
   }
+  sum_w.write(s);
+  spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
   // Every collision event and the summary reach the readers before this writer goes away
   // (reliable: lost packets are repaired; bounded, so a dead reader cannot hold the world).
   // (Shorter when stopped by a signal: the launcher that sent it waits 5 s before SIGKILL.)

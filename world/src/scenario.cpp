@@ -12,6 +12,7 @@
 
 #include "binn/lattice/error.hpp"
 #include "binn/world/movingai.hpp"
+#include "binn/world/occupancy_map.hpp"
 
 namespace binn::world {
 namespace {
@@ -313,27 +314,50 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   }
   std::vector<ScenarioObstacle> map_cells;  // a map's blocked cells, as static rectangles
   if (root["map"]) {
-    // map: {file: F.map, cell: metres}: a MovingAI grid; it sets the world (docs/scenario-format.md).
+    // map: {file: F.map | F.yaml, cell: metres}: a MovingAI grid or a Nav2 occupancy map (YAML +
+    // PGM image); it sets the world (docs/scenario-format.md).
     const auto mp = root["map"];
     if (root["world"]) c.fail(root["world"], "world: not with 'map' (the map sets the world's size and resolution)");
     c.keys(mp, "map", {"file", "cell"});
     const auto name = c.text(c.required(mp, "file", "map"), "map.file");
-    const double cell = mp["cell"] ? c.number(mp["cell"], "map.cell (m)", 0.01, 10) : 1.0;
     const auto path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
                                                                 : std::filesystem::path(file).parent_path() / name;
+    const auto ext = path.extension().string();
+    const bool occupancy = ext == ".yaml" || ext == ".yml";
+    // A MovingAI map: 1 m per cell unless `cell` says; a Nav2 map: its own resolution, or a
+    // whole multiple of it.
+    const double cell_asked = mp["cell"] ? c.number(mp["cell"], "map.cell (m)", 0.01, 10) : (occupancy ? 0.0 : 1.0);
     GridMap g;
+    double cell = cell_asked;
+    lattice::Vec2 offset{0.0, 0.0};
+    std::string image, image_written;
+    int grey_free = 0;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
       c.fail(mp["file"], "map.file: " + path.string() + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file") +
-                             "; expected a MovingAI .map file");
+                             "; expected a MovingAI .map file or a Nav2 map .yaml");
     try {
-      g = load_map(path.string());
+      if (occupancy) {
+        const OccupancyMap om = load_occupancy_map(path.string(), cell_asked);
+        g = om.grid;
+        cell = om.cell;
+        offset = {om.origin_x - 0.5 * cell, om.origin_y - 0.5 * cell};
+        image = om.image;
+        image_written = om.image_written;
+        grey_free = om.unknown_grey_read_as_free;
+        if (cell < 0.01 || cell > 10)
+          c.fail(mp["file"], "map.file: " + path.string() + ": a cell of " + Ctx::fmt(cell) + " m; expected [0.01, 10] (set map.cell)");
+      } else {
+        g = load_map(path.string());
+      }
     } catch (const InputError& e) {
       c.fail(mp["file"], std::string("map.file: ") + e.what());
+    } catch (const ScenarioError&) {
+      throw;
     } catch (const std::exception& e) {
       c.fail(mp["file"], "map.file: " + path.string() + ": " + e.what());
     }
-    s.map = MapInfo{path.string(), name, g.width, g.height, cell};
+    s.map = MapInfo{path.string(), name, g.width, g.height, cell, occupancy, offset, image, image_written, grey_free};
     s.width = (g.width + 1) * cell;
     s.height = (g.height + 1) * cell;
     s.resolution = cell;

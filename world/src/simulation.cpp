@@ -171,6 +171,21 @@ void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) 
   goal_heading_[i] = heading;
 }
 
+bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
+  const auto& r = sc_.robots[i];
+  if (is_arm(i) || r.kind == "car") return true;
+  const double cell = r.cell_size(sc_.resolution);
+  // Lattice nodes lie at whole multiples of the cell. p must be one, and among the 8
+  // neighbours of (or equal to) the node nearest an end e of the segment (a start may lie
+  // between nodes: its robot plans from the nearest).
+  const double px = p.x / cell, py = p.y / cell;
+  if (std::abs(px - std::round(px)) > 1e-4 || std::abs(py - std::round(py)) > 1e-4) return false;
+  auto neighbour = [&](const lattice::Vec2& e) {
+    return std::abs(std::round(px) - std::round(e.x / cell)) <= 1.0 && std::abs(std::round(py) - std::round(e.y / cell)) <= 1.0;
+  };
+  return neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]));
+}
+
 void Simulation::hold(std::size_t i) {
   goal_[i] = position(i);  // the segment (anchor, seg_to) stays: a later command leaves by one of its ends
   goal_heading_[i] = heading(i);

@@ -141,6 +141,12 @@ struct MapInfo {
   std::string written;      ///< as the scenario file has it
   int width{0}, height{0};  ///< columns, rows
   double cell{1.0};         ///< m
+  /// A Nav2 occupancy map (YAML + image; else a MovingAI .map): a point of the map's own frame
+  /// is the world's point + frame_offset (its origin's corner put half a cell outside the ring).
+  bool occupancy{false};
+  lattice::Vec2 frame_offset{0.0, 0.0};
+  std::string image, image_written;  ///< a Nav2 map's image: resolved, and as its YAML has it
+  int unknown_grey_read_as_free{0};  ///< OccupancyMap::unknown_grey_read_as_free
   lattice::Vec2 centre(int x, int y) const { return {(x + 1) * cell, (height - y) * cell}; }
 };
 

@@ -35,6 +35,11 @@ class Simulation : public b2ContactListener {
   /// nearer end of the segment it is on (a tie: the end it was heading to — the cell its robot
   /// planned from, binn-robot's rule), then on to p.
   void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0);
+  /// Whether a command to p is one lattice step for robot i (a point or holonomic robot): p is
+  /// a lattice node (a whole multiple of the cell) among the 8 neighbours of, or equal to, the
+  /// node nearest an end of the segment its body is on (the ends it can leave by; a start may
+  /// lie between nodes). Cars and arms: always (their motions are checked elsewhere).
+  bool one_step(std::size_t i, const lattice::Vec2& p) const;
   /// Robot i holds where its body stands (its robot was lost).
   void hold(std::size_t i);
   /// Arm robot i: its joint torques (N·m), applied by the joints' motors until the next command.
