@@ -9,6 +9,6 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/deploy/build.sh" >/dev/null
 mkdir -p "$root/out"
 "$root/build/services/tools/binn" launch "$root/world/scenarios/fig4_6_four_robots.yaml" \
-  --domain "${BINN_DOMAIN:-0}" --out "$root/out/fig4_6"
+  --domain "${BINN_DOMAIN:-0}" --out "$root/out/fig4_6" --force
 "$root/build/services/tools/binn" plan "$root/bench/data/movingai/Boston_2_256.map" \
   --start 254,4 --goal 74,247 --png "$root/out/plan.png"

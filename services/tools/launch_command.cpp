@@ -1,7 +1,9 @@
 #include "launch_command.hpp"
 
 #include <signal.h>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <fcntl.h>
 #include <cerrno>
@@ -11,7 +13,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -33,9 +37,15 @@ std::string exe(const char* env, const char* built) {
 }
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a Ctrl-C reaches the launcher, which stops the children
+    // The children die with the launcher, even when it is killed with SIGKILL and cannot stop
+    // them: the kernel sends them SIGTERM (they end as on Ctrl-C). A launcher gone before
+    // this line: the child is an orphan already and ends.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(1);
     if (!log.empty()) {
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
       if (fd < 0) {
@@ -98,17 +108,66 @@ std::string how_it_ended(int st) {
   return "exit " + std::to_string(WEXITSTATUS(st));
 }
 
+// runs/NAME-YYYYmmdd-HHMMSS (local time), with -2, -3, ... if that exists already.
+std::string default_run_folder(const std::string& name) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  const std::string base = "runs/" + name + "-" + stamp;
+  std::string dir = base;
+  for (int n = 2; std::filesystem::exists(dir); ++n) dir = base + "-" + std::to_string(n);
+  return dir;
+}
+
 }  // namespace
 
-LaunchResult launch_scenario(const LaunchOptions& a) {
-  const auto sc = world::load_scenario(a.scenario);  // bad input: exit 2, nothing started
+void prepare_run_folder(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(dir);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) throw RunFolderError("--out " + dir + ": a file, not a folder");
+  fs::create_directories(p, ec);
+  if (ec) throw RunFolderError("--out " + dir + ": cannot create the folder: " + ec.message());
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(p, ec)) entries.push_back(e.path());
+  if (ec) throw RunFolderError("--out " + dir + ": cannot read the folder: " + ec.message());
+  if (!entries.empty()) {
+    if (!force)
+      throw RunFolderError("--out " + dir + ": not empty (" + std::to_string(entries.size()) + " entr" + (entries.size() == 1 ? "y" : "ies") +
+                           ", e.g. " + entries.front().filename().string() +
+                           "; an earlier run's?): choose another folder, or --force to empty it");
+    for (const auto& e : entries) {
+      fs::remove_all(e, ec);
+      if (ec) throw RunFolderError("--out " + dir + ": --force could not remove " + e.string() + ": " + ec.message());
+    }
+  }
+  // Writable: a file made and removed (a read-only folder or file system is refused here, not
+  // after every service has started).
+  const fs::path probe = p / ".binn-write-check";
+  {
+    std::ofstream f(probe);
+    f << "x";
+    f.close();
+    if (!f) throw RunFolderError("--out " + dir + ": not writable: " + std::strerror(errno));
+  }
+  fs::remove(probe, ec);
+}
+
+LaunchResult launch_scenario(const LaunchOptions& opts) {
+  const auto sc = world::load_scenario(opts.scenario);  // bad input: exit 2, nothing started
+  LaunchOptions a = opts;
+  if (a.out.empty() && a.default_out) a.out = default_run_folder(sc.name);
+  if (!a.out.empty() && !a.out_prepared) prepare_run_folder(a.out, a.force);  // a bad folder: exit 2, nothing started
   std::vector<std::string> common{"--domain", std::to_string(a.domain)};
   if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
   std::vector<std::string> w{exe("BINN_WORLD_EXE", BINN_WORLD_EXE), a.scenario};
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
   if (a.real_time > 0) w.insert(w.end(), {"--real-time", std::to_string(a.real_time)});
-  std::printf("binn launch: %s: world + %zu robot(s) on domain %d\n", sc.name.c_str(), sc.robots.size(), a.domain);
+  std::printf("binn launch: %s: world + %zu robot(s) on domain %d%s%s\n", sc.name.c_str(), sc.robots.size(), a.domain,
+              a.out.empty() ? "" : ", run folder ", a.out.c_str());
   std::fflush(stdout);
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -142,7 +201,7 @@ LaunchResult launch_scenario(const LaunchOptions& a) {
   // that fails after the run's end (Fast DDS 2.9.1 can abort in its own participant teardown
   // when many participants leave at once, docs/multi-robot.md) is reported, and the run's
   // verdict stands; `failed_robot` names one that failed before.
-  std::string failed_robot;
+  std::string failed_robot, failed_how;
   auto reap = [&](int& st) {
     const pid_t done = waitpid(-1, &st, WNOHANG);
     if (done <= 0) return done;
@@ -157,6 +216,7 @@ LaunchResult launch_scenario(const LaunchOptions& a) {
         result.failed_after_end.push_back(robot_of[i]);
       } else if (failed_robot.empty()) {
         failed_robot = robot_of[i];
+        failed_how = how_it_ended(st);
         spdlog::error("launch: robot '{}' failed ({}) before the run's end; stopping the run", robot_of[i], how_it_ended(st));
       }
       break;
@@ -168,6 +228,7 @@ LaunchResult launch_scenario(const LaunchOptions& a) {
     const pid_t done = reap(st);
     if (done == world) {
       code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+      if (WIFSIGNALED(st) || code > 1) spdlog::error("launch: binn-world ended with {}; stopping the robots", how_it_ended(st));
       world = -1;
       break;
     }
@@ -197,6 +258,23 @@ LaunchResult launch_scenario(const LaunchOptions& a) {
   std::vector<pid_t> all = robots;
   all.push_back(world);
   if (stop_all(all) || signalled) clean_shared_memory();
+  // The world's summary says it was stopped by a signal; the launcher, which sent it, adds why.
+  if ((g_interrupted || !failed_robot.empty()) && run_has_ended()) {
+    try {
+      nlohmann::json j;
+      std::ifstream(summary_file) >> j;
+      j["stopped_by"] = g_interrupted ? std::string("interrupted (binn launch got SIGINT or SIGTERM)")
+                                      : "robot '" + failed_robot + "' failed before the run's end: " + failed_how;
+      const std::string part = summary_file.string() + ".part";
+      std::ofstream o(part);
+      o << j.dump(2) << "\n";
+      o.close();
+      if (!o) throw std::runtime_error("cannot write " + part);
+      std::filesystem::rename(part, summary_file);
+    } catch (const std::exception& e) {
+      spdlog::error("launch: could not record why the run stopped in {}: {}", summary_file.string(), e.what());
+    }
+  }
   if (!a.out.empty() && a.pictures) {
     std::printf("binn launch: run folder %s\n", a.out.c_str());
     // Pictures of the run (the world wrote summary.json unless it failed before the end).
@@ -220,6 +298,7 @@ LaunchResult launch_scenario(const LaunchOptions& a) {
 
 void add_launch_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<LaunchOptions>();
+  args->default_out = true;
   CLI::App* cmd = app.add_subcommand(
       "launch",
       "Run a scenario: binn-world and one binn-robot per robot as separate processes over DDS, in lockstep "
@@ -230,8 +309,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   cmd->add_option("--out", args->out,
-                  "run folder: scenario.yaml, summary.json (trajectories, collisions), trajectories.svg/.png, "
-                  "landscape snapshots (landscape-ROBOT-TICK.csv/.png)");
+                  "run folder: scenario.yaml, summary.json (trajectories, collisions, why the run ended), trajectories.svg/.png, "
+                  "landscape snapshots (landscape-ROBOT-TICK.csv/.png); it must be empty or new (default: runs/NAME-YYYYmmdd-HHMMSS)");
+  cmd->add_flag("--force", args->force, "empty a non-empty --out folder first (its files are deleted)");
   cmd->add_option("--snapshot-every", args->snapshot_every,
                   "ticks between the robots' landscape snapshots in the run folder; 0: none")
       ->check(CLI::NonNegativeNumber)
@@ -247,6 +327,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
     try {
       *exit_code = launch_scenario(*args).code;
     } catch (const world::ScenarioError& e) {
+      spdlog::error("launch: {}", e.what());
+      *exit_code = 2;
+    } catch (const RunFolderError& e) {
       spdlog::error("launch: {}", e.what());
       *exit_code = 2;
     }

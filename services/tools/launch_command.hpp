@@ -1,4 +1,5 @@
 #pragma once
+#include <stdexcept>
 #include <string>
 #include <vector>
 #include <CLI/CLI.hpp>
@@ -14,7 +15,21 @@ struct LaunchOptions {
   int robot_threads{1};     ///< binn-robot --threads
   std::string log;          ///< non-empty: the processes' output goes to this file instead of the terminal
   bool pictures{true};      ///< draw the run folder's pictures at the end
+  bool force{false};        ///< empty a non-empty run folder (else: refused)
+  bool default_out{false};  ///< without `out`: a fresh run folder runs/NAME-YYYYmmdd-HHMMSS (binn launch)
+  bool out_prepared{false}; ///< the caller made `out` (binn mapf: its generated scenario.yaml is in it)
 };
+
+/// A run folder that cannot be used (a file, not creatable, not writable, not empty without
+/// --force): exit 2 before anything starts.
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Makes `dir` a run folder: created, writable, and empty (its entries removed with `force`).
+/// @throws RunFolderError naming the folder and the reason.
+void prepare_run_folder(const std::string& dir, bool force);
 
 /// How a launched run ended.
 struct LaunchResult {
@@ -26,7 +41,8 @@ struct LaunchResult {
 
 /// Starts binn-world and one binn-robot per robot, waits for the run's end and stops what is
 /// left. A robot that fails before the run's end stops the run (code 1).
-/// @throws world::ScenarioError for a bad scenario (nothing started).
+/// @throws world::ScenarioError for a bad scenario, RunFolderError for a bad run folder
+/// (nothing started in either case).
 LaunchResult launch_scenario(const LaunchOptions& a);
 
 /// `binn launch SCENARIO [--domain N] [--profile FILE] [--out DIR]`: binn-world and one

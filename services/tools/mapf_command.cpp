@@ -134,6 +134,7 @@ int run(const MapfArgs& a) {
     LaunchOptions lo;
     lo.scenario = file;
     lo.out = dir;
+    lo.out_prepared = true;  // made fresh above, with the generated scenario.yaml in it
     lo.domain = a.domain;
     lo.profile = a.profile;
     lo.snapshot_every = 0;

@@ -1,4 +1,4 @@
-// `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 24-29,
+// `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 23-29,
 // 32, 34-39).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -30,6 +30,8 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   EXPECT_TRUE(j.at("success").get<bool>());
   EXPECT_EQ(j.at("collisions").size(), 0u);
   EXPECT_EQ(j.at("reached").size(), 2u);
+  EXPECT_EQ(j.at("ended").get<std::string>(), "every robot reached its target");
+  EXPECT_FALSE(j.contains("stopped_by"));
   // They really had to pass each other: their tracks cross x = 3 and they stayed apart.
   const auto& a = j.at("trajectories").at("r1");
   const auto& b = j.at("trajectories").at("r2");
@@ -334,6 +336,50 @@ TEST(Launch, RobotStatesOnChangeEveryTenTicksAndAtTheEnd) {
     EXPECT_EQ(v.back().first, ticks - 1) << id << ": the last tick's state";
   }
   EXPECT_FALSE(services_left(test_domain(29)));
+}
+
+// A run folder that cannot be used is refused before anything starts (exit 2, the folder and
+// the reason named); a non-empty one loses nothing unless --force; without --out the run gets
+// a fresh folder runs/NAME-YYYYmmdd-HHMMSS, printed. (A read-only folder is refused the same
+// way, by a write probe; not tested here: CI runs as root, who may write anywhere.)
+TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
+  const auto dir = fresh_dir("binn-launch-run-folders");
+  const std::string swap = std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(23);
+  std::ofstream(dir / "a-file") << "x";
+  Result r = run("launch " + swap + " --out " + (dir / "a-file").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--out " + (dir / "a-file").string() + ": a file, not a folder"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("world + "), std::string::npos) << "nothing may start";
+  r = run("launch " + swap + " --out " + (dir / "a-file" / "run").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(": cannot create the folder: "), std::string::npos) << r.out;
+  fs::create_directories(dir / "used");
+  std::ofstream(dir / "used" / "old.txt") << "an earlier run";
+  r = run("launch " + swap + " --out " + (dir / "used").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--out " + (dir / "used").string() + ": not empty (1 entry, e.g. old.txt; an earlier run's?): choose another folder, "
+                       "or --force to empty it"),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(fs::exists(dir / "used" / "old.txt")) << "nothing lost";
+  EXPECT_FALSE(services_left(test_domain(23)));
+  r = run("launch " + swap + " --out " + (dir / "used").string() + " --force");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "used" / "old.txt"));
+  EXPECT_TRUE(fs::exists(dir / "used" / "summary.json"));
+  // No --out: a fresh folder under ./runs, named after the scenario and the time, printed.
+  const std::string cmd = "cd " + dir.string() + " && " + std::string(BINN_EXE) + " launch " + swap + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  EXPECT_EQ(pclose(p), 0) << out;
+  const auto at = out.find("binn launch: run folder runs/swap-");
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string folder = out.substr(at + 24, out.find('\n', at) - at - 24);
+  EXPECT_EQ(folder.size(), std::string("runs/swap-20261216-221500").size()) << folder;
+  EXPECT_TRUE(fs::exists(dir / folder / "summary.json")) << folder;
+  EXPECT_FALSE(services_left(test_domain(23)));
 }
 
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {

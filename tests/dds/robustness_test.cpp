@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40, 41; test_domain.hpp):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-42; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -105,7 +105,9 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   const std::string scenario = std::string(BINN_SCENARIOS) + "/swap.yaml";
   // At half the wall clock the swap lasts ~10 s: a lockstep run can end (< 1 s) before the
   // echo below has discovered the world on a loaded machine, and then there is nothing to kill.
-  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain " + domain_arg(36) + " --real-time 0.5 2>&1";
+  const fs::path run_dir = fresh_dir("binn-crashed-child");
+  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain " + domain_arg(36) + " --real-time 0.5 --out " +
+                          (run_dir / "run").string() + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   // Once the run is under way (a tick line from the world or a robot's first plan), kill r2.
@@ -122,6 +124,13 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   EXPECT_NE(out.find("robot 'r2' failed (signal 9 (Killed)) before the run's end; stopping the run"), std::string::npos) << out;
   EXPECT_NE(out.find("cleaned the shared-memory segments"), std::string::npos) << out;
   EXPECT_FALSE(services_left(test_domain(36))) << out;
+  // The run folder says why the run ended: the world was stopped, and the launcher says why.
+  std::ifstream sf(run_dir / "run" / "summary.json");
+  ASSERT_TRUE(sf.good()) << out;
+  const auto summary = nlohmann::json::parse(sf);
+  EXPECT_EQ(summary.at("ended").get<std::string>(), "stopped by signal 15 (Terminated)");
+  EXPECT_EQ(summary.at("stopped_by").get<std::string>(), "robot 'r2' failed before the run's end: signal 9 (Killed)");
+  EXPECT_FALSE(summary.at("success").get<bool>());
   std::string clean;
   FILE* c = popen("fastdds shm clean 2>&1", "r");
   while (std::fgets(buf, sizeof buf, c)) clean += buf;
@@ -200,6 +209,28 @@ TEST(Robustness, ThirtyPercentDataLossStillDeliversTheFinalStatesAndEveryCollisi
   }
   for (const char* id : {"r1", "r2", "r3", "r4"}) EXPECT_EQ(final_tick[id], last_tick) << id;
   std::printf("30 %% DATA loss: %zu collision events and all four final states (tick %d) delivered\n", got.size(), last_tick);
+}
+
+// `kill -9` of `binn launch` (it cannot stop its children): the world and the robots end with
+// it (PR_SET_PDEATHSIG), within seconds, and leave no process on the domain.
+TEST(Robustness, ChildrenDieWithAKilledLauncher) {
+  const std::string scenario = std::string(BINN_SCENARIOS) + "/swap.yaml";
+  const fs::path out = fresh_dir("binn-launcher-killed");
+  const std::string d = domain_arg(42);
+  const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--real-time", "0.25"}, out / "launch.log");
+  ASSERT_GT(launch, 0);
+  // Once the run is under way (the world publishes poses), kill the launcher itself.
+  const std::string mid = std::string(BINN_EXE) + " echo binn/world/robot_pose --domain " + d + " --count 3 --timeout 60 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(mid.c_str()), 0) << slurp(out / "launch.log");
+  ASSERT_TRUE(services_left(test_domain(42)));
+  kill(launch, SIGKILL);
+  int st = 0;
+  waitpid(launch, &st, 0);
+  const auto t0 = Clock::now();
+  while (services_left(test_domain(42)) && Clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(services_left(test_domain(42))) << "world or robots outlived their launcher\n" << slurp(out / "launch.log");
+  std::system("fastdds shm clean > /dev/null 2>&1");
 }
 
 // Bad samples from a rogue participant during a run (domain 90): a command for an unknown

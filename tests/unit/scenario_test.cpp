@@ -164,7 +164,7 @@ TEST(Scenario, BadEventsCriteriaAndExpectationsNameTheirPlace) {
   EXPECT_NE(error_of(write("e11.yaml", kHead + "obstacles:\n  - {id: wall, rect: [0, 0, 2, 2]}\nrobots:\n  - {id: r1, start: [1, 2.1], target: g, radius: 0.25}\n"))
                 .find("e11.yaml:8:21: robot 'r1': starts inside obstacle 'wall' (its footprint at the start overlaps it)"),
             std::string::npos);
-  EXPECT_EQ(error_of(write("e12.yaml", kHead + "obstacles:\n  - {id: wall, rect: [0, 0, 2, 2]}\nrobots:\n  - {id: r1, start: [1, 2.3], target: g, radius: 0.25}\n")),
+  EXPECT_EQ(error_of(write("e12.yaml", kHead + "obstacles:\n  - {id: wall, rect: [0, 1.5, 2, 2]}\nrobots:\n  - {id: r1, start: [1, 2.3], target: g, radius: 0.25}\n")),
             "accepted");  // 0.3 m from the wall, radius 0.25
   EXPECT_NE(err("e10.yaml", "expect:\n  - {robot: r1, crosses: [0, 0, 1, 1]}\n").find("expect: unknown key 'crosses'; allowed:"),
             std::string::npos);
@@ -430,6 +430,88 @@ TEST(Scenario, PointRobotsThatFitACellCoordinate) {
   EXPECT_FALSE(s.coordinates(s.robot("box")));
   s.coordination = Scenario::Coordination::None;
   EXPECT_FALSE(s.coordinates(s.robot("small")));
+}
+
+}  // namespace
+}  // namespace binn::world
+
+namespace binn::world {
+namespace {
+
+// Refused at load, each with one FILE:LINE:COL message (issue 18): what used to start a run
+// that then failed, hung or broke the run folder.
+TEST(Scenario, StartsTargetsKeysAndIdsThatCannotRunAreRefusedAtLoad) {
+  const std::string robots = "robots:\n";
+  auto err = [&](const std::string& name, const std::string& text) { return error_of(write(name, text)); };
+  // Two robots overlapping at their starts (0.4 m apart, radii 0.25).
+  std::string f = write("h1.yaml", kHead + "  - {id: h, at: [5, 3]}\n" + robots + "  - {id: r1, start: [2, 2], target: g}\n"
+                                           "  - {id: r2, start: [2.4, 2], target: h}\n");
+  EXPECT_EQ(error_of(f), f + ":8:21: robot 'r2': its start overlaps robot 'r1''s (their footprints at the start overlap); expected starts apart");
+  // Apart by exactly the sum of the radii: touching is not overlapping.
+  EXPECT_EQ(err("h1b.yaml", kHead + "  - {id: h, at: [5, 3]}\n" + robots + "  - {id: r1, start: [2, 2], target: g}\n"
+                                    "  - {id: r2, start: [2.5, 2], target: h}\n"), "accepted");
+  // A footprint touching the world's boundary.
+  f = write("h2.yaml", kHead + robots + "  - {id: r1, start: [0.25, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":6:21: robot 'r1': its footprint at the start touches the world's boundary (the world is [0, 6] x [0, 4] m); expected a start inside it");
+  // A target inside a static obstacle, and one outside the world.
+  f = write("h3.yaml", kHead + "obstacles:\n  - {id: box, rect: [0.5, 0.5, 1.5, 1.5]}\n" + robots + "  - {id: r1, start: [4, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":4:17: target 'g': inside obstacle 'box'; expected a free position");
+  f = write("h4.yaml", "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: g, at: [7, 1]}\n" + robots +
+                           "  - {id: r1, start: [4, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":4:17: target 'g': (7, 1) is outside the world ([0, 6] x [0, 4] m)");
+  // A switched obstacle may cover a target at first (a door that opens): accepted.
+  EXPECT_EQ(err("h4b.yaml", kHead + "obstacles:\n  - {id: door, rect: [0.5, 0.5, 1.5, 1.5]}\n" + robots +
+                                "  - {id: r1, start: [4, 2], target: g}\nevents:\n  - {at: 1, open: door}\n"), "accepted");
+  // A key twice: the second is the error (yaml-cpp's lookup would take the first silently).
+  f = write("h5.yaml", kHead + robots + "  - {id: r1, start: [4, 2], target: g, speed: 1, speed: 3}\n");
+  EXPECT_EQ(error_of(f), f + ":6:50: duplicate key 'speed' (first on line 6)");
+  f = write("h5b.yaml", "name: t\nname: u\nworld: {width: 6, height: 4, resolution: 0.25}\n");
+  EXPECT_EQ(error_of(f), f + ":2:1: duplicate key 'name' (first on line 1)");
+  // Ids that name files and DDS keys: not empty, no '/', no space, at most 64 characters.
+  f = write("h6.yaml", kHead + robots + "  - {id: '', start: [4, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":6:10: robot.id: empty; expected 1-64 letters, digits, '_', '-' or '.'");
+  f = write("h7.yaml", kHead + robots + "  - {id: a/b, start: [4, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":6:10: robot.id 'a/b': the character '/' cannot be in an id (ids name files); expected letters, digits, '_', '-' or '.'");
+  f = write("h8.yaml", kHead + robots + "  - {id: 'my robot', start: [4, 2], target: g}\n");
+  EXPECT_NE(error_of(f).find(":6:10: robot.id 'my robot': the character ' ' cannot be in an id"), std::string::npos) << error_of(f);
+  f = write("h9.yaml", kHead + robots + "  - {id: " + std::string(260, 'r') + ", start: [4, 2], target: g}\n");
+  EXPECT_EQ(error_of(f), f + ":6:10: robot.id: 260 characters; expected at most 64");
+  f = write("h10.yaml", "name: t\nworld: {width: 6, height: 4, resolution: 0.25}\ntargets:\n  - {id: ../g, at: [1, 1]}\n" + robots +
+                            "  - {id: r1, start: [4, 2], target: ../g}\n");
+  EXPECT_NE(error_of(f).find(":4:10: target.id '../g': the character '/' cannot be in an id"), std::string::npos) << error_of(f);
+}
+
+// The fuzz test's mutations, aimed at these classes: every file it makes is refused with a
+// message that names the file (or, where a mutation happens to keep the scenario valid, loads).
+TEST(Scenario, FuzzedStartsKeysAndIdsAreRefusedWithAMessage) {
+  std::mt19937 rng(20261216);
+  auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  const std::string file = (std::filesystem::temp_directory_path() / "fuzz-classes.yaml").string();
+  int refused = 0;
+  const char* bad_ids[] = {"''", "a/b", "'a b'", "'.hidden'", "-x", "'t\\tab'", "é"};
+  for (int i = 0; i < 300; ++i) {
+    std::string robot_id = "r2", target = "[5, 3]", start2 = "[4, 2]", dup;
+    switch (pick(5)) {
+      // (std::format-free: GCC 12 warns falsely, -Wrestrict, on "[" + std::to_string(...).)
+      case 0: start2 = std::string("[").append(std::to_string(2 + 0.05 * pick(10))).append(", 2]"); break;  // overlapping r1 (at [2, 2])
+      case 1: start2 = std::string("[").append(std::to_string(0.05 * pick(5))).append(", 2]"); break;        // on or over the boundary
+      case 2: target = std::string("[").append(std::to_string(6 + pick(3))).append(", 3]"); break;            // outside the world
+      case 3: dup = ", speed: 2"; break;                                                       // a key twice
+      default: robot_id = pick(2) ? bad_ids[pick(7)] : std::string(65 + pick(300), 'x');      // a bad id
+    }
+    std::ofstream(file, std::ios::trunc) << kHead << "  - {id: h, at: " << target << "}\nrobots:\n"
+                                         << "  - {id: r1, start: [2, 2], target: g}\n"
+                                         << "  - {id: " << robot_id << ", start: " << start2 << ", target: h, speed: 1" << dup << "}\n";
+    try {
+      load_scenario(file);
+    } catch (const ScenarioError& e) {
+      ++refused;
+      ASSERT_EQ(std::string(e.what()).rfind(file + ":", 0), 0u) << e.what();
+    } catch (const std::exception& e) {
+      FAIL() << "not a ScenarioError: " << e.what();
+    }
+  }
+  EXPECT_EQ(refused, 300) << "every generated file breaks one rule";
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -382,6 +383,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     }
   }
   const int done = static_cast<int>(std::count(reached.begin(), reached.end(), true));
+  // Why the run ended: by itself (every robot reached, or time.max), or stopped by a signal
+  // (the launcher's SIGTERM when a robot crashed or on Ctrl-C; it adds which, `stopped_by`).
+  const int sig = binn::world::stop_signal();
+  const std::string ended = g_stop ? std::string("stopped by signal ") + std::to_string(sig) + " (" + strsignal(sig) + ")"
+                            : done == n ? "every robot reached its target"
+                                        : "time.max (" + fmt::format("{}", sc.max_time) + " s)";
   binn::world::RunRecord record;
   for (const auto& tr : traj) {
     record.trajectories.emplace_back();
@@ -427,7 +434,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
                      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()},
-                     {"refused_commands", refused_by}};
+                     {"refused_commands", refused_by}, {"ended", ended}};
     j["round_trip_ms"] = {{"median", binn::world::percentile(round_trip_ms, 50)},
                           {"p99", binn::world::percentile(round_trip_ms, 99)},
                           {"max", binn::world::percentile(round_trip_ms, 100)},

@@ -3,11 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <type_traits>
 #include <variant>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <map>
 #include <set>
 
 #include "binn/lattice/error.hpp"
@@ -55,6 +57,19 @@ struct Ctx {
   std::string text(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, what + ": expected a string");
     return n.as<std::string>();
+  }
+  /// An id: 1-64 characters of letters, digits, '_', '-' and '.', not starting with '.' or '-'
+  /// (ids name files in run folders and are DDS keys).
+  std::string id(const YAML::Node& n, const std::string& what) const {
+    const auto v = text(n, what);
+    if (v.empty()) fail(n, what + ": empty; expected 1-64 letters, digits, '_', '-' or '.'");
+    if (v.size() > 64) fail(n, what + ": " + std::to_string(v.size()) + " characters; expected at most 64");
+    for (const char ch : v)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+        fail(n, what + " '" + v + "': the character '" + std::string(1, ch) +
+                    "' cannot be in an id (ids name files); expected letters, digits, '_', '-' or '.'");
+    if (v[0] == '.' || v[0] == '-') fail(n, what + " '" + v + "': expected a letter, digit or '_' first");
+    return v;
   }
   std::vector<double> numbers(const YAML::Node& n, const std::string& what, std::size_t count) const {
     if (!n.IsSequence() || n.size() != count) fail(n, what + ": expected a list of " + std::to_string(count) + " numbers");
@@ -278,6 +293,24 @@ namespace {
 Scenario parse_scenario(const std::string& file, const YAML::Node& root);
 void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s);
 
+// YAML leaves duplicate keys to the reader, and yaml-cpp's lookup takes the first silently: a
+// mapping anywhere in the file with a key twice is an error at the second.
+void no_duplicate_keys(const Ctx& c, const YAML::Node& n) {
+  if (n.IsSequence()) {
+    for (const auto& x : n) no_duplicate_keys(c, x);
+  } else if (n.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line (1-based)
+    for (const auto& kv : n) {
+      const auto k = kv.first.IsScalar() ? kv.first.as<std::string>() : std::string();
+      if (kv.first.IsScalar()) {
+        const auto [it, fresh] = seen.emplace(k, kv.first.Mark().line + 1);
+        if (!fresh) c.fail(kv.first, "duplicate key '" + k + "' (first on line " + std::to_string(it->second) + ")");
+      }
+      no_duplicate_keys(c, kv.second);
+    }
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& file) {
@@ -290,6 +323,7 @@ Scenario load_scenario(const std::string& file) {
                         ": not valid YAML: " + e.msg);
   }
   try {
+    no_duplicate_keys(Ctx{file}, root);
     return parse_scenario(file, root);
   } catch (const YAML::Exception& e) {
     // A node of the wrong kind where the checks above did not look (found by the fuzz test).
@@ -306,7 +340,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   s.file = file;
   c.keys(root, "scenario", {"name", "world", "map", "time", "obstacles", "targets", "robots", "events", "success", "expect",
                             "coordination"});
-  s.name = c.text(c.required(root, "name", "scenario"), "name");
+  s.name = c.id(c.required(root, "name", "scenario"), "name");
   if (root["coordination"]) {
     const auto v = c.text(root["coordination"], "coordination");
     if (v != "pibt" && v != "none") c.fail(root["coordination"], "coordination = " + v + ": expected pibt (the default) or none");
@@ -431,7 +465,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     for (const auto& o : root["obstacles"]) {
       c.keys(o, "obstacle", {"id", "rect", "circle", "polygon", "cell", "path", "speed", "delay", "mode", "present"});
       ScenarioObstacle so;
-      so.id = c.text(c.required(o, "id", "obstacle"), "obstacle.id");
+      so.id = c.id(c.required(o, "id", "obstacle"), "obstacle.id");
       unique(o["id"], so.id);
       if ((o["rect"] ? 1 : 0) + (o["circle"] ? 1 : 0) + (o["polygon"] ? 1 : 0) + (o["cell"] ? 1 : 0) > 1)
         c.fail(o, "obstacle '" + so.id + "': give one of rect, circle, polygon, cell");
@@ -473,7 +507,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
   for (const auto& t : root["targets"]) {
     c.keys(t, "target", {"id", "at", "joints", "path", "speed", "delay", "mode", "until", "vanish"});
     ScenarioTarget st;
-    st.id = c.text(c.required(t, "id", "target"), "target.id");
+    st.id = c.id(c.required(t, "id", "target"), "target.id");
     unique(t["id"], st.id);
     if (t["joints"]) {  // an arm's target configuration; its position is the arm's tip there
       if (t["at"] || t["path"]) c.fail(t, "target '" + st.id + "': joints (an arm's configuration) takes no at or path");
@@ -503,7 +537,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
                         "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model",
                         "shoulder", "links", "link_radius", "masses", "joint_cells", "control"});
     ScenarioRobot sr;
-    sr.id = c.text(c.required(r, "id", "robot"), "robot.id");
+    sr.id = c.id(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
     if (r["kind"]) {
       sr.kind = c.text(r["kind"], "robot.kind");
@@ -706,6 +740,36 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         c.fail(root["robots"][i]["start"], "robot '" + r.id + "': starts inside obstacle '" + o.id +
                                                "' (its footprint at the start overlaps it); expected a free start");
   }
+  // Starts: inside the world, not touching its boundary, and apart from each other (an overlap
+  // at t = 0 would be a collision before the run has begun).
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    if (r.is_arm()) continue;
+    const auto body = lattice::convex_hull(lattice::placed(footprint(r), r.start.x, r.start.y, r.start_heading).v);
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    if (r.has_heading()) {
+      for (const auto& v : body.v) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    } else {
+      x0 = r.start.x - r.radius, y0 = r.start.y - r.radius, x1 = r.start.x + r.radius, y1 = r.start.y + r.radius;
+    }
+    if (x0 <= 1e-9 || y0 <= 1e-9 || x1 >= s.width - 1e-9 || y1 >= s.height - 1e-9)
+      c.fail(root["robots"][i]["start"], "robot '" + r.id + "': its footprint at the start touches the world's boundary (the world is [0, " +
+                                             Ctx::fmt(s.width) + "] x [0, " + Ctx::fmt(s.height) + "] m); expected a start inside it");
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto& q = s.robots[j];
+      if (q.is_arm()) continue;
+      bool touch = false;
+      if (!r.has_heading() && !q.has_heading()) {
+        touch = std::hypot(r.start.x - q.start.x, r.start.y - q.start.y) < r.radius + q.radius - 1e-9;
+      } else {
+        const auto other = lattice::convex_hull(lattice::placed(footprint(q), q.start.x, q.start.y, q.start_heading).v);
+        touch = overlap(body, lattice::Obstacle{other});
+      }
+      if (touch)
+        c.fail(root["robots"][i]["start"], "robot '" + r.id + "': its start overlaps robot '" + q.id +
+                                               "''s (their footprints at the start overlap); expected starts apart");
+    }
+  }
   auto robot_id = [&](const YAML::Node& n, const std::string& what) {
     const auto id = c.text(n, what);
     std::string all;
@@ -853,6 +917,26 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, "
                   "catches, catches_first, primitives_only, clearance_above, clearance_below");
       s.expect.push_back(x);
+    }
+  }
+  // Targets with a position: inside the world, and not inside an obstacle that is there from
+  // the start and never moves (no robot could reach it).
+  if (root["targets"]) {
+    for (std::size_t i = 0; i < s.targets.size(); ++i) {
+      const auto& t = s.targets[i];
+      if (t.joints) continue;  // an arm's configuration (its tip is where the arm can reach)
+      const auto node = root["targets"][i]["at"] ? root["targets"][i]["at"] : root["targets"][i];
+      std::vector<lattice::Vec2> points{t.at};
+      if (t.motion)
+        for (const auto& w : t.motion->points) points.push_back({w[0], w[1]});
+      for (const auto& q : points)
+        if (q.x <= 0 || q.y <= 0 || q.x >= s.width || q.y >= s.height)
+          c.fail(node, "target '" + t.id + "': (" + Ctx::fmt(q.x) + ", " + Ctx::fmt(q.y) + ") is outside the world ([0, " +
+                           Ctx::fmt(s.width) + "] x [0, " + Ctx::fmt(s.height) + "] m)");
+      const lattice::Polygon dot = lattice::rectangle(t.at.x - 1e-6, t.at.y - 1e-6, t.at.x + 1e-6, t.at.y + 1e-6);
+      for (const auto& o : s.obstacles)
+        if (o.present && !o.moving() && !o.switched && overlap(dot, o.at(0.0)))
+          c.fail(node, "target '" + t.id + "': inside obstacle '" + o.id + "'; expected a free position");
     }
   }
 }

@@ -31,6 +31,12 @@ inline std::atomic<bool>& stop_requested() {
   return flag;
 }
 
+/// The signal that asked to stop (SIGINT or SIGTERM), 0 before one arrived.
+inline std::atomic<int>& stop_signal() {
+  static std::atomic<int> sig{0};
+  return sig;
+}
+
 /// Parses `app`, installs the stop handlers, loads `scenario` and returns run(scenario).
 template <class Run>
 int service_main(CLI::App& app, int argc, char** argv, const std::string& scenario, Run&& run) {
@@ -40,8 +46,8 @@ int service_main(CLI::App& app, int argc, char** argv, const std::string& scenar
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::flush_on(spdlog::level::info);  // every line out at once: a killed service keeps its log
-  std::signal(SIGINT, [](int) { stop_requested() = true; });
-  std::signal(SIGTERM, [](int) { stop_requested() = true; });
+  std::signal(SIGINT, [](int sig) { stop_signal() = sig, stop_requested() = true; });
+  std::signal(SIGTERM, [](int sig) { stop_signal() = sig, stop_requested() = true; });
   try {
     return run(load_scenario(scenario));
   } catch (const ScenarioError& e) {
