@@ -353,6 +353,18 @@ TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
   r = run("launch " + swap + " --out " + (dir / "a-file" / "run").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(": cannot create the folder: "), std::string::npos) << r.out;
+  // binn-world by itself too: exit 2 before it joins the domain.
+  {
+    const std::string w = std::string(BINN_WORLD_EXE) + " " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(23) +
+                          " --out " + (dir / "a-file" / "run").string() + " 2>&1";
+    FILE* p = popen(w.c_str(), "r");
+    std::string wout;
+    char wbuf[4096];
+    while (std::fgets(wbuf, sizeof wbuf, p)) wout += wbuf;
+    const int st = pclose(p);
+    EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << wout;
+    EXPECT_NE(wout.find("world: --out " + (dir / "a-file" / "run").string() + ": cannot create the folder: "), std::string::npos) << wout;
+  }
   fs::create_directories(dir / "used");
   std::ofstream(dir / "used" / "old.txt") << "an earlier run";
   r = run("launch " + swap + " --out " + (dir / "used").string());

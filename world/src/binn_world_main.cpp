@@ -36,10 +36,20 @@ namespace m = binn::msg;
 // real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
         double late_timeout, double real_time, double ready_wait) {
-  // The run folder holds its own copy of the scenario (binn render draws from it).
+  // The run folder holds its own copy of the scenario (binn render draws from it). One that
+  // cannot be made (a file, under a file, no permission) is bad input: exit 2, before any DDS.
   if (!out_dir.empty()) {
     namespace fs = std::filesystem;
-    fs::create_directories(out_dir);
+    std::error_code ec;
+    if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+      spdlog::error("world: --out {}: a file, not a folder", out_dir);
+      return 2;
+    }
+    fs::create_directories(out_dir, ec);
+    if (ec) {
+      spdlog::error("world: --out {}: cannot create the folder: {}", out_dir, ec.message());
+      return 2;
+    }
     const fs::path copy = fs::path(out_dir) / "scenario.yaml";
     if (!fs::exists(copy) || !fs::equivalent(sc.file, copy)) {
       fs::copy_file(sc.file, copy, fs::copy_options::overwrite_existing);
@@ -476,6 +486,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
 int main(int argc, char** argv) {
   spdlog::set_pattern("binn-world: %^%l%$: %v");
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
+  app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 2 bad input (the scenario, an option, an --out that cannot be a "
+             "run folder), 3 a world or DDS failure (robots not ready within --ready-timeout).");
   std::string scenario, profile, out;
   int domain = 0;
   double late = 0.0, real_time = 0.0;
