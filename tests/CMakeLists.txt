@@ -133,7 +133,7 @@ gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "d
 
 # Kill -9 of a robot: the world reports it and it rejoins (test domain 33); the launcher with a
 # crashed child (36); 30 % packet loss (31); rogue samples (30); coordination under 20 % loss (40, 41);
-# the launcher killed with SIGKILL (42). Each runs alone
+# the launcher killed with SIGKILL (42); the world killed (43). Each runs alone
 # (RUN_SERIAL): two count zombie shared-memory segments, one times liveliness loss.
 # (DISCOVERY_TIMEOUT goes before PROPERTIES: after it, it would end the property list.)
 add_executable(binn_robustness_tests dds/robustness_test.cpp)

@@ -286,7 +286,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   };
   bool ticking = false;
   std::vector<double> answer_ms;  // per tick: the tick taken -> the command written
-  bool summary_seen = false;
+  bool summary_seen = false, world_left = false;
   while (!g_stop) {
     if (!io.summary.take().empty()) {
       summary_seen = true;
@@ -296,6 +296,17 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       // Until the first tick, say hello again: the world's state reader may not have matched
       // this writer when the first one went out (volatile: it would never arrive).
       if (!ticking) io.state.write(hello);
+      // The world gone mid-run (its clock writer unmatched: it exited, or its participant's
+      // lease expired after a kill) and no summary: nothing will tick again.
+      if (ticking && io.clock.matched() == 0) {
+        if (!io.summary.take().empty()) {
+          summary_seen = true;
+          break;
+        }
+        spdlog::error("robot {}: the world left domain {} without a summary (its clock writer is gone); stopping", id, domain);
+        world_left = true;
+        break;
+      }
       continue;
     }
     ticking = true;
@@ -479,7 +490,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   // also when a stop signal came after the run's end (a launcher stopping what is left); not
   // when it stopped the run itself: the launcher that sent it waits 5 s before SIGKILL.
   if (summary_seen || !g_stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
-  return 0;
+  return world_left ? 3 : 0;
 }
 
 }  // namespace
@@ -487,6 +498,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
 int main(int argc, char** argv) {
   spdlog::set_pattern("binn-robot: %^%l%$: %v");
   CLI::App app{"binn-robot — one robot's neural-lattice planning service over DDS"};
+  app.footer("Exit codes: 0 the run ended (the world's summary came), 2 bad input (the scenario, an option, an unknown --id), "
+             "3 a world or DDS failure (no world within the start's wait, or the world left mid-run without a summary).");
   std::string scenario, id, profile;
   int domain = 0;
   app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();

@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-42; test_domain.hpp):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-43; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -230,6 +230,33 @@ TEST(Robustness, ChildrenDieWithAKilledLauncher) {
   while (services_left(test_domain(42)) && Clock::now() - t0 < std::chrono::seconds(20))
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_FALSE(services_left(test_domain(42))) << "world or robots outlived their launcher\n" << slurp(out / "launch.log");
+  std::system("fastdds shm clean > /dev/null 2>&1");
+}
+
+// The world killed mid-run (SIGKILL: no summary): its robots notice that its clock writer is
+// gone (its participant's lease) and end with exit 3 and one line saying so, instead of
+// waiting for ticks for ever.
+TEST(Robustness, RobotsEndWhenTheirWorldDies) {
+  const fs::path out = fresh_dir("binn-world-killed");
+  const std::string d = domain_arg(43);
+  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
+  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
+    text.replace(sp, 10, "speed: 0.25");
+  text.replace(text.find("max: 40"), 7, "max: 200");
+  const std::string scenario = (out / "slow-swap.yaml").string();
+  std::ofstream(scenario) << text;
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d}, out / "world.log");
+  const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
+  const pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
+  ASSERT_EQ(ticks_pass(test_domain(43), 20), 0) << slurp(out / "world.log");
+  kill(world, SIGKILL);
+  int st = 0;
+  waitpid(world, &st, 0);
+  EXPECT_EQ(wait_exit(r1, std::chrono::seconds(60)), 3) << slurp(out / "r1.log");
+  EXPECT_EQ(wait_exit(r2, std::chrono::seconds(60)), 3) << slurp(out / "r2.log");
+  EXPECT_NE(slurp(out / "r1.log").find("robot r1: the world left domain " + d + " without a summary"), std::string::npos)
+      << slurp(out / "r1.log");
+  EXPECT_FALSE(services_left(test_domain(43)));
   std::system("fastdds shm clean > /dev/null 2>&1");
 }
 
