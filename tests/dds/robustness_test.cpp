@@ -245,7 +245,9 @@ TEST(Robustness, RobotsEndWhenTheirWorldDies) {
   text.replace(text.find("max: 40"), 7, "max: 200");
   const std::string scenario = (out / "slow-swap.yaml").string();
   std::ofstream(scenario) << text;
-  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d}, out / "world.log");
+  // Real time at the clock's pace: the 16 s swap cannot end before the kill below (lockstep
+  // ran it in about a second on CI, and the robots then ended with the summary).
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--real-time", "1"}, out / "world.log");
   const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
   const pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
   ASSERT_EQ(ticks_pass(test_domain(43), 20), 0) << slurp(out / "world.log");

@@ -20,8 +20,9 @@ TEST(Simulation, OnlyANeighbouringCellOfTheBodysSegmentIsOneStep) {
   EXPECT_TRUE(sim.one_step(0, {1.0, 1.0}));   // stay
   EXPECT_TRUE(sim.one_step(0, {1.5, 1.5}));   // diagonal
   EXPECT_TRUE(sim.one_step(0, {0.5, 1.0}));
-  EXPECT_FALSE(sim.one_step(0, {2.0, 1.0}));  // two cells
-  EXPECT_FALSE(sim.one_step(0, {0.0, 0.0}));  // the command without a pose of session 9
+  EXPECT_FALSE(sim.one_step(0, {2.5, 1.0}));  // three cells
+  EXPECT_TRUE(sim.one_step(0, {0.0, 0.0}));   // two nodes from the body: accepted (a body held off its nodes)
+  EXPECT_FALSE(sim.one_step(0, {3.0, 3.0}));
   EXPECT_FALSE(sim.one_step(0, {1.25, 1.0})); // not a cell centre
   // Half-way to (1.5, 1): it may leave by either end of its segment, to a neighbour of that end.
   sim.command(0, {1.5, 1.0});
@@ -30,8 +31,9 @@ TEST(Simulation, OnlyANeighbouringCellOfTheBodysSegmentIsOneStep) {
   EXPECT_LT(sim.position(0).x, 1.4);
   EXPECT_TRUE(sim.one_step(0, {2.0, 1.0}));   // on from (1.5, 1)
   EXPECT_TRUE(sim.one_step(0, {0.5, 1.5}));   // back by (1, 1)
-  EXPECT_FALSE(sim.one_step(0, {2.5, 1.0}));
-  EXPECT_FALSE(sim.one_step(0, {1.0, 2.0}));
+  EXPECT_FALSE(sim.one_step(0, {3.0, 1.0}));   // three nodes from the body's nearest
+  EXPECT_FALSE(sim.one_step(0, {1.0, 3.0}));
+  EXPECT_FALSE(sim.one_step(0, {5.0, 1.0}));  // from afar (the (0, 0) of session 9 on a 32 m map)
 }
 
 // A start between lattice nodes (room_eight_robots: (12.24, 12.24) on 0.5 m cells): its robot
@@ -44,7 +46,7 @@ TEST(Simulation, AStartBetweenNodesStepsFromTheNearestNode) {
   Simulation sim(s);
   EXPECT_TRUE(sim.one_step(0, {11.5, 11.5}));
   EXPECT_TRUE(sim.one_step(0, {12.0, 12.0}));
-  EXPECT_FALSE(sim.one_step(0, {11.0, 11.5}));
+  EXPECT_FALSE(sim.one_step(0, {10.5, 11.5}));
   EXPECT_FALSE(sim.one_step(0, {12.24, 11.74}));  // not a node
 }
 

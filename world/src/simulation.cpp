@@ -183,7 +183,12 @@ bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
   auto neighbour = [&](const lattice::Vec2& e) {
     return std::abs(std::round(px) - std::round(e.x / cell)) <= 1.0 && std::abs(std::round(py) - std::round(e.y / cell)) <= 1.0;
   };
-  return neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]));
+  if (neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]))) return true;
+  // A body held off its segment's nodes (its robot was lost, and a restarted one plans from
+  // where the body stands): within two nodes of the node nearest the body. Still refused: any
+  // command from afar (the (0, 0) of a robot without its pose).
+  const lattice::Vec2 b = position(i);
+  return std::abs(std::round(px) - std::round(b.x / cell)) <= 2.0 && std::abs(std::round(py) - std::round(b.y / cell)) <= 2.0;
 }
 
 void Simulation::hold(std::size_t i) {
