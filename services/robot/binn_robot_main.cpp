@@ -104,6 +104,17 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::map<std::string, m::Target> my_targets;
   std::vector<lat::Cell> target_cells;
   auto mine = [&](const std::string& tid) { return std::find(me.targets.begin(), me.targets.end(), tid) != me.targets.end(); };
+  // The coordinating peers' targets (their goals: dead ends holding one are goal pockets, which
+  // this robot is pushed into last; docs/multi-robot.md).
+  std::set<std::string> peer_target_ids;
+  if (sc.coordinates(me))
+    for (const auto& r : sc.robots)
+      if (r.id != id && sc.coordinates(r)) peer_target_ids.insert(r.targets.begin(), r.targets.end());
+  std::map<std::string, m::Target> peer_targets;
+  auto keep_target = [&](const m::Target& t) {
+    if (mine(t.id())) my_targets[t.id()] = t;
+    if (peer_target_ids.count(t.id())) peer_targets[t.id()] = t;
+  };
   auto refresh_target_cells = [&] {
     target_cells.clear();
     for (const auto& [tid, t] : my_targets)
@@ -153,8 +164,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     return 3;
   }
   const bool have_target = binn::dds::wait_until([&] {
-    for (const auto& t : io.targets.take())
-      if (mine(t.id())) my_targets[t.id()] = t;
+    for (const auto& t : io.targets.take()) keep_target(t);
     refresh_target_cells();
     return my_targets.size() == me.targets.size() && !target_cells.empty();
   }, start_wait);  // the world announces them every second until the run starts
@@ -182,6 +192,23 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // through the walls, when their own pose of tick 0 came late).
     pose = hello.pose();
   }
+  // The dead ends of this robot's lattice as it is now (static and moving obstacles; its
+  // coordinating peers are not in it), marked where they hold a coordinating peer's goal.
+  auto goal_pockets = [&] {
+    const lat::Indexer dix(shape);
+    const auto& net = planner.network();
+    const auto& offsets = net.neighbourhood().offsets();
+    std::vector<std::size_t> goals;
+    for (const auto& [tid, t] : peer_targets)
+      if (t.present())
+        if (const auto c = binn::dds::to_cell(shape, t.pose())) goals.push_back(static_cast<std::size_t>(dix.index(*c)));
+    return lat::coord::dead_ends(shape.cells(), [&](std::size_t v, std::vector<std::size_t>& out) {
+      const lat::Cell c = dix.cell(static_cast<std::int64_t>(v));
+      if (net.blocked(c)) return;
+      for (std::size_t k = 0; k < offsets.size(); ++k)
+        if (net.legal_move(c, k)) out.push_back(static_cast<std::size_t>(dix.index(lat::shifted(shape, c, offsets[k].delta))));
+    }, goals);
+  };
   // One step of the coordination rule at tick k from cell `cur`: publish this robot's intent;
   // in transit it goes on to the cell it commanded; at rest it waits for every coordinating
   // peer's intent of tick k (a silent peer is an obstacle where the world has it, and not
@@ -199,14 +226,18 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     const auto dest = at_rest ? here : binn::dds::to_pose(shape, *commanded);
     own.to().x(dest.x());
     own.to().y(dest.y());
-    if (at_rest)
+    if (at_rest) {
+      const auto pockets = goal_pockets();
+      const lat::Indexer dix(shape);
       for (const auto& mv : planner.network().ranked_moves(cur)) {
         const auto q = binn::dds::to_pose(shape, mv.to);
         m::Vec2 v;
         v.x(q.x());
         v.y(q.y());
         own.candidates().push_back(v);
+        own.pocket().push_back(pockets.into_goal_pocket(static_cast<std::size_t>(dix.index(cur)), static_cast<std::size_t>(dix.index(mv.to))));
       }
+    }
     // PIBT's priority: how long it has been off its target, and a fixed tie-break in (0, 1).
     const double tie = static_cast<double>(team.size() - my_slot) / static_cast<double>(team.size() + 1);
     own.priority((on_target ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since))) + tie);
@@ -253,6 +284,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         a.at_rest = x.at_rest();
         a.to = {x.to().x(), x.to().y()};
         for (const auto& c : x.candidates()) a.candidates.push_back({c.x(), c.y()});
+        a.pocket.assign(x.pocket().begin(), x.pocket().end());
         a.priority = x.priority();
       } else {  // silent: a fixed obstacle on its last known way (it may be going on to it)
         if (!silent.count(r.id)) {
@@ -320,8 +352,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     auto inputs_of_tick = [&] {
       for (const auto& q : io.poses.take()) poses[q.robot_id()] = q;
       for (const auto& o : io.obstacles.take()) moving[o.id()] = o;
-      for (const auto& t : io.targets.take())
-        if (mine(t.id())) my_targets[t.id()] = t;
+      for (const auto& t : io.targets.take()) keep_target(t);
       for (const auto& r : sc.robots) {
         if (!reads_pose_of(r.id)) continue;
         const auto it = poses.find(r.id);

@@ -77,13 +77,32 @@ struct Run {
 
 Vec2 centre(const Cell& c) { return {static_cast<double>(c.x), static_cast<double>(c.y)}; }
 
-// Runs until every robot stands on its goal (or max_steps), checking every step.
-Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double radius = 0.3) {
+// The grid's dead ends, marked where they hold one of `goals`.
+coord::DeadEnds dead_ends(const Grid& g, const std::vector<Cell>& goals) {
+  std::vector<std::size_t> gi;
+  for (const auto& c : goals) gi.push_back(g.idx(c));
+  return coord::dead_ends(static_cast<std::size_t>(g.w() * g.h()), [&](std::size_t v, std::vector<std::size_t>& out) {
+    const Cell c{static_cast<int>(v) % g.w(), static_cast<int>(v) / g.w()};
+    if (!g.free(c.x, c.y)) return;
+    for (const auto& n : g.moves(c)) out.push_back(g.idx(n));
+  }, gi);
+}
+
+// Runs until every robot stands on its goal (or max_steps), checking every step. Each robot
+// flags its moves into dead ends holding another robot's goal (`pockets`; the robots' rule).
+Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double radius = 0.3, bool pockets = true) {
   Run run;
   run.paths.resize(robots.size());
   run.waits.assign(robots.size(), 0);
   std::vector<std::vector<double>> dist;
-  for (const auto& r : robots) dist.push_back(g.distances(r.goal));
+  std::vector<coord::DeadEnds> dead;  // per robot: marked with the others' goals
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    dist.push_back(g.distances(robots[i].goal));
+    std::vector<Cell> others;
+    for (std::size_t j = 0; j < robots.size(); ++j)
+      if (j != i) others.push_back(robots[j].goal);
+    dead.push_back(dead_ends(g, others));
+  }
   for (std::size_t i = 0; i < robots.size(); ++i) run.paths[i].push_back(robots[i].at);
   for (int step = 0; step < max_steps; ++step) {
     bool done = true;
@@ -104,7 +123,10 @@ Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double rad
       std::vector<Cell> cands = g.moves(r.at);
       cands.push_back(r.at);
       std::stable_sort(cands.begin(), cands.end(), [&](const Cell& p, const Cell& q) { return dist[i][g.idx(p)] < dist[i][g.idx(q)]; });
-      for (const auto& c : cands) a.candidates.push_back(centre(c));
+      for (const auto& c : cands) {
+        a.candidates.push_back(centre(c));
+        a.pocket.push_back(pockets && dead[i].into_goal_pocket(g.idx(r.at), g.idx(c)));
+      }
       r.off_goal = r.at == r.goal ? 0 : r.off_goal + 1;
       a.priority = r.off_goal + static_cast<double>(robots.size() - i) / static_cast<double>(robots.size() + 1);
       agents.push_back(a);
@@ -227,6 +249,60 @@ TEST(Coordination, AParkedRobotStepsAsideAndComesBack) {
   EXPECT_TRUE(visits(run.paths[0], {4, 0}) || visits(run.paths[0], {3, 1}) || visits(run.paths[0], {5, 1}))
       << "r0 stepped aside";
   EXPECT_TRUE(visits(run.paths[1], {4, 1})) << "r1 passed through r0's goal";
+}
+
+TEST(Coordination, DeadEndsArePeeledFromTheMap) {
+  // A room (x 1..3) with a pocket below it at (2, 4) and a 1-cell corridor (x 4..6, y 2) that
+  // ends in a wall; diagonals are not cut past the walls.
+  const Grid g({"@@@@@@@@",
+                "@...@@@@",
+                "@......@",
+                "@...@@@@",
+                "@@.@@@@@",
+                "@@@@@@@@"});
+  const auto d = dead_ends(g, {{5, 2}});
+  for (const Cell c : {Cell{2, 4}, Cell{4, 2}, Cell{5, 2}, Cell{6, 2}}) EXPECT_TRUE(d.dead[g.idx(c)]) << c.x << "," << c.y;
+  for (const Cell c : {Cell{1, 1}, Cell{2, 2}, Cell{3, 2}, Cell{2, 3}}) EXPECT_FALSE(d.dead[g.idx(c)]) << c.x << "," << c.y;
+  EXPECT_EQ(d.parent[g.idx({6, 2})], static_cast<std::int64_t>(g.idx({5, 2})));
+  EXPECT_EQ(d.parent[g.idx({4, 2})], static_cast<std::int64_t>(g.idx({3, 2})));
+  EXPECT_EQ(d.parent[g.idx({2, 4})], static_cast<std::int64_t>(g.idx({2, 3})));
+  // The corridor holds the goal at (5, 2) from its mouth on; the end beyond it and the pocket do not.
+  EXPECT_TRUE(d.into_goal_pocket(g.idx({3, 2}), g.idx({4, 2})));
+  EXPECT_TRUE(d.into_goal_pocket(g.idx({4, 2}), g.idx({5, 2})));
+  EXPECT_FALSE(d.into_goal_pocket(g.idx({5, 2}), g.idx({6, 2})));
+  EXPECT_FALSE(d.into_goal_pocket(g.idx({5, 2}), g.idx({4, 2}))) << "out of the dead end is not into it";
+  EXPECT_FALSE(d.into_goal_pocket(g.idx({2, 3}), g.idx({2, 4})));
+}
+
+TEST(Coordination, APushedRobotKeepsOutOfAnothersGoalPocket) {
+  // MovingAI random-32-32-20, k = 64 (session 10): r0 parked on its goal in a corridor beside
+  // a 1-cell pocket that is r1's goal. Pushed by r1, r0 stepped aside into the pocket, and the
+  // two stood each on the other's goal for ever. Now it steps along the corridor instead.
+  const Grid g({"@@@@@@@@@",
+                ".........",
+                "@@@@.@@@@"});
+  const auto run = simulate(g, {{{4, 1}, {4, 1}}, {{0, 1}, {4, 2}}}, 40);
+  ASSERT_TRUE(run.all_on_goal);
+  EXPECT_FALSE(visits(run.paths[0], {4, 2})) << "r0 entered r1's pocket";
+  EXPECT_LE(run.steps, 12);
+}
+
+TEST(Coordination, APairSwapsOutOfADeadEndCorridor) {
+  // r0 (higher priority) at (5, 2) wants the end of a dead-end corridor, (6, 2), where r1
+  // stands; r1 wants out to the room. r1 cannot be pushed (its only move is r0's cell), so r0
+  // retreats and pulls r1 after it until the room lets them pass (PIBT's swap).
+  const Grid g({"@@@@@@@@",
+                "@...@@@@",
+                "@......@",
+                "@...@@@@",
+                "@@@@@@@@"});
+  const auto run = simulate(g, {{{5, 2}, {6, 2}}, {{6, 2}, {1, 2}}}, 40);
+  ASSERT_TRUE(run.all_on_goal);
+  EXPECT_TRUE(visits(run.paths[0], {3, 2})) << "r0 backed out of the corridor into the room";
+  EXPECT_LE(run.steps, 20);
+  // Without the pocket flags the pull stops inside the corridor and the pair pushes and pulls
+  // each other for ever.
+  EXPECT_FALSE(simulate(g, {{{5, 2}, {6, 2}}, {{6, 2}, {1, 2}}}, 40, 0.3, false).all_on_goal);
 }
 
 TEST(Coordination, InTransitRobotsAreKeptClearOf) {

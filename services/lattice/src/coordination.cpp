@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 namespace binn::lattice::coord {
 
@@ -110,30 +111,66 @@ class Pibt {
     return false;
   }
 
+  static bool same(const Vec2& p, const Vec2& q) { return std::abs(p.x - q.x) < 1e-9 && std::abs(p.y - q.y) < 1e-9; }
+  bool pocket(std::size_t i, std::size_t c) const { return c < a_[i].pocket.size() && a_[i].pocket[c]; }
+
   // Agent i's candidates in the order it tries them. Pushed by a motion in direction `push`,
   // the moves that do not improve on staying (those after staying in its own order) go aside
   // of the pusher's way before along it: a robot parked in a corridor with a niche steps into
-  // the niche instead of being driven ahead of the pusher to the corridor's end.
+  // the niche instead of being driven ahead of the pusher to the corridor's end. Moves into a
+  // goal pocket come last of all: a robot pushed into another's pocket blocks it (the pocket's
+  // robot would have to swap with it in a dead end).
   std::vector<Vec2> order_of(std::size_t i, const Vec2* push) const {
     const auto& c = a_[i].candidates;
     if (!push) return c;
     const auto stay = std::find_if(c.begin(), c.end(), [&](const Vec2& v) { return v.x == a_[i].at.x && v.y == a_[i].at.y; });
     if (stay == c.end()) return c;
-    std::vector<Vec2> out(c.begin(), stay + 1), along;
+    std::vector<Vec2> out(c.begin(), stay + 1), along, pockets_aside, pockets_along;
     const double n = std::hypot(push->x, push->y);
     for (auto it = stay + 1; it != c.end(); ++it) {
       const double dot = ((it->x - a_[i].at.x) * push->x + (it->y - a_[i].at.y) * push->y) / (n > 0 ? n : 1.0);
-      (dot > 1e-9 ? along : out).push_back(*it);
+      const bool p = pocket(i, static_cast<std::size_t>(it - c.begin()));
+      (dot > 1e-9 ? (p ? pockets_along : along) : (p ? pockets_aside : out)).push_back(*it);
     }
-    out.insert(out.end(), along.begin(), along.end());
+    for (const auto* v : {&along, &pockets_aside, &pockets_along}) out.insert(out.end(), v->begin(), v->end());
     return out;
+  }
+
+  // PIBT's swap (decide()): the agent i must pull out of a dead end, or none.
+  std::optional<std::size_t> swap_partner(std::size_t i) const {
+    const auto& c = a_[i].candidates;
+    if (c.empty() || same(c[0], a_[i].at)) return std::nullopt;
+    for (std::size_t j = 0; j < a_.size(); ++j) {
+      if (j == i || !a_[j].at_rest || decided_[j] || on_stack_[j] || !same(a_[j].at, c[0])) continue;
+      const auto& cj = a_[j].candidates;
+      if (cj.empty() || !same(cj[0], a_[i].at)) return std::nullopt;
+      for (std::size_t k = 0; k < cj.size(); ++k)
+        if (!same(cj[k], a_[j].at) && !same(cj[k], a_[i].at) && !pocket(j, k)) return std::nullopt;  // it can give way
+      return j;
+    }
+    return std::nullopt;
+  }
+
+  // Agent j follows into the cell agent i left, if that conflicts with nothing decided and
+  // with no one standing still.
+  void pull(std::size_t j, std::size_t i) {
+    const Motion m = motion_of(a_[j], a_[i].at);
+    if (conflicts_with_decided(j, m)) return;
+    for (std::size_t k = 0; k < a_.size(); ++k)
+      if (k != j && !decided_[k] && clash(j, m, k, stay_[k])) return;
+    motion_[j] = m;
+    decided_[j] = true;
+    pushed_[j] = true;
   }
 
   // PIBT's recursive step for agent i (pushed by a motion in direction `push`, or not); true
   // when it got one of its candidates.
   bool solve(std::size_t i, const Vec2* push = nullptr) {
     on_stack_[i] = true;
-    for (const Vec2& c : order_of(i, push)) {
+    const auto partner = swap_partner(i);
+    std::vector<Vec2> order = order_of(i, push);
+    if (partner) order.assign(a_[i].candidates.rbegin(), a_[i].candidates.rend());
+    for (const Vec2& c : order) {
       const Motion m = motion_of(a_[i], c);
       if (conflicts_with_decided(i, m)) continue;
       // The undecided agents in the way (where they stand) must make room: priority inheritance.
@@ -155,6 +192,7 @@ class Pibt {
       }
       if (ok) {
         on_stack_[i] = false;
+        if (partner && !decided_[*partner] && !same(c, a_[i].at)) pull(*partner, i);
         return true;
       }
       decided_[i] = false;  // backtrack: the next candidate
@@ -198,5 +236,39 @@ class Pibt {
 }  // namespace
 
 Decision decide(const std::vector<Agent>& agents, double margin) { return Pibt(agents, margin).run(); }
+
+DeadEnds dead_ends(std::size_t n, const std::function<void(std::size_t, std::vector<std::size_t>&)>& neighbours,
+                   const std::vector<std::size_t>& goals) {
+  DeadEnds d;
+  d.dead.assign(n, false);
+  d.parent.assign(n, -1);
+  d.holds_goal.assign(n, false);
+  std::vector<std::vector<std::size_t>> adj(n);
+  std::vector<std::size_t> degree(n), order, queue;
+  for (std::size_t v = 0; v < n; ++v) {
+    neighbours(v, adj[v]);
+    degree[v] = adj[v].size();
+    if (degree[v] <= 1) queue.push_back(v);
+  }
+  // Peel nodes of degree <= 1; a node's parent is its one neighbour left when it goes.
+  while (!queue.empty()) {
+    const std::size_t v = queue.back();
+    queue.pop_back();
+    if (d.dead[v]) continue;
+    d.dead[v] = true;
+    order.push_back(v);
+    for (const std::size_t u : adj[v]) {
+      if (d.dead[u]) continue;
+      d.parent[v] = static_cast<std::int64_t>(u);
+      if (--degree[u] == 1) queue.push_back(u);
+    }
+  }
+  for (const std::size_t g : goals)
+    if (g < n) d.holds_goal[g] = true;
+  // Children go before their parents: a goal marks the way up to the 2-core.
+  for (const std::size_t v : order)
+    if (d.holds_goal[v] && d.parent[v] >= 0 && d.dead[static_cast<std::size_t>(d.parent[v])]) d.holds_goal[static_cast<std::size_t>(d.parent[v])] = true;
+  return d;
+}
 
 }  // namespace binn::lattice::coord

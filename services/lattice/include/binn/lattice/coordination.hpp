@@ -15,6 +15,8 @@
 /// decision is the same in every process without a leader. Pure C++: no DDS.
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,11 @@ struct Agent {
   /// At rest: the positions it would go to, best first (its own landscape's order); staying
   /// (== at) is one of them. Empty: it stays.
   std::vector<Vec2> candidates;
+  /// Per candidate (empty: none is): the move goes deeper into a goal pocket — a dead end of
+  /// the map (see dead_ends()) that holds another robot's goal. Pushed, the robot takes those
+  /// last; and a robot that can leave only into such pockets or the pusher's cell is pulled
+  /// out instead of pushed (PIBT's swap, decide()).
+  std::vector<bool> pocket;
   double priority{0.0};  ///< higher decides first; ties: lower index first
 };
 
@@ -54,6 +61,28 @@ struct Decision {
 };
 
 /// One decision step over all agents. `margin` (m) is added to every pair's radii.
+///
+/// PIBT's swap (Okumura, IJCAI 2023): when agent i's best candidate is the cell of an agent j
+/// at rest whose best candidate is i's cell, and every other move of j goes into a goal pocket
+/// (or j has none), pushing j cannot free i's way — j would come straight back. i then tries
+/// its candidates in reverse order instead, and when it moves away, j follows it into the cell
+/// it left (j is pulled, out of the dead end, until a cell where the two can pass).
 Decision decide(const std::vector<Agent>& agents, double margin = 0.05);
+
+/// The dead ends of a graph with nodes 0..n−1 and a symmetric adjacency (`neighbours(v, out)`
+/// appends v's neighbours): the nodes that repeatedly removing nodes of degree ≤ 1 removes —
+/// the trees hanging off the graph's 2-core (pockets, dead-end corridors), and components that
+/// are trees. A robot that enters one can only come back the way it went in.
+struct DeadEnds {
+  std::vector<bool> dead;             ///< per node: removed (a dead end)
+  std::vector<std::int64_t> parent;   ///< per dead node: the neighbour it hung from (toward the 2-core); −1 for none
+  std::vector<bool> holds_goal;       ///< per dead node: it or a node deeper in its dead end is a goal
+  /// Whether the move from → to goes one node deeper into a dead end that holds a goal.
+  bool into_goal_pocket(std::size_t from, std::size_t to) const {
+    return to < dead.size() && dead[to] && holds_goal[to] && parent[to] == static_cast<std::int64_t>(from);
+  }
+};
+DeadEnds dead_ends(std::size_t n, const std::function<void(std::size_t, std::vector<std::size_t>&)>& neighbours,
+                   const std::vector<std::size_t>& goals);
 
 }  // namespace binn::lattice::coord
