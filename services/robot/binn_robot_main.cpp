@@ -223,7 +223,10 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     own.at_rest(at_rest);
     own.at().x(at_rest ? here.x() : pose->x());
     own.at().y(at_rest ? here.y() : pose->y());
-    const auto dest = at_rest ? here : binn::dds::to_pose(shape, *commanded);
+    // Off a cell centre with no command of its own yet (restarted while its body was held
+    // between nodes): in transit to the nearest node, where the world takes its body first.
+    const lat::Cell going = commanded ? *commanded : cur;
+    const auto dest = at_rest ? here : binn::dds::to_pose(shape, going);
     own.to().x(dest.x());
     own.to().y(dest.y());
     if (at_rest) {
@@ -243,7 +246,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     own.priority((on_target ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since))) + tie);
     io.intent.write(own);
     intents[id] = own;
-    if (!at_rest) return *commanded;
+    if (!at_rest) return going;
     auto complete = [&] {
       for (const auto& x : io.intents.take()) {
         if (x.robot_id() == id) continue;  // its own, echoed by its reader

@@ -6,8 +6,12 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "binn/dds/participant.hpp"
@@ -79,12 +83,62 @@ json j(const m::Intent& x) {
   json c = json::array();
   for (const auto& v : x.candidates()) c.push_back(j(v));
   return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"at_rest", x.at_rest()}, {"at", j(x.at())},
-          {"to", j(x.to())},          {"candidates", c},  {"priority", x.priority()}};
+          {"to", j(x.to())},          {"candidates", c},  {"pocket", x.pocket()}, {"priority", x.priority()}};
+}
+
+// Numbers as a person reads them: 6 significant digits (a footprint's 0.30000000000000004 is 0.3).
+json compact(const json& v) {
+  if (v.is_number_float()) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+    return std::strtod(b, nullptr);
+  }
+  if (v.is_array() || v.is_object()) {
+    json out = v;
+    for (auto& x : out) x = compact(x);
+    return out;
+  }
+  return v;
+}
+
+// The value at a dotted path ("pose.x", "candidates.0.y"), or null when there is none.
+const json* field_of(const json& v, const std::string& path) {
+  const json* at = &v;
+  std::size_t from = 0;
+  while (from <= path.size()) {
+    const auto dot = path.find('.', from);
+    const std::string part = path.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    if (at->is_object()) {
+      const auto it = at->find(part);
+      if (it == at->end()) return nullptr;
+      at = &*it;
+    } else if (at->is_array()) {
+      if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) return nullptr;
+      const auto i = std::stoul(part);
+      if (i >= at->size()) return nullptr;
+      at = &(*at)[i];
+    } else {
+      return nullptr;
+    }
+    if (dot == std::string::npos) break;
+    from = dot + 1;
+  }
+  return at;
+}
+
+std::string keys_of(const json& v) {
+  std::string out;
+  for (auto it = v.begin(); v.is_object() && it != v.end(); ++it) out += (out.empty() ? "" : ", ") + it.key();
+  return out;
 }
 
 struct EchoArgs {
   std::string topic;
   bool list{false};
+  bool once{false};
+  bool rate{false};
+  bool full_precision{false};
+  std::string field;
   int count{0};
   int domain{0};
   double timeout{0};
@@ -103,6 +157,26 @@ int echo(const EchoArgs& a) {
   std::signal(SIGTERM, [](int) { g_echo_stop = true; });
   int printed = 0;
   const auto start = std::chrono::steady_clock::now();
+  // --rate: the topic's frequency, once a second, as `ros2 topic hz` prints it.
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> gaps;  // seconds between samples in the current second's window
+  std::optional<Clock::time_point> last_sample, first_sample;
+  Clock::time_point window = Clock::now();
+  auto report = [&] {
+    if (gaps.empty()) {
+      std::printf("%s: no new samples\n", a.topic.c_str());
+    } else {
+      double sum = 0, lo = gaps[0], hi = gaps[0], sq = 0;
+      for (const double g : gaps) sum += g, lo = std::min(lo, g), hi = std::max(hi, g);
+      const double mean = sum / static_cast<double>(gaps.size());
+      for (const double g : gaps) sq += (g - mean) * (g - mean);
+      std::printf("%s: average rate %.3f Hz, min %.4f s, max %.4f s, std dev %.4f s, window %zu\n", a.topic.c_str(),
+                  mean > 0 ? 1.0 / mean : 0.0, lo, hi, std::sqrt(sq / static_cast<double>(gaps.size())), gaps.size());
+    }
+    std::fflush(stdout);
+    gaps.clear();
+    window = Clock::now();
+  };
   while ((a.count == 0 || printed < a.count) && !g_echo_stop) {
     if (a.timeout > 0) {
       const double left = a.timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -112,9 +186,30 @@ int echo(const EchoArgs& a) {
       r.wait(std::chrono::milliseconds(500));
     }
     for (const auto& s : r.take()) {
-      std::cout << j(s).dump() << "\n" << std::flush;
+      if (a.rate) {
+        const auto now = Clock::now();
+        if (last_sample) gaps.push_back(std::chrono::duration<double>(now - *last_sample).count());
+        if (!first_sample) first_sample = now;
+        last_sample = now;
+      } else {
+        const json v = a.full_precision ? j(s) : compact(j(s));
+        if (a.field.empty()) {
+          std::cout << v.dump() << "\n" << std::flush;
+        } else if (const json* f = field_of(v, a.field)) {
+          std::cout << (f->is_string() ? f->get<std::string>() : f->dump()) << "\n" << std::flush;
+        } else {
+          spdlog::error("echo: --field {}: no such field in a {} sample; its fields: {}", a.field, a.topic, keys_of(v));
+          return 2;
+        }
+      }
       if (a.count > 0 && ++printed >= a.count) break;
     }
+    if (a.rate && Clock::now() - window >= std::chrono::seconds(1)) report();
+  }
+  if (a.rate && printed > 0) {
+    const double span = first_sample && last_sample ? std::chrono::duration<double>(*last_sample - *first_sample).count() : 0.0;
+    std::printf("%s: %d sample(s)%s\n", a.topic.c_str(), printed,
+                printed > 1 && span > 0 ? fmt::format(" over {:.3f} s, {:.3f} Hz", span, (printed - 1) / span).c_str() : "");
   }
   if (a.count > 0 && printed < a.count) {
     spdlog::error("echo: {} sample(s) of {} in {} s, {} expected", printed, a.topic, a.timeout, a.count);
@@ -145,9 +240,16 @@ void add_echo_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "echo",
       "Print samples of a binn topic as JSON lines (any binn topic; docs/topics.md), or list the topics.\n"
-      "Exit codes: 0 done, 1 fewer than --count samples before --timeout, 2 bad input or usage.");
+      "Exit codes: 0 done, 1 fewer than --count samples before --timeout, 2 bad input or usage, 3 a DDS or system\n"
+      "failure (the message says which).");
   cmd->add_option("topic", args->topic, "topic name, e.g. binn/robot/state");
   cmd->add_flag("--list", args->list, "list the topics, their types and QoS");
+  cmd->add_option("--field", args->field, "print only this field of each sample, a dotted path: pose.x, candidates.0.y, status");
+  cmd->add_flag("--once", args->once, "print one sample and exit (--count 1)");
+  cmd->add_flag("--rate", args->rate,
+                "print the topic's frequency once a second instead of its samples (average, min/max gap, std dev, as ros2 topic hz), "
+                "and with --count or --timeout a total at the end");
+  cmd->add_flag("--full-precision", args->full_precision, "numbers as sent (default: 6 significant digits)");
   cmd->add_option("--count", args->count, "stop after N samples (0 = run until interrupted)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
@@ -166,8 +268,12 @@ void add_echo_command(CLI::App& app, int* exit_code) {
       return;
     }
     if (a.topic.empty()) throw CLI::ValidationError("echo", "give a topic, or --list");
+    if (a.once && a.count > 1) throw CLI::ValidationError("echo", "--once is --count 1; give one of them");
+    if (a.rate && !a.field.empty()) throw CLI::ValidationError("echo", "--rate prints no samples; --field has nothing to select");
     try {
-      *exit_code = run(a);
+      EchoArgs b = a;
+      if (b.once) b.count = 1;
+      *exit_code = run(b);
     } catch (const dds::DdsError& e) {
       spdlog::error("echo: {}", e.what());
       *exit_code = 2;

@@ -304,7 +304,7 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       "Run a scenario: binn-world and one binn-robot per robot as separate processes over DDS, in lockstep "
       "(or in real time with --real-time).\n"
       "Exit codes: 0 the scenario succeeded (every check of its success criteria and expectations passed), 1 it did not\n"
-      "(or a process failed), 2 bad input, 130 interrupted.");
+      "(or a process failed), 2 bad input, 3 a DDS or system failure (the message says which), 130 interrupted.");
   cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");

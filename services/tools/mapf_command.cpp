@@ -209,7 +209,8 @@ void add_mapf_command(CLI::App& app, int* exit_code) {
       "static target at its goal, every robot its own binn-robot process) run in lockstep. Prints and writes\n"
       "(DIR/SCEN.json) per instance: reached/k, collisions (robot-robot, robot-wall), makespan, sum of travelled\n"
       "lengths / sum of the rows' optimal lengths, simulated / wall time (docs/multi-robot.md).\n"
-      "Exit codes: 0 every instance succeeded (every robot reached, no collision), 1 not, 2 bad input, 130 interrupted.");
+      "Exit codes: 0 every instance succeeded (every robot reached, no collision), 1 not, 2 bad input, 3 a DDS or system\n"
+      "failure (the message says which), 130 interrupted.");
   cmd->add_option("map", args->map, "MovingAI .map file")->required()->check(CLI::ExistingFile);
   cmd->add_option("scen", args->scen, "MovingAI .scen file (rows of that map)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--agents", args->agents, "agent counts, comma-separated (each an instance)")

@@ -332,7 +332,8 @@ void add_plan_command(CLI::App& app, int* exit_code) {
       "plan",
       "Plan on a MovingAI .map with a neural lattice (no DDS): one query (--start/--goal) "
       "or every row of a MovingAI .scen file (--scen).\n"
-      "Exit codes: 0 reached (every row with --scen), 1 not reached, 2 bad input or usage.");
+      "Exit codes: 0 reached (every row with --scen), 1 not reached, 2 bad input or usage, 3 a system failure (the message\n"
+      "says which).");
   auto& pa = *args;
   auto& o = pa.opt;
   cmd->add_option("map", pa.map, "MovingAI .map file (with --scen: default is the map named in each row, "

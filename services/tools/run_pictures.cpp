@@ -522,7 +522,7 @@ void add_render_command(CLI::App& app, int* exit_code) {
                                  "Redraw a run folder's pictures: trajectories.svg/.png (obstacles as filled cells, "
                                  "paths as circles, footprints, targets as triangles, collisions as red crosses) and "
                                  "one PNG per landscape snapshot (landscape-ROBOT-TICK.csv).\n"
-                                 "Exit codes: 0 drawn, 2 not a run folder or a bad file in it.");
+                                 "Exit codes: 0 drawn, 2 not a run folder or a bad file in it, 3 a system failure.");
   auto dir = std::make_shared<std::string>();
   cmd->add_option("run_dir", *dir, "run folder written by binn launch --out (scenario.yaml, summary.json)")->required();
   cmd->callback([dir, exit_code]() {

@@ -90,7 +90,7 @@ void add_track_command(CLI::App& app, int* exit_code) {
       "track",
       "Thesis ch. 6 case study: NN + PD control of the two-link arm (l1 = 1 m, l2 = 2 m, m1 = 2 kg, m2 = 1 kg, "
       "unmodelled Coulomb friction) along an ellipse, 628 steps of 0.01 s per lap; writes figures like figs. 6.3-6.9.\n"
-      "Exit codes: 0 tracked, 1 diverged, 2 usage.");
+      "Exit codes: 0 tracked, 1 diverged, 2 usage, 3 a system failure.");
   cmd->add_option("--law", a->law, "a: eq. (6.3)-(6.5) with learning (6.13); b: eq. (6.16)-(6.21) with (6.29)")
       ->check(CLI::IsMember({"a", "b"}))
       ->capture_default_str();

@@ -494,5 +494,56 @@ TEST(DdsEcho, PrintsSamplesOfAnyTopicAsJsonLines) {
   EXPECT_NE(lines[0].find(R"("x":1.5)"), std::string::npos) << lines[0];
 }
 
+// `binn echo --once --field`: one value of one sample; numbers at 6 significant digits unless
+// --full-precision; a field that is not there is exit 2 naming the sample's fields.
+TEST(DdsEcho, OnceFieldAndCompactNumbers) {
+  auto echo = [](const std::string& args, int n) {
+    return std::string(BINN_EXE) + " echo binn/robot/state " + args + " --timeout 20 --domain " + domain_arg(n) + " 2>&1";
+  };
+  struct Case {
+    std::string args;
+    int domain;
+    std::string want;
+    int code;
+  };
+  const std::vector<Case> cases{
+      {"--once --field pose.x", 21, "0.3\n", 0},
+      {"--once --field pose.x --full-precision", 22, "0.30000000000000004\n", 0},
+      {"--once --field status", 44, "moving\n", 0},
+      {"--once --field pose.z", 45, "", 2},
+  };
+  for (const auto& c : cases) {
+    FILE* out = popen(echo(c.args, c.domain).c_str(), "r");
+    ASSERT_NE(out, nullptr);
+    {
+      Participant p(test_domain(c.domain));
+      Writer<binn::msg::RobotState> w(p, "binn/robot/state");
+      ASSERT_TRUE(w.wait_for_readers(1, kMatch));
+      binn::msg::RobotState s;
+      s.robot_id("r1");
+      s.status(binn::msg::ROBOT_MOVING);
+      s.pose().x(0.1 + 0.2);  // 0.30000000000000004
+      for (int i = 0; i < 2; ++i) w.write(s);
+      w.get()->wait_for_acknowledgments(Duration(10.0));
+    }
+    std::string text;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, out)) text += buf;
+    const int st = pclose(out);
+    EXPECT_EQ(WEXITSTATUS(st), c.code) << c.args << ": " << text;
+    if (c.code == 0) {
+      // stderr carries the "listening" line; the value is the last line.
+      EXPECT_GE(text.size(), c.want.size());
+      EXPECT_EQ(text.substr(text.size() - std::min(text.size(), c.want.size())), c.want) << c.args << ": " << text;
+      EXPECT_EQ(text.find("robot_id"), std::string::npos) << "one field only: " << text;
+    } else {
+      EXPECT_NE(text.find("--field pose.z: no such field in a binn/robot/state sample; its fields: footprint, kind, next, pose, robot_id, "
+                          "status, tick"),
+                std::string::npos)
+          << text;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace binn::dds

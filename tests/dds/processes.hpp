@@ -14,6 +14,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -98,6 +99,21 @@ inline fs::path fresh_dir(const std::string& name) {
   fs::create_directories(p);
   return p;
 }
+
+#ifdef BINN_SCENARIOS
+// swap.yaml slowed down for tests that kill a process mid-run: both robots at 0.25 m/s (the
+// swap takes about 16 s of simulated time), time.max `max_s`; written into `dir`.
+inline std::string slow_swap(const fs::path& dir, const std::string& name, int max_s) {
+  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
+  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0")) text.replace(sp, 10, "speed: 0.25");
+  const auto at = text.find("max: 40");
+  if (at == std::string::npos) throw std::runtime_error("swap.yaml: no 'max: 40' to replace");
+  text.replace(at, 7, "max: " + std::to_string(max_s));
+  const std::string file = (dir / name).string();
+  std::ofstream(file) << text;
+  return file;
+}
+#endif
 
 inline nlohmann::json read_json(const fs::path& file) {
   std::ifstream f(file);

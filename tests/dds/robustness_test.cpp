@@ -39,14 +39,8 @@ TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
   const fs::path out = fresh_dir("binn-robustness");
   // swap.yaml with room for a restart: in lockstep the world runs as fast as its live robots
   // answer, so without r2 it races through simulated time; the run ends when both arrive.
-  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
-  const auto at = text.find("max: 40");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 7, "max: 1500");
-  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
-    text.replace(sp, 10, "speed: 0.25");  // slower: the kill below lands mid-room even on a loaded machine
-  const std::string scenario = (out / "swap-long.yaml").string();
-  std::ofstream(scenario) << text;
+  // Slower: the kill below lands mid-room even on a loaded machine.
+  const std::string scenario = slow_swap(out, "swap-long.yaml", 1500);
   const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--out", (out / "run").string()}, out / "world.log");
   const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
   pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
@@ -239,12 +233,7 @@ TEST(Robustness, ChildrenDieWithAKilledLauncher) {
 TEST(Robustness, RobotsEndWhenTheirWorldDies) {
   const fs::path out = fresh_dir("binn-world-killed");
   const std::string d = domain_arg(43);
-  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
-  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
-    text.replace(sp, 10, "speed: 0.25");
-  text.replace(text.find("max: 40"), 7, "max: 200");
-  const std::string scenario = (out / "slow-swap.yaml").string();
-  std::ofstream(scenario) << text;
+  const std::string scenario = slow_swap(out, "slow-swap.yaml", 200);
   // Real time at the clock's pace: the 16 s swap cannot end before the kill below (lockstep
   // ran it in about a second on CI, and the robots then ended with the summary).
   const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--real-time", "1"}, out / "world.log");

@@ -45,6 +45,16 @@ TEST(MovingAi, MalformedMapsNameFileLineAndProblem) {
   const auto f4 = write_temp("truncated.map", "type octile\nheight 3\nwidth 1\nmap\n.\n");
   EXPECT_EQ(error_of(f4), f4 + ":6: unexpected end of file, expected a map row");
   EXPECT_EQ(error_of("/nonexistent/x.map"), "/nonexistent/x.map: cannot open file");
+  const auto f5 = write_temp("type.map", "type tile\nheight 1\nwidth 1\nmap\n.\n");
+  EXPECT_EQ(error_of(f5), f5 + ":1: 'type tile': binn reads octile maps (8-connected, diagonals of length sqrt 2); expected 'type octile'");
+  // A huge header with no rows: refused from the file's size, before 4 GiB are allocated.
+  const auto f6 = write_temp("huge.map", "type octile\nheight 65536\nwidth 65536\nmap\n...\n");
+  EXPECT_EQ(error_of(f6), f6 + ":4: height 65536 x width 65536 needs at least 4295032831 bytes of map rows after this line; the file has 4");
+  // A binary file's bytes are not echoed.
+  const auto f7 = write_temp("binary.map", std::string("type octile\nheight 1\nwidth 3\nmap\n.\x01\x9b\n"));
+  EXPECT_EQ(error_of(f7), f7 + ":5: column 2: unknown terrain '\\x01' (expected one of . G S @ O T W)");
+  const auto f8 = write_temp("binary2.map", std::string("\x7f" "ELF\x02\x01\n"));
+  EXPECT_EQ(error_of(f8), f8 + ":1: expected 'type octile', found '\\x7FELF\\x02\\x01'");
 }
 
 TEST(MovingAi, MalformedScenarioRowsNameTheField) {

@@ -114,7 +114,7 @@ TEST(OccupancyMap, BadYamlAndImagesNameFileLineAndWhatWasExpected) {
   write_p5("om4.pgm", 4, 3, kPixels);
   const std::string dir = fs::temp_directory_path().string() + "/";
   EXPECT_EQ(load_error(write("om4a.yaml", yaml("om4.pgm", "negate: 0\nelevation: 3\n"))),
-            dir + "om4a.yaml:7:1: unknown key 'elevation'; allowed: image, resolution, origin, negate, occupied_thresh, free_thresh, mode");
+            dir + "om4a.yaml:7:1: unknown key 'elevation'; allowed: free_thresh, image, mode, negate, occupied_thresh, origin, resolution");
   EXPECT_EQ(load_error(write("om4b.yaml", yaml("om4.pgm", ""))), dir + "om4b.yaml:1:1: missing key 'negate' (0 or 1)");
   EXPECT_EQ(load_error(write("om4c.yaml", "image: om4.pgm\nresolution: 0.5\norigin: [0, 0, 0.3]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")),
             dir + "om4c.yaml:3:16: origin yaw = 0.3: binn's world is axis-aligned; expected 0 (rotate the image instead)");

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
+#include "binn/lattice/scene.hpp"
 #include "movingai.hpp"
 #include "test_maps.hpp"
 
@@ -112,7 +115,23 @@ TEST(Planner, ReachesTheFarCornerOfBostonInDoubleButNotInFloat) {
   o.precision = Precision::Float;
   const PlanResult f = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
   EXPECT_FALSE(f.reached);
-  EXPECT_NE(f.outcome.find("activity is zero"), std::string::npos) << f.outcome;
+  EXPECT_NE(f.outcome.find("activity is zero: the landscape reaches "), std::string::npos) << f.outcome;
+  EXPECT_NE(f.outcome.find("(in float: --precision double reaches further)"), std::string::npos) << f.outcome;
+  // The reach it names is short of the start's distance, which it names too.
+  double reach = 0, here = 0;
+  ASSERT_EQ(std::sscanf(f.outcome.c_str() + f.outcome.find("reaches "), "reaches %lf cells from the target along the lattice, and this cell is %lf",
+                        &reach, &here), 2) << f.outcome;
+  EXPECT_GT(reach, 50.0);
+  EXPECT_LT(reach, here);
+}
+
+// A start walled off from the goal: the outcome says there is no way, not that activity decayed.
+TEST(Planner, AStartWithNoWayToTheGoalSaysSo) {
+  test::Grid g{12, 12, std::vector<std::uint8_t>(144, 0)};
+  for (int i = 0; i < 5; ++i) g.set(i, 4), g.set(4, i);
+  const PlanResult r = plan(Shape::grid2d(12, 12), g.blocked, {1, 1, 0}, {10, 10, 0}, PlanOptions{});
+  EXPECT_FALSE(r.reached);
+  EXPECT_NE(r.outcome.find("no way along the lattice connects it with the target"), std::string::npos) << r.outcome;
 }
 
 TEST(Planner, RejectsBlockedOrOutsideStartAndGoal) {
@@ -133,6 +152,26 @@ TEST(Planner, RejectsBlockedOrOutsideStartAndGoal) {
   PlanOptions bad;
   bad.tolerance = 0;
   EXPECT_THROW(plan(s, g.blocked, {1, 1, 0}, {2, 2, 0}, bad), ParameterError);
+}
+
+// The distance transform behind a plan's clearance equals clearance() cell by cell: random
+// 2-D maps, an x, y, θ lattice whose θ axis wraps, and a map without obstacles.
+TEST(Planner, ClearancesAreTheDistanceToTheNearestObstacleEverywhere) {
+  std::mt19937 rng(7);
+  for (const Shape& shape : {Shape::grid2d(31, 17), Shape({Axis{9, 1.0, false}, Axis{7, 1.0, false}, Axis{12, 0.5, true}})}) {
+    for (const double density : {0.0, 0.02, 0.2}) {
+      std::vector<std::uint8_t> blocked(shape.cells(), 0);
+      std::bernoulli_distribution b(density);
+      for (auto& x : blocked) x = b(rng) ? 1 : 0;
+      const auto all = clearances(shape, blocked);
+      const Indexer ix(shape);
+      for (std::size_t i = 0; i < blocked.size(); ++i) {
+        const double want = clearance(shape, blocked, ix.cell(static_cast<std::int64_t>(i)));
+        if (std::isinf(want)) EXPECT_TRUE(std::isinf(all[i])) << shape.describe() << " cell " << i;
+        else EXPECT_NEAR(all[i], want, 1e-9) << shape.describe() << " density " << density << " cell " << i;
+      }
+    }
+  }
 }
 
 TEST(Planner, PrecisionNamesRoundTrip) {

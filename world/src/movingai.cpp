@@ -1,6 +1,10 @@
 #include "binn/world/movingai.hpp"
 
+#include <cctype>
 #include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -9,6 +13,24 @@ namespace {
 
 [[noreturn]] void fail(const std::string& file, int line, const std::string& what) {
   throw InputError(file + ":" + std::to_string(line) + ": " + what);
+}
+
+// Text from the file as a message may show it: printable ASCII as it is, other bytes as \xNN
+// (a binary file's bytes are not sent to the terminal), at most 60 characters.
+std::string shown(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (out.size() >= 60) return out + "...";
+    const auto u = static_cast<unsigned char>(ch);
+    if (std::isprint(u)) {
+      out += ch;
+    } else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", u);
+      out += b;
+    }
+  }
+  return out;
 }
 
 std::ifstream open(const std::string& path) {
@@ -28,7 +50,7 @@ int header_int(const std::string& file, int line, const std::string& text, const
   std::string k, extra;
   long v = 0;
   if (!(ss >> k) || k != key || !(ss >> v) || (ss >> extra))
-    fail(file, line, "expected '" + key + " N', found '" + text + "'");
+    fail(file, line, "expected '" + key + " N', found '" + shown(text) + "'");
   if (v < 1 || v > 65536) fail(file, line, key + " " + std::to_string(v) + " is out of range [1, 65536]");
   return static_cast<int>(v);
 }
@@ -40,7 +62,7 @@ N field(const std::string& file, int line, const std::string& text, const char* 
   const auto* e = text.data() + text.size();
   auto [p, ec] = std::from_chars(b, e, v);
   if (ec != std::errc() || p != e || text.empty())
-    fail(file, line, std::string("field '") + name + "' = '" + text + "' is not a number");
+    fail(file, line, std::string("field '") + name + "' = '" + shown(text) + "' is not a number");
   return v;
 }
 
@@ -57,13 +79,28 @@ GridMap load_map(const std::string& path) {
     ++line;
   };
   next("'type octile'");
-  if (s.rfind("type ", 0) != 0) fail(path, line, "expected 'type octile', found '" + s + "'");
+  if (s.rfind("type ", 0) != 0) fail(path, line, "expected 'type octile', found '" + shown(s) + "'");
+  if (s != "type octile")
+    fail(path, line, "'" + shown(s) + "': binn reads octile maps (8-connected, diagonals of length sqrt 2); expected 'type octile'");
   next("'height N'");
   m.height = header_int(path, line, s, "height");
   next("'width N'");
   m.width = header_int(path, line, s, "width");
   next("'map'");
-  if (s != "map") fail(path, line, "expected 'map', found '" + s + "'");
+  if (s != "map") fail(path, line, "expected 'map', found '" + shown(s) + "'");
+  // A large header is checked against the file's size before its grid is allocated (a header
+  // of 65536 x 65536 with no rows once allocated 4.2 GB first).
+  const auto cells = static_cast<std::uintmax_t>(m.width) * static_cast<std::uintmax_t>(m.height);
+  if (cells > (1u << 20)) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    const std::streamoff at = in.tellg();
+    const auto need = cells + static_cast<std::uintmax_t>(m.height) - 1;  // the rows and the line breaks between them
+    if (!ec && at >= 0 && size - static_cast<std::uintmax_t>(at) < need)
+      fail(path, line, "height " + std::to_string(m.height) + " x width " + std::to_string(m.width) + " needs at least " +
+                           std::to_string(need) + " bytes of map rows after this line; the file has " +
+                           std::to_string(size - static_cast<std::uintmax_t>(at)));
+  }
   m.blocked.assign(static_cast<std::size_t>(m.width) * m.height, 0);
   for (int y = 0; y < m.height; ++y) {
     next("a map row");
@@ -77,7 +114,7 @@ GridMap load_map(const std::string& path) {
         m.blocked[static_cast<std::size_t>(y) * m.width + x] = 1;
         continue;
       }
-      fail(path, line, "column " + std::to_string(x + 1) + ": unknown terrain '" + std::string(1, c) +
+      fail(path, line, "column " + std::to_string(x + 1) + ": unknown terrain '" + shown(std::string(1, c)) +
                            "' (expected one of . G S @ O T W)");
     }
   }
@@ -95,7 +132,7 @@ std::vector<ScenRow> load_scen(const std::string& path) {
   std::vector<ScenRow> rows;
   if (!getline_trimmed(in, s)) fail(path, 1, "empty file, expected 'version 1'");
   ++line;
-  if (s.rfind("version", 0) != 0) fail(path, line, "expected 'version 1', found '" + s + "'");
+  if (s.rfind("version", 0) != 0) fail(path, line, "expected 'version 1', found '" + shown(s) + "'");
   while (getline_trimmed(in, s)) {
     ++line;
     if (s.empty()) continue;

@@ -12,35 +12,12 @@
 #include <sstream>
 #include <vector>
 
+#include "yaml_input.hpp"
+
 namespace binn::world {
 namespace {
 
-struct Yaml {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
-    const auto m = n.Mark();
-    if (m.line < 0) throw InputError(file + ": " + what);
-    throw InputError(file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + what);
-  }
-  YAML::Node required(const YAML::Node& root, const char* key, const std::string& expected) const {
-    if (!root[key]) fail(root, std::string("missing key '") + key + "' (" + expected + ")");
-    return root[key];
-  }
-  double number(const YAML::Node& n, const std::string& what, double lo, double hi) const {
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, what + ": expected a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      std::ostringstream s;
-      s << what << " = " << n.as<std::string>() << ": expected a number in [" << lo << ", " << hi << "]";
-      fail(n, s.str());
-    }
-    return v;
-  }
-};
+using Yaml = detail::YamlInput<InputError>;
 
 // The PGM image: width, height and every pixel scaled to 0..255, row 0 at the top.
 struct Pgm {
@@ -128,26 +105,25 @@ OccupancyMap load_occupancy_map(const std::string& yaml_path, double cell) {
     throw InputError(yaml_path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) y.fail(root, "expected a Nav2 map YAML (a mapping with image, resolution, origin, negate, occupied_thresh, free_thresh)");
-  const std::set<std::string> allowed{"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"};
-  for (const auto& kv : root) {
-    const auto k = kv.first.as<std::string>();
-    if (!allowed.count(k))
-      y.fail(kv.first, "unknown key '" + k + "'; allowed: image, resolution, origin, negate, occupied_thresh, free_thresh, mode");
-  }
+  y.keys(root, "", {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"});
+  auto required = [&](const char* key, const std::string& expected) {
+    if (!root[key]) y.fail(root, std::string("missing key '") + key + "' (" + expected + ")");
+    return root[key];
+  };
   OccupancyMap m;
-  const auto image = y.required(root, "image", "the image file, relative to this file");
+  const auto image = required("image", "the image file, relative to this file");
   if (!image.IsScalar() || image.as<std::string>().empty()) y.fail(image, "image: expected a file name");
   const std::filesystem::path ip(image.as<std::string>());
   m.image_written = ip.string();
   m.image = (ip.is_absolute() ? ip : std::filesystem::path(yaml_path).parent_path() / ip).string();
-  m.resolution = y.number(y.required(root, "resolution", "metres per pixel"), "resolution (m per pixel)", 1e-4, 100);
-  const auto origin = y.required(root, "origin", "[x, y, yaw] of the lower-left pixel");
+  m.resolution = y.number(required("resolution", "metres per pixel"), "resolution (m per pixel)", 1e-4, 100);
+  const auto origin = required("origin", "[x, y, yaw] of the lower-left pixel");
   if (!origin.IsSequence() || origin.size() != 3) y.fail(origin, "origin: expected [x, y, yaw]");
   m.origin_x = y.number(origin[0], "origin x (m)", -1e6, 1e6);
   m.origin_y = y.number(origin[1], "origin y (m)", -1e6, 1e6);
   if (y.number(origin[2], "origin yaw (rad)", -10, 10) != 0.0)
     y.fail(origin[2], "origin yaw = " + origin[2].as<std::string>() + ": binn's world is axis-aligned; expected 0 (rotate the image instead)");
-  const auto negate = y.required(root, "negate", "0 or 1");
+  const auto negate = required("negate", "0 or 1");
   bool neg = false;
   {
     const auto v = negate.IsScalar() ? negate.as<std::string>() : "";
@@ -155,8 +131,8 @@ OccupancyMap load_occupancy_map(const std::string& yaml_path, double cell) {
     else if (v == "1" || v == "true") neg = true;
     else y.fail(negate, "negate = " + v + ": expected 0 or 1");
   }
-  const double occ = y.number(y.required(root, "occupied_thresh", "occupancy above which a pixel is occupied"), "occupied_thresh", 0, 1);
-  const double fre = y.number(y.required(root, "free_thresh", "occupancy below which a pixel is free"), "free_thresh", 0, 1);
+  const double occ = y.number(required("occupied_thresh", "occupancy above which a pixel is occupied"), "occupied_thresh", 0, 1);
+  const double fre = y.number(required("free_thresh", "occupancy below which a pixel is free"), "free_thresh", 0, 1);
   if (fre > occ) y.fail(root["free_thresh"], "free_thresh above occupied_thresh: expected free_thresh <= occupied_thresh");
   if (root["mode"]) {
     const auto mode = root["mode"].IsScalar() ? root["mode"].as<std::string>() : "";

@@ -15,49 +15,12 @@
 #include "binn/lattice/error.hpp"
 #include "binn/world/movingai.hpp"
 #include "binn/world/occupancy_map.hpp"
+#include "yaml_input.hpp"
 
 namespace binn::world {
 namespace {
 
-struct Ctx {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
-    const auto m = n.Mark();
-    throw ScenarioError(file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + what);
-  }
-  void keys(const YAML::Node& n, const std::string& where, std::set<std::string> allowed) const {
-    if (!n.IsMap()) fail(n, where + ": expected a mapping");
-    for (const auto& kv : n) {
-      const auto k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string all;
-        for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
-        fail(kv.first, where + ": unknown key '" + k + "'; allowed: " + all);
-      }
-    }
-  }
-  double number(const YAML::Node& n, const std::string& what, double lo, double hi) const {
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, what + ": expected a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi)
-      fail(n, what + " = " + n.as<std::string>() + ": expected a number in [" + fmt(lo) + ", " + fmt(hi) + "]");
-    return v;
-  }
-  bool boolean(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + ": expected true or false");
-    const auto v = n.as<std::string>();
-    if (v == "true") return true;
-    if (v == "false") return false;
-    fail(n, what + " = " + v + ": expected true or false");
-  }
-  std::string text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + ": expected a string");
-    return n.as<std::string>();
-  }
+struct Ctx : detail::YamlInput<ScenarioError> {
   /// An id: 1-64 characters of letters, digits, '_', '-' and '.', not starting with '.' or '-'
   /// (ids name files in run folders and are DDS keys).
   std::string id(const YAML::Node& n, const std::string& what) const {
@@ -80,11 +43,6 @@ struct Ctx {
   YAML::Node required(const YAML::Node& n, const char* key, const std::string& where) const {
     if (!n[key]) fail(n, where + ": missing '" + key + "'");
     return n[key];
-  }
-  static std::string fmt(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
   }
 };
 

@@ -41,6 +41,7 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     via_.push_back(std::nullopt);
     anchor_.push_back(r.start);
     seg_to_.push_back(r.start);
+    held_.push_back(false);
     goal_heading_.push_back(r.start_heading);
     primitive_.push_back({});
   }
@@ -148,6 +149,7 @@ void Simulation::add_arm(const ScenarioRobot& r) {
   via_.push_back(std::nullopt);
   anchor_.push_back(r.start);
   seg_to_.push_back(r.start);
+  held_.push_back(false);
   goal_heading_.push_back(0.0);
   primitive_.push_back({});
 }
@@ -158,9 +160,17 @@ void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) 
     const double tol = 1e-4 * r.cell_size(sc_.resolution);
     const lattice::Vec2 at = position(i);
     auto dist = [&](const lattice::Vec2& q) { return std::hypot(at.x - q.x, at.y - q.y); };
-    // On the segment anchor -> seg_to: on via its nearer end (a tie: seg_to), then to p. On
-    // the way to a via already, it stays: the body reaches that cell centre first.
-    if (!via_[i]) {
+    if (held_[i]) {
+      // Held where it stood: on via the node nearest the body (the cell its robot plans from),
+      // then to p.
+      const double cell = r.cell_size(sc_.resolution);
+      const lattice::Vec2 n{std::round(at.x / cell) * cell, std::round(at.y / cell) * cell};
+      if (dist(n) > tol && (n.x != p.x || n.y != p.y)) via_[i] = n;
+      anchor_[i] = n;
+      held_[i] = false;
+    } else if (!via_[i]) {
+      // On the segment anchor -> seg_to: on via its nearer end (a tie: seg_to), then to p. On
+      // the way to a via already, it stays: the body reaches that cell centre first.
       const lattice::Vec2 end = dist(seg_to_[i]) <= dist(anchor_[i]) + tol ? seg_to_[i] : anchor_[i];
       if (dist(end) > tol && (end.x != p.x || end.y != p.y)) via_[i] = end;
       else if (dist(end) <= tol) anchor_[i] = end;
@@ -183,18 +193,18 @@ bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
   auto neighbour = [&](const lattice::Vec2& e) {
     return std::abs(std::round(px) - std::round(e.x / cell)) <= 1.0 && std::abs(std::round(py) - std::round(e.y / cell)) <= 1.0;
   };
-  if (neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]))) return true;
-  // A body held off its segment's nodes (its robot was lost, and a restarted one plans from
-  // where the body stands): within two nodes of the node nearest the body. Still refused: any
-  // command from afar (the (0, 0) of a robot without its pose).
-  const lattice::Vec2 b = position(i);
-  return std::abs(std::round(px) - std::round(b.x / cell)) <= 2.0 && std::abs(std::round(py) - std::round(b.y / cell)) <= 2.0;
+  // (A held body's segment is the point it holds at: the node nearest it.)
+  return neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]));
 }
 
 void Simulation::hold(std::size_t i) {
-  goal_[i] = position(i);  // the segment (anchor, seg_to) stays: a later command leaves by one of its ends
+  // Its segment shrinks to the point where it stands, like a start between nodes: a restarted
+  // robot plans from the node nearest the body, which need not be an end of the old segment
+  // (a body on its way to a via node, killed there: that node). Session 10's refused restart.
+  goal_[i] = anchor_[i] = seg_to_[i] = position(i);
   goal_heading_[i] = heading(i);
   via_[i].reset();
+  held_[i] = true;
 }
 
 void Simulation::torque(std::size_t i, double tau1, double tau2) {

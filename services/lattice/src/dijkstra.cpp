@@ -13,26 +13,28 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
   return dijkstra(shape, blocked, start, goal, Neighbourhood(shape, spec));
 }
 
-ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
-                      const Cell& goal, const Neighbourhood& nb) {
+namespace {
+
+// Dijkstra from `start` over the legal moves; stops once `stop` (a flat index, or -1: none) is
+// settled. dist: per cell (inf: not reached), parent: per cell (-1: none).
+void search(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start, const Neighbourhood& nb,
+            std::int64_t stop, std::vector<double>& dist, std::vector<std::int64_t>& parent) {
   const NeighbourhoodSpec& spec = nb.spec();
   const Indexer ix(shape);
   if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
   auto is_blocked = [&](const Cell& c) { return blocked[ix.index(c)] != 0; };
-  std::vector<double> dist(ix.total(), std::numeric_limits<double>::infinity());
-  std::vector<std::int64_t> parent(ix.total(), -1);
+  dist.assign(ix.total(), std::numeric_limits<double>::infinity());
+  parent.assign(ix.total(), -1);
+  if (!shape.contains(start) || is_blocked(start)) return;
   using Item = std::pair<double, std::int64_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  ShortestPath out;
-  if (!shape.contains(start) || !shape.contains(goal) || is_blocked(start) || is_blocked(goal)) return out;
   dist[ix.index(start)] = 0.0;
   open.push({0.0, ix.index(start)});
-  const auto gi = ix.index(goal);
   while (!open.empty()) {
     const auto [d, i] = open.top();
     open.pop();
     if (d > dist[i]) continue;
-    if (i == gi) break;
+    if (i == stop) break;
     const Cell c = ix.cell(i);
     for (const auto& o : nb.offsets(c[2])) {
       const Cell j = shifted(shape, c, o.delta);
@@ -46,11 +48,34 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
       }
     }
   }
+}
+
+}  // namespace
+
+ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
+                      const Cell& goal, const Neighbourhood& nb) {
+  const Indexer ix(shape);
+  ShortestPath out;
+  if (!shape.contains(goal) || blocked.size() != ix.total() || blocked[ix.index(goal)]) {
+    if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
+    return out;
+  }
+  std::vector<double> dist;
+  std::vector<std::int64_t> parent;
+  const auto gi = ix.index(goal);
+  search(shape, blocked, start, nb, gi, dist, parent);
   if (!std::isfinite(dist[gi])) return out;
   out.found = true;
   out.length = dist[gi];
   for (std::int64_t i = gi; i >= 0; i = parent[i]) out.path.insert(out.path.begin(), ix.cell(i));
   return out;
+}
+
+std::vector<double> distances(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& from, const Neighbourhood& nb) {
+  std::vector<double> dist;
+  std::vector<std::int64_t> parent;
+  search(shape, blocked, from, nb, -1, dist, parent);
+  return dist;
 }
 
 }  // namespace binn::lattice

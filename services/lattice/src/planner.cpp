@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
+#include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/scene.hpp"
@@ -24,6 +26,29 @@ std::string cell_text(const Shape& shape, const Cell& c) {
   s << '(';
   for (int a = 0; a < shape.axes(); ++a) s << (a ? "," : "") << c[a];
   s << ')';
+  return s.str();
+}
+
+// Why the landscape is zero at `at`: no way to the target at all, or how far from the target
+// (along the lattice) the activity stays above zero against how far `at` is — the activity
+// decays with every cell it spreads and, in float, underflows to 0 (docs/models.md).
+template <class T>
+std::string unreached(const Network<T>& net, const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& goal,
+                      const Cell& at) {
+  const auto dist = distances(shape, blocked, goal, net.neighbourhood());
+  const Indexer ix(shape);
+  const double here = dist[static_cast<std::size_t>(ix.index(at))];
+  if (!std::isfinite(here)) return "activity is zero: no way along the lattice connects it with the target";
+  double reach = 0;
+  for (std::size_t i = 0; i < dist.size(); ++i)
+    if (std::isfinite(dist[i]) && net.activity(ix.cell(static_cast<std::int64_t>(i))) > T(0)) reach = std::max(reach, dist[i]);
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << "activity is zero: the landscape reaches " << reach << " cells from the target along the lattice, and this cell is "
+    << here << " away; the activity underflows in between";
+  if constexpr (std::is_same_v<T, float>) s << " (in float: --precision double reaches further)";
+  else s << " (a model that decays less per cell reaches further: docs/models.md)";
   return s.str();
 }
 
@@ -73,10 +98,14 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     r.outcome = "step limit at " + cell_text(shape, at);
   else
     r.outcome = "stalled at " + cell_text(shape, at) +
-                (net.activity(at) != T(0) ? " (no better legal neighbour)" : " (activity is zero: landscape did not reach it)");
-  r.plan_ms = ms_since(t0);
+                (net.activity(at) != T(0) ? " (no better legal neighbour)" : " (" + unreached(net, shape, blocked, goal, at) + ")");
   r.min_clearance = std::numeric_limits<double>::infinity();
-  for (const auto& c : r.path) r.min_clearance = std::min(r.min_clearance, clearance(shape, blocked, c));
+  if (!r.path.empty()) {
+    const auto dist = clearances(shape, blocked);  // linear in the map (clearance() per cell was cubic on open maps)
+    const Indexer ix(shape);
+    for (const auto& c : r.path) r.min_clearance = std::min(r.min_clearance, dist[static_cast<std::size_t>(ix.index(c))]);
+  }
+  r.plan_ms = ms_since(t0);  // the whole time, clearance included
   return r;
 }
 

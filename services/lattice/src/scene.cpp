@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include "binn/lattice/error.hpp"
@@ -230,6 +232,64 @@ double clearance(const Shape& shape, std::span<const std::uint8_t> blocked, cons
         }
   }
   return best;
+}
+
+namespace {
+
+// The 1-D squared distance transform of f (n samples) into d: d[q] = min_p (q − p)² + f[p]
+// (Felzenszwalb and Huttenlocher's lower envelope of parabolas). v, z: scratch of n and n + 1.
+void distance_1d(const double* f, int n, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  for (int q = 1; q < n; ++q) {
+    double s = ((f[q] + 1.0 * q * q) - (f[v[k]] + 1.0 * v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = ((f[q] + 1.0 * q * q) - (f[v[k]] + 1.0 * v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    d[q] = (1.0 * q - v[k]) * (1.0 * q - v[k]) + f[v[k]];
+  }
+}
+
+}  // namespace
+
+std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked) {
+  const Indexer ix(shape);
+  const int F = shape.axes();
+  // Squared distances; "no obstacle yet" is a large finite value (the envelope needs finite
+  // arithmetic): no lattice is near 1e15 cells across.
+  constexpr double kFar = 1e30;
+  std::vector<double> g(shape.cells());
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = blocked[i] ? 0.0 : kFar;
+  for (int a = 0; a < F; ++a) {
+    const int n = shape.size(a);
+    const bool periodic = shape.axis(a).periodic;
+    const int m = periodic ? 3 * n : n;  // a periodic line three times over: the middle copy sees both wraps
+    std::vector<double> f(static_cast<std::size_t>(m)), d(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(m) + 1);
+    std::vector<int> v(static_cast<std::size_t>(m));
+    const std::int64_t stride = ix.stride(a);
+    // Every line along axis a: the cells with coordinate 0 on it.
+    for (std::size_t start = 0; start < g.size(); ++start) {
+      const Cell c0 = ix.cell(static_cast<std::int64_t>(start));
+      if (c0[a] != 0) continue;
+      for (int q = 0; q < m; ++q) f[static_cast<std::size_t>(q)] = g[start + static_cast<std::size_t>((q % n) * stride)];
+      distance_1d(f.data(), m, d.data(), v.data(), z.data());
+      const int off = periodic ? n : 0;
+      for (int q = 0; q < n; ++q) g[start + static_cast<std::size_t>(q * stride)] = d[static_cast<std::size_t>(q + off)];
+    }
+  }
+  for (auto& x : g) x = x >= kFar / 2 ? std::numeric_limits<double>::infinity() : std::sqrt(x);
+  return g;
 }
 
 SceneResult run_scene(const Scene& sc) {

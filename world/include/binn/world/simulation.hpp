@@ -37,10 +37,12 @@ class Simulation : public b2ContactListener {
   void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0);
   /// Whether a command to p is one lattice step for robot i (a point or holonomic robot): p is
   /// a lattice node (a whole multiple of the cell) among the 8 neighbours of, or equal to, the
-  /// node nearest an end of the segment its body is on (the ends it can leave by; a start may
-  /// lie between nodes). Cars and arms: always (their motions are checked elsewhere).
+  /// node nearest an end of the segment its body is on (the ends it can leave by; a start, or a
+  /// body held by hold(), may lie between nodes). Cars and arms: always (their motions are
+  /// checked elsewhere).
   bool one_step(std::size_t i, const lattice::Vec2& p) const;
-  /// Robot i holds where its body stands (its robot was lost).
+  /// Robot i holds where its body stands (its robot was lost, or its command refused); its next
+  /// command goes on via the node nearest the body, where its robot plans from.
   void hold(std::size_t i);
   /// Arm robot i: its joint torques (N·m), applied by the joints' motors until the next command.
   void torque(std::size_t i, double tau1, double tau2);
@@ -76,7 +78,8 @@ class Simulation : public b2ContactListener {
   std::vector<lattice::Vec2> goal_;
   std::vector<std::optional<lattice::Vec2>> via_;  // a cell centre to reach before goal_
   std::vector<lattice::Vec2> anchor_;              // the segment the body is on: the cell centre it left ...
-  std::vector<lattice::Vec2> seg_to_;              // ... and the one it was commanded to (not a hold point)
+  std::vector<lattice::Vec2> seg_to_;              // ... and the one it was commanded to (held: where it stands)
+  std::vector<bool> held_;                         // held by hold(): the next command goes via the nearest node
   std::vector<double> goal_heading_;
   std::vector<std::string> names_;  // fixture user data indexes this: robots first, then obstacles, walls
   std::vector<Contact> pending_;

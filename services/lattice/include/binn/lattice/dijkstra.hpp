@@ -23,5 +23,8 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
 /// The same over a prepared neighbourhood (e.g. a car's primitives).
 ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                       const Cell& goal, const Neighbourhood& nb);
+/// The length of the shortest path from `from` to every cell (dense Indexer order; infinity:
+/// none), over the same moves.
+std::vector<double> distances(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& from, const Neighbourhood& nb);
 
 }  // namespace binn::lattice

@@ -154,4 +154,10 @@ std::vector<Cell> blocked_cells(const Shape& shape, std::span<const std::uint8_t
 /// infinity when there is none.
 double clearance(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& c);
 
+/// clearance() of every cell at once (dense Indexer order): the exact Euclidean distance
+/// transform of Felzenszwalb and Huttenlocher ("Distance transforms of sampled functions",
+/// Theory of Computing 8, 2012), one pass per axis, periodic axes wrapped. Linear in the number
+/// of cells, where clearance() of every cell of a path on an open map is cubic in its size.
+std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked);
+
 }  // namespace binn::lattice
