@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- binn with a Fast DDS discovery server instead of multicast discovery:
        fastdds discovery -i 0 -l 127.0.0.1 -p 11811      (the server, id 0)
-       BINN_DDS_PROFILE=deploy/dds/binn-discovery-server.xml binn-robot ... --profile-name binn.discovery_client
+       BINN_DDS_PROFILE=deploy/dds/binn-discovery-server.xml binn-robot ...   (its one participant
+       profile, binn.discovery_client, is taken)
      As shipped, the server and its clients are on this host (127.0.0.1); for a fleet, change
      the server address below and the interface whitelist to the fleet network (deploy/README.md). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

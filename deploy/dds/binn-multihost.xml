@@ -3,7 +3,7 @@
      memory within a host) and SIMPLE discovery by multicast, with binn's short announcement
      periods. Packets leave this host: use it on a fleet network only, with one domain id per
      fleet (deploy/README.md). Select it with BINN_DDS_PROFILE=deploy/dds/binn-multihost.xml
-     and the participant profile binn.multihost. -->
+     (every executable takes its one participant profile, binn.multihost). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <participant profile_name="binn.multihost">

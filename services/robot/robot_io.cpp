@@ -14,7 +14,7 @@ using namespace std::chrono_literals;
 
 RobotTopics::RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter,
                          std::chrono::milliseconds intent_heartbeat, double lease)
-    : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "binn.local", lease),
+    : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "", lease),
       map(participant, "binn/world/map"),
       targets(participant, "binn/world/targets"),
       obstacles(participant, "binn/world/obstacles"),

@@ -106,6 +106,19 @@ TEST(DdsProfile, ClearErrorsForBadProfilesDomainsAndTypes) {
   EXPECT_NE(message([] { Participant p(test_domain(12), default_profile_file(), "no.such.profile"); }).find("'no.such.profile'"),
             std::string::npos);
   EXPECT_NE(message([] { Participant p(400); }).find("domain id 400"), std::string::npos);
+  // A file with two participant profiles, neither binn.local nor marked default: which one is
+  // meant cannot be told.
+  const auto two = (std::filesystem::temp_directory_path() / "binn-two-profiles.xml").string();
+  std::ofstream(two) << R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+<participant profile_name="fleet.a"><rtps><name>a</name></rtps></participant>
+<participant profile_name="fleet.b"><rtps><name>b</name></rtps></participant>
+</profiles></dds>
+)";
+  EXPECT_NE(message([&] { Participant p(test_domain(12), two); })
+                .find(": no participant profile 'binn.local'; it has fleet.a, fleet.b (expected one, or one marked is_default_profile=\"true\")"),
+            std::string::npos)
+      << message([&] { Participant p(test_domain(12), two); });
   Participant p(test_domain(12));
   EXPECT_NE(message([&] { Writer<binn::msg::ClockTick> w(p, "binn/robot/state"); })
                 .find("binn/robot/state carries binn::msg::RobotState, not binn::msg::ClockTick"),
@@ -383,7 +396,9 @@ TEST(DdsProfile, DiscoveryServerProfileOnLoopback) {
     _exit(127);
   }
   {
-    Participant a(0, file, "binn.discovery_client"), b(0, file, "binn.discovery_client");
+    // As the executables ask for it: binn.local, which the file does not have; its one
+    // participant profile, binn.discovery_client, is taken.
+    Participant a(0, file), b(0, file);
     binn::msg::Target t;
     t.id("via-server");
     EXPECT_EQ(round_trip(a, b, "binn/world/targets", t).id(), "via-server");
@@ -400,7 +415,7 @@ TEST(DdsProfile, DiscoveryServerProfileOnLoopback) {
 TEST(DdsProfile, MultiHostProfileInAnIsolatedNetwork) {
   const std::string file = std::string(BINN_DDS_DIR) + "/binn-multihost.xml";
   if (std::getenv("BINN_DDS_NETNS")) {
-    Participant a(test_domain(16), file, "binn.multihost"), b(test_domain(16), file, "binn.multihost");
+    Participant a(test_domain(16), file), b(test_domain(16), file);  // asked for binn.local, given binn.multihost
     binn::msg::ClockTick t;
     t.tick(7);
     EXPECT_EQ(round_trip(a, b, "binn/clock", t).tick(), 7u);

@@ -69,7 +69,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       }
     }
   }
-  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "binn.local",
+  binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "",
                            binn::dds::lease_for(sc.robots.size()));
   if (sc.map && sc.map->occupancy)
     spdlog::info("world: map {}: {}x{} cells of {} m; a point of the map's frame is this world's point + ({}, {}) m",

@@ -4,10 +4,15 @@
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <regex>
 #include <set>
+#include <sstream>
+#include <vector>
 
 #include <binnTypeObject.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -113,9 +118,47 @@ fdds::DomainParticipantQos profile_qos(const std::string& profile, const std::st
 
 }  // namespace
 
+// The participant profile to use from `file`: `wanted` (an error if the file lacks it); none
+// wanted: binn.local, else the file's one participant profile or the one it marks
+// is_default_profile="true" (the shipped multi-host and discovery-server files name theirs
+// binn.multihost and binn.discovery_client; the executables ask for none).
+constexpr const char* kLocal = "binn.local";
+std::string resolve_profile(const std::string& wanted, const std::string& file) {
+  // From the file's text (asking Fast DDS for a profile it lacks logs an error first).
+  fdds::DomainParticipantQos qos;
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xml = text.str();
+  std::vector<std::string> names, defaults;
+  static const std::regex tag(R"(<participant\s[^>]*>)");
+  static const std::regex name(R"|(profile_name\s*=\s*"([^"]+)")|");
+  static const std::regex is_default(R"|(is_default_profile\s*=\s*"true")|");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), tag); it != std::sregex_iterator(); ++it) {
+    const std::string t = it->str();
+    std::smatch m;
+    if (!std::regex_search(t, m, name)) continue;
+    names.push_back(m[1]);
+    if (std::regex_search(t, is_default)) defaults.push_back(m[1]);
+  }
+  std::string pick;
+  if (!wanted.empty()) pick = wanted;  // asked for by name: that one or an error
+  else if (std::find(names.begin(), names.end(), kLocal) != names.end()) pick = kLocal;
+  else if (defaults.size() == 1) pick = defaults[0];
+  else if (names.size() == 1) pick = names[0];
+  if (pick.empty() || fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(pick, qos) != RETCODE_OK_) {
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw DdsError("DDS profile file " + file + ": no participant profile '" + (wanted.empty() ? std::string(kLocal) : wanted) + "'" +
+                   (names.empty() ? std::string(", and no participant profile at all")
+                                  : "; it has " + all + " (expected one, or one marked is_default_profile=\"true\")"));
+  }
+  return pick;
+}
+
 double lease_for(std::size_t robots) { return 2.0 + 0.125 * static_cast<double>(robots); }
 
-Participant::Participant(int domain, const std::string& profile_file, const std::string& profile, double lease_at_least)
+Participant::Participant(int domain, const std::string& profile_file, const std::string& wanted_profile, double lease_at_least)
     : domain_(domain) {
   if (domain < 0 || domain > 232) throw DdsError("domain id " + std::to_string(domain) + ": must be in [0, 232]");
   // The types' TypeObjects are registered locally (content filters, local introspection) but
@@ -125,6 +168,7 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
   static std::once_flag types;
   std::call_once(types, [] { ::registerbinnTypes(); });
   load_profiles(profile_file);
+  const std::string profile = resolve_profile(wanted_profile, profile_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (const char* drop = std::getenv("BINN_DDS_TEST_DROP_PERCENT"); drop && *drop) {
     // Test hook (tests/dds/robustness_test.cpp): the profile's discovery and QoS over Fast

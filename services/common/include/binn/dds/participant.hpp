@@ -43,11 +43,14 @@ std::string default_profile_file();
 class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates a participant on `domain` with the
-  /// participant profile `profile`. @throws DdsError.
+  /// participant profile `profile`; empty: binn.local, or where the file has no such profile,
+  /// the file's one participant profile (or the one it marks is_default_profile="true"), so
+  /// that every shipped profile file works with every executable. @throws DdsError (no such
+  /// profile).
   /// lease_at_least: a participant lease of at least that many seconds (announced every
   /// quarter of it) where the profile's is shorter; 0: the profile's (lease_for).
   explicit Participant(int domain, const std::string& profile_file = default_profile_file(),
-                       const std::string& profile = "binn.local", double lease_at_least = 0.0);
+                       const std::string& profile = "", double lease_at_least = 0.0);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
