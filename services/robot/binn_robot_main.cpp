@@ -202,6 +202,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     for (const auto& [tid, t] : peer_targets)
       if (t.present())
         if (const auto c = binn::dds::to_cell(shape, t.pose())) goals.push_back(static_cast<std::size_t>(dix.index(*c)));
+    if (goals.empty()) return lat::coord::DeadEnds{};  // no pocket to flag
     return lat::coord::dead_ends(shape.cells(), [&](std::size_t v, std::vector<std::size_t>& out) {
       const lat::Cell c = dix.cell(static_cast<std::int64_t>(v));
       if (net.blocked(c)) return;
