@@ -55,11 +55,9 @@ void search(const Shape& shape, std::span<const std::uint8_t> blocked, const Cel
 ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                       const Cell& goal, const Neighbourhood& nb) {
   const Indexer ix(shape);
+  if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
   ShortestPath out;
-  if (!shape.contains(goal) || blocked.size() != ix.total() || blocked[ix.index(goal)]) {
-    if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
-    return out;
-  }
+  if (!shape.contains(goal) || blocked[ix.index(goal)]) return out;
   std::vector<double> dist;
   std::vector<std::int64_t> parent;
   const auto gi = ix.index(goal);
