@@ -18,6 +18,7 @@ add_executable(binn_unit_tests
   unit/run_pictures_test.cpp
   unit/arm_world_test.cpp
   unit/coordination_test.cpp
+  unit/files_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"

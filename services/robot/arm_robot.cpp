@@ -23,6 +23,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "binn/control/controller.hpp"
 #include "binn/control/two_link.hpp"
@@ -30,6 +31,7 @@
 #include "binn/dds/participant.hpp"
 #include "binn/lattice/arm.hpp"
 #include "binn/lattice/scene.hpp"
+#include "binn/world/files.hpp"
 #include "binn/world/landscape.hpp"
 #include "binn/world/service.hpp"
 
@@ -142,10 +144,17 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   std::map<std::string, lat::Polygon> footprints;
   std::set<std::string> bad;
   std::vector<double> last_shapes;  // the workspace last rasterised
-  std::ofstream log;
+  // The tracking log (every write checked: a failure is reported once, and the exit status is 3).
+  binn::world::CheckedFile log;
+  bool write_failed = false, landscape_snapshots = true;
+  auto log_failed = [&](const std::string& what) {
+    if (!write_failed) spdlog::error("robot {}: {}", id, what);
+    write_failed = true;
+  };
   if (!log_dir.empty()) {
-    log.open(log_dir + "/arm-" + id + ".csv");
-    log << "t,q1_d,q2_d,q1,q2,tau1_nn,tau2_nn,tau1_pd,tau2_pd,tau1,tau2,tip_x_d,tip_y_d,tip_x,tip_y\n";
+    log = binn::world::CheckedFile(log_dir + "/arm-" + id + ".csv");
+    if (!log.write("t,q1_d,q2_d,q1,q2,tau1_nn,tau2_nn,tau1_pd,tau2_pd,tau1,tau2,tip_x_d,tip_y_d,tip_x,tip_y\n"))
+      log_failed(log.error() + "; no tracking log");
   }
   bool ticking = false, summary_seen = false;
   std::uint64_t ticks = 0;
@@ -257,11 +266,13 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     const bool reached = std::find(target_cells.begin(), target_cells.end(), here) != target_cells.end();
     // Every tick: the links' hull changes with the joints, and peers rasterise it.
     io.state.write(state_of(tick.tick(), reached ? m::ROBOT_REACHED : (waypoint ? m::ROBOT_MOVING : m::ROBOT_STUCK), next));
-    if (log.is_open()) {
+    if (log.is_open() && !write_failed) {
       const lat::Vec2 td = lat::arm_tip(spec, q_d[0], q_d[1]), tm = lat::arm_tip(spec, measured[0], measured[1]);
-      log << tick.time() << ',' << q_d[0] << ',' << q_d[1] << ',' << measured[0] << ',' << measured[1] << ',' << tau.nn[0] << ','
-          << tau.nn[1] << ',' << tau.pd[0] << ',' << tau.pd[1] << ',' << tau.total[0] << ',' << tau.total[1] << ',' << td.x << ','
-          << td.y << ',' << tm.x << ',' << tm.y << '\n';
+      std::ostringstream line;
+      line << tick.time() << ',' << q_d[0] << ',' << q_d[1] << ',' << measured[0] << ',' << measured[1] << ',' << tau.nn[0] << ','
+           << tau.nn[1] << ',' << tau.pd[0] << ',' << tau.pd[1] << ',' << tau.total[0] << ',' << tau.total[1] << ',' << td.x << ','
+           << td.y << ',' << tm.x << ',' << tm.y << '\n';
+      if (!log.write(line.str())) log_failed(log.error() + "; the tracking log stops here");
     }
     if (landscape_every > 0 && tick.tick() % static_cast<std::uint64_t>(landscape_every) == 0) {
       m::LandscapeSlice ls;  // for viewers: the whole joint lattice (θ1 across, θ2 up), best effort
@@ -274,7 +285,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
       ls.activity().assign(act.begin(), act.end());
       io.landscape.write(ls);
     }
-    if (!log_dir.empty() && snapshot_every > 0 && tick.tick() % static_cast<std::uint64_t>(snapshot_every) == 0) {
+    if (!log_dir.empty() && landscape_snapshots && snapshot_every > 0 && tick.tick() % static_cast<std::uint64_t>(snapshot_every) == 0) {
       binn::world::Landscape l;  // the joint-space landscape, cell (i, j) = (θ1, θ2) = (i, j) · 360°/n
       l.robot = id;
       l.tick = static_cast<long long>(tick.tick());
@@ -284,15 +295,18 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
       l.activity = planner.network().activity();
       try {
         binn::world::write_landscape(log_dir + "/" + binn::world::landscape_file_name(id, l.tick), l);
-      } catch (const binn::world::LandscapeError& e) {
-        spdlog::warn("robot {}: {}", id, e.what());
+      } catch (const binn::world::WriteError& e) {
+        spdlog::error("robot {}: {}; no more landscape snapshots", id, e.what());
+        write_failed = true;
+        landscape_snapshots = false;
       }
     }
     ++ticks;
   }
   spdlog::info("robot {}: {} ticks answered", id, ticks);
+  if (log.is_open() && !log.close()) log_failed(log.error());
   if (summary_seen || !stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(stop ? 1.0 : 2.0));
-  return 0;
+  return write_failed ? 3 : 0;
 }
 
 }  // namespace binn::robot

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "binn/world/files.hpp"
 #include "binn/world/scenario.hpp"
 #include "run_pictures.hpp"
 
@@ -185,6 +186,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
            std::filesystem::last_write_time(summary_file, ec) >= started && !ec;
   };
   LaunchResult result;
+  std::vector<std::vector<std::string>> robot_argv;  // per robot: its command line (a respawn runs it again)
   for (const auto& r : sc.robots) {
     std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
@@ -193,7 +195,9 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
     robots.push_back(spawn(argv, a.log));
     robot_of.push_back(r.id);
+    robot_argv.push_back(std::move(argv));
   }
+  std::vector<int> respawns(robots.size(), 0);
   pid_t world = spawn(w, a.log);
   int code = 1;
   bool signalled = false;
@@ -202,6 +206,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   // when many participants leave at once, docs/multi-robot.md) is reported, and the run's
   // verdict stands; `failed_robot` names one that failed before.
   std::string failed_robot, failed_how;
+  bool exited_after_end = false;
   auto reap = [&](int& st) {
     const pid_t done = waitpid(-1, &st, WNOHANG);
     if (done <= 0) return done;
@@ -211,9 +216,20 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       robots[i] = -1;
       if (WIFEXITED(st) && WEXITSTATUS(st) == 0) break;
       if (world < 0 || run_has_ended()) {
-        spdlog::warn("launch: robot '{}' ended with {} after the run's end; the run's verdict stands",
-                     robot_of[i], how_it_ended(st));
+        // An exit status of its own (not a signal: Fast DDS's teardown abort) says something of
+        // the run is missing, e.g. a landscape snapshot that could not be written: exit 3.
+        if (WIFEXITED(st)) exited_after_end = true;
+        spdlog::warn("launch: robot '{}' ended with {} after the run's end; the run's verdict stands{}",
+                     robot_of[i], how_it_ended(st), WIFEXITED(st) ? " (its log says what failed; the exit code is 3)" : "");
         result.failed_after_end.push_back(robot_of[i]);
+      } else if (respawns[i] < a.respawn && !g_interrupted) {
+        // --respawn: the same command again; the robot rejoins from where the world holds its
+        // body (binn-robot's hello, docs/robustness.md), and the run goes on.
+        ++respawns[i];
+        spdlog::warn("launch: robot '{}' ended with {} before the run's end; respawning it ({} of at most {})", robot_of[i],
+                     how_it_ended(st), respawns[i], a.respawn);
+        robots[i] = spawn(robot_argv[i], a.log);
+        result.respawned.push_back(robot_of[i]);
       } else if (failed_robot.empty()) {
         failed_robot = robot_of[i];
         failed_how = how_it_ended(st);
@@ -265,14 +281,10 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       std::ifstream(summary_file) >> j;
       j["stopped_by"] = g_interrupted ? std::string("interrupted (binn launch got SIGINT or SIGTERM)")
                                       : "robot '" + failed_robot + "' failed before the run's end: " + failed_how;
-      const std::string part = summary_file.string() + ".part";
-      std::ofstream o(part);
-      o << j.dump(2) << "\n";
-      o.close();
-      if (!o) throw std::runtime_error("cannot write " + part);
-      std::filesystem::rename(part, summary_file);
+      world::write_file_atomically(summary_file, j.dump(2) + "\n");
     } catch (const std::exception& e) {
       spdlog::error("launch: could not record why the run stopped in {}: {}", summary_file.string(), e.what());
+      if (code == 0) code = 3;
     }
   }
   if (!a.out.empty() && a.pictures) {
@@ -284,10 +296,12 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
         std::printf("binn launch: pictures: %s (and .svg), %zu landscape snapshot(s) landscape-*.png; redraw with binn render %s\n",
                     p.files[1].c_str(), p.files.size() - 2, a.out.c_str());
       } catch (const std::exception& e) {
-        spdlog::warn("launch: could not draw the run's pictures: {}", e.what());
+        spdlog::error("launch: could not draw the run's pictures: {}", e.what());
+        if (code == 0) code = 3;  // the run succeeded, its folder did not
       }
     }
   }
+  if (exited_after_end && code == 0) code = 3;
   if (!result.failed_after_end.empty())
     std::printf("binn launch: %zu robot process(es) failed after the run's end (see the log above); the verdict is the world's\n",
                 result.failed_after_end.size());
@@ -312,6 +326,11 @@ void add_launch_command(CLI::App& app, int* exit_code) {
                   "run folder: scenario.yaml, summary.json (trajectories, collisions, why the run ended), trajectories.svg/.png, "
                   "landscape snapshots (landscape-ROBOT-TICK.csv/.png); it must be empty or new (default: runs/NAME-YYYYmmdd-HHMMSS)");
   cmd->add_flag("--force", args->force, "empty a non-empty --out folder first (its files are deleted)");
+  cmd->add_option("--respawn", args->respawn,
+                  "restart a robot that dies before the run's end, at most N times each (as ROS 2 launch's respawn); it rejoins "
+                  "where the world holds its body and the run goes on; 0: a robot that dies stops the run")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   cmd->add_option("--snapshot-every", args->snapshot_every,
                   "ticks between the robots' landscape snapshots in the run folder; 0: none")
       ->check(CLI::NonNegativeNumber)

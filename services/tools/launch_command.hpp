@@ -18,6 +18,7 @@ struct LaunchOptions {
   bool force{false};        ///< empty a non-empty run folder (else: refused)
   bool default_out{false};  ///< without `out`: a fresh run folder runs/NAME-YYYYmmdd-HHMMSS (binn launch)
   bool out_prepared{false}; ///< the caller made `out` (binn mapf: its generated scenario.yaml is in it)
+  int respawn{0};           ///< > 0: a robot that dies before the run's end is restarted, at most this many times each
 };
 
 /// A run folder that cannot be used (a file, not creatable, not writable, not empty without
@@ -37,10 +38,13 @@ struct LaunchResult {
   /// Robots that ended with a failure or a signal after the run's end (only known with a run
   /// folder: after the world wrote summary.json). They do not change the verdict.
   std::vector<std::string> failed_after_end;
+  /// Robots restarted after they died before the run's end (`respawn`), once per restart.
+  std::vector<std::string> respawned;
 };
 
 /// Starts binn-world and one binn-robot per robot, waits for the run's end and stops what is
-/// left. A robot that fails before the run's end stops the run (code 1).
+/// left. A robot that fails before the run's end stops the run (code 1), unless `respawn`
+/// restarts it (it rejoins where the world holds its body).
 /// @throws world::ScenarioError for a bad scenario, RunFolderError for a bad run folder
 /// (nothing started in either case).
 LaunchResult launch_scenario(const LaunchOptions& a);

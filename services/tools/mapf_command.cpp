@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "binn/world/files.hpp"
 #include "binn/world/scenario.hpp"
 #include "launch_command.hpp"
 #include "movingai.hpp"
@@ -129,7 +130,7 @@ int run(const MapfArgs& a) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const std::string file = (fs::path(dir) / "scenario.yaml").string();
-    std::ofstream(file) << scenario_yaml(a, g, rows, k, name);
+    world::write_file_atomically(file, scenario_yaml(a, g, rows, k, name));  // WriteError: exit 3, naming the file
     world::load_scenario(file);  // the generated file is valid (or this is a bug: exit 2 says where)
     LaunchOptions lo;
     lo.scenario = file;
@@ -193,7 +194,7 @@ int run(const MapfArgs& a) {
     std::fflush(stdout);
   }
   const std::string out_json = (fs::path(a.out) / (stem + ".json")).string();
-  std::ofstream(out_json) << json{{"results", results}}.dump(2) << "\n";
+  world::write_file_atomically(out_json, json{{"results", results}}.dump(2) + "\n");
   std::printf("binn mapf: %s: %s\n", out_json.c_str(), all_ok ? "every instance succeeded" : "FAILED");
   return all_ok ? 0 : 1;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -35,6 +36,7 @@ struct PlanArgs {
   lat::CarSpec car;
   bool json_out{false}, quiet{false};
   int max_rows{0};
+  double progress_after{2.0};  // a single plan: progress lines on stderr once it has run this long (s)
   lat::PlanOptions opt;
 };
 
@@ -98,11 +100,28 @@ std::string model_text(const lat::PlanOptions& o) {
   return t + extra;
 }
 
+// A single plan's options with progress lines on stderr: once it has run `progress_after`
+// seconds, a line every second while the landscape settles (big maps take minutes).
+lat::PlanOptions with_progress(const PlanArgs& a) {
+  lat::PlanOptions o = a.opt;
+  if (a.quiet) return o;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto next = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(a.progress_after));
+  o.on_iteration = [t0, next](int it, int cap, std::size_t changing) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next || changing == 0) return;
+    std::fprintf(stderr, "binn plan: settling the landscape: iteration %d of at most %d, %zu neuron(s) still changing, %.1f s\n", it,
+                 cap, changing, std::chrono::duration<double>(now - t0).count());
+    next = now + std::chrono::seconds(1);
+  };
+  return o;
+}
+
 int run_single(const PlanArgs& a) {
   const GridMap m = load_map(a.map);
   const lat::Shape shape = lat::Shape::grid2d(m.width, m.height);
   const lat::Cell s = parse_xy(a.start, "--start"), g = parse_xy(a.goal, "--goal");
-  const lat::PlanResult r = lat::plan(shape, m.blocked, s, g, a.opt);
+  const lat::PlanResult r = lat::plan(shape, m.blocked, s, g, with_progress(a));
   const lat::ShortestPath best = lat::dijkstra(shape, m.blocked, s, g, a.opt.neighbourhood);
   if (!a.png.empty()) write_plan_png(a.png, m, r.path, s, g);
   if (a.json_out) {
@@ -206,7 +225,9 @@ int run_kind(const PlanArgs& a) {
     if (shape.contains(c) && blocked[lat::Indexer(shape).index(c)])
       throw lat::ParameterError(std::string(name) + " " + config_text(c, shape.axes()) +
                                 " is a forbidden configuration: the robot would overlap an obstacle");
-  const lat::PlanResult r = lat::plan(shape, blocked, s, g, opt);
+  lat::PlanOptions shown = with_progress(a);
+  shown.car = opt.car;
+  const lat::PlanResult r = lat::plan(shape, blocked, s, g, shown);
   const lat::ShortestPath best = opt.car ? lat::dijkstra(shape, blocked, s, g, lat::Neighbourhood::car(shape, *opt.car))
                                          : lat::dijkstra(shape, blocked, s, g, opt.neighbourhood);
   if (!a.png.empty()) {
@@ -364,6 +385,11 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_flag("--json", pa.json_out, "machine-readable JSON on stdout");
   cmd->add_option("--png", pa.png, "write a picture of the path to this PNG file (single query)");
   cmd->add_flag("--quiet", pa.quiet, "no progress lines on stderr");
+  cmd->add_option("--progress-after", pa.progress_after,
+                  "a single query: progress lines on stderr (every second) once the landscape has settled this many seconds "
+                  "without being done; 0: from the first iteration")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   std::string model_help = "neural model (docs/models.md):";
   for (const auto& m : lat::models()) model_help += std::string("\n  ") + m.name + " " + m.equation + ": " + m.summary;
   cmd->add_option("--model", pa.model, model_help)->capture_default_str();

@@ -1,4 +1,4 @@
-// `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 23-29,
+// `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 23-29, 46,
 // 32, 34-39).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -392,6 +392,34 @@ TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
   EXPECT_EQ(folder.size(), std::string("runs/swap-20261216-221500").size()) << folder;
   EXPECT_TRUE(fs::exists(dir / folder / "summary.json")) << folder;
   EXPECT_FALSE(services_left(test_domain(23)));
+}
+
+// A run folder on a full disk: a real file system of one page (tmpfs, 4 KiB) in a mount
+// namespace of the test's own. The scenario's copy fills it; the robot's landscape snapshots
+// and the world's summary.json then fail with ENOSPC. Each failure is an error that names the
+// file and the reason, and the launch does not end in success (it used to: exit 0 with a
+// 0-byte summary.json). Skipped where mount namespaces are not permitted.
+TEST(Launch, AFullDiskIsAnErrorNotASuccess) {
+  if (std::system("unshare -m true > /dev/null 2>&1") != 0) GTEST_SKIP() << "mount namespaces not permitted here";
+  const auto dir = fresh_dir("binn-launch-full-disk");
+  fs::create_directories(dir / "disk");
+  const std::string run_dir = (dir / "disk" / "run").string();
+  const std::string cmd = "unshare -m sh -c 'mount -t tmpfs -o size=4k binn-full " + (dir / "disk").string() + " && " +
+                          std::string(BINN_EXE) + " launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(46) +
+                          " --snapshot-every 20 --out " + run_dir + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 3) << out;
+  EXPECT_NE(out.find("world: cannot write " + run_dir + "/summary.json: No space left on device"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot r1: cannot write " + run_dir + "/landscape-r1-000000.csv: No space left on device; no more landscape snapshots"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("binn launch: FAILED"), std::string::npos) << out;
+  EXPECT_EQ(out.find("binn launch: success"), std::string::npos) << out;
+  EXPECT_FALSE(services_left(test_domain(46)));
 }
 
 TEST(Launch, BadScenarioIsAUsageErrorAndStartsNothing) {

@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-43; test_domain.hpp):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-43, 47; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -133,6 +133,43 @@ TEST(Robustness, LauncherWithACrashedChildStopsEverythingAndLeavesNoProcessOrSeg
   EXPECT_NE(clean.find("0 zombie segments cleaned"), std::string::npos) << clean;
 }
 
+// binn launch --respawn: the same kill -9 of a robot mid-run, and the launcher restarts it
+// instead of stopping the run; the restarted robot rejoins where the world holds its body and
+// the run succeeds.
+TEST(Robustness, LauncherRespawnsAKilledRobotAndTheRunGoesOn) {
+  const fs::path dir = fresh_dir("binn-respawn");
+  const std::string scenario = slow_swap(dir, "swap-long.yaml", 1500);
+  const std::string d = domain_arg(47);
+  const std::string cmd = std::string(BINN_EXE) + " launch " + scenario + " --domain " + d + " --respawn 1 --out " +
+                          (dir / "run").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  // r2 in the middle of the room (x in [2, 4); it starts at 5): kill it.
+  const std::string mid = std::string(BINN_EXE) + " echo binn/world/robot_pose --domain " + d +
+                          " --count 1000000 --timeout 60 | grep -q -m1 -E '\"x\":[23]\\.[0-9]*,\"y\":[0-9.]*\\},\"robot_id\":\"r2\"'";
+  ASSERT_EQ(std::system(mid.c_str()), 0);
+  ASSERT_EQ(std::system(("pkill -KILL -f 'binn-robot .*--id r2 --domain " + d + "( |$)'").c_str()), 0);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 0) << out;
+  EXPECT_NE(out.find("robot 'r2' ended with signal 9 (Killed) before the run's end; respawning it (1 of at most 1)"),
+            std::string::npos)
+      << out;
+  // Two r2 processes ran: the killed one and its respawn (back before the world counts it lost,
+  // or after: then it rejoins; either way it takes over from the body the world holds).
+  std::size_t r2_started = 0;
+  for (auto at = out.find("robot r2: 25x17 lattice"); at != std::string::npos; at = out.find("robot r2: 25x17 lattice", at + 1)) ++r2_started;
+  EXPECT_EQ(r2_started, 2u) << out;
+  EXPECT_NE(out.find("binn launch: success"), std::string::npos) << out;
+  EXPECT_FALSE(services_left(test_domain(47))) << out;
+  const auto j = read_json(dir / "run" / "summary.json");
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  EXPECT_LT(j.at("trajectories").at("r2").back()[1].get<double>(), 2.0) << "r2 reached the west end after its restart";
+  EXPECT_FALSE(j.contains("stopped_by"));
+}
 
 // Fast DDS's test UDP transport in every process (BINN_DDS_TEST_DROP_PERCENT, participant.cpp)
 // drops 30 % of the DATA messages each sends. Four robots that ignore each other (peer

@@ -128,6 +128,26 @@ TEST(Cli, HumanSummaryAndPicture) {
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
 }
 
+TEST(Cli, ALongSinglePlanShowsProgressOnStderr) {
+  // --progress-after 0: the lines start at once (by default after 2 s: a big map's minutes).
+  // They go to stderr: the JSON on stdout stays one parseable line.
+  const std::string q = "plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json --progress-after 0";
+  Result r = run(q);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("binn plan: settling the landscape: iteration 1 of at most "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" neuron(s) still changing, "), std::string::npos) << r.out;
+  const std::string stdout_only = std::string(BINN_EXE) + " " + q + " 2>/dev/null";
+  FILE* p = popen(stdout_only.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  pclose(p);
+  EXPECT_TRUE(nlohmann::json::accept(out)) << out;
+  EXPECT_EQ(out.find("settling"), std::string::npos);
+  r = run(q + " --quiet");
+  EXPECT_EQ(r.out.find("settling the landscape"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ScenarioJsonSummary) {
   const Result r = run("plan --scen " + kData + "/room-32-32-4-random-1.scen --rows 25 --json --quiet");
   ASSERT_EQ(r.code, 0) << r.out;

@@ -23,6 +23,7 @@
 
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "binn/world/files.hpp"
 #include "binn/world/service.hpp"
 #include "binn/world/simulation.hpp"
 
@@ -51,6 +52,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       return 2;
     }
     const fs::path copy = fs::path(out_dir) / "scenario.yaml";
+    try {
     if (!fs::exists(copy) || !fs::equivalent(sc.file, copy)) {
       fs::copy_file(sc.file, copy, fs::copy_options::overwrite_existing);
       // Its map beside it, where the copy's relative `map.file` points (binn render reads it).
@@ -67,6 +69,10 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           if (!fs::exists(im) || !fs::equivalent(sc.map->image, im)) fs::copy_file(sc.map->image, im, fs::copy_options::overwrite_existing);
         }
       }
+    }
+    } catch (const fs::filesystem_error& e) {  // a full disk: a system failure, before any DDS
+      spdlog::error("world: --out {}: cannot copy the scenario into the run folder: {}", out_dir, e.what());
+      return 3;
     }
   }
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "",
@@ -439,8 +445,10 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   s.detail(success ? (done == n && collisions.empty() ? std::string("every robot reached its target without collision")
                                                       : tally + "; every check passed")
                    : tally + "; failed: " + failed);
+  bool summary_lost = false;  // summary.json could not be written (exit 3)
   if (!out_dir.empty()) {
-    std::filesystem::create_directories(out_dir);
+    std::error_code mkdir_ec;
+    std::filesystem::create_directories(out_dir, mkdir_ec);  // gone meanwhile: the write below says why
     nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
                      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()},
@@ -466,9 +474,12 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     j["catches"] = catches;
     // Written whole (a temporary file, renamed) before the summary is published: a launcher
     // that finds this run's summary.json knows the run has ended.
-    const std::filesystem::path file = std::filesystem::path(out_dir) / "summary.json", part = file.string() + ".part";
-    std::ofstream(part) << j.dump(2) << "\n";
-    std::filesystem::rename(part, file);
+    try {
+      binn::world::write_file_atomically(std::filesystem::path(out_dir) / "summary.json", j.dump(2) + "\n");
+    } catch (const binn::world::WriteError& e) {
+      spdlog::error("world: {}; the run's summary is only on binn/world/summary", e.what());
+      summary_lost = true;
+    }
   }
   sum_w.write(s);
   spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
@@ -478,7 +489,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   const eprosima::fastrtps::Duration_t patience(g_stop ? 1.0 : 3.0);
   coll_w.get()->wait_for_acknowledgments(patience);
   sum_w.get()->wait_for_acknowledgments(patience);
-  return success ? 0 : 1;
+  return summary_lost ? 3 : success ? 0 : 1;
 }
 
 }  // namespace
@@ -487,7 +498,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("binn-world: %^%l%$: %v");
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
   app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 2 bad input (the scenario, an option, an --out that cannot be a "
-             "run folder), 3 a world or DDS failure (robots not ready within --ready-timeout).");
+             "run folder), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
+             "scenario copy or summary.json could not be written: the message names the file and why).");
   std::string scenario, profile, out;
   int domain = 0;
   double late = 0.0, real_time = 0.0;

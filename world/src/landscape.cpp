@@ -1,5 +1,7 @@
 #include "binn/world/landscape.hpp"
 
+#include "binn/world/files.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,8 +16,7 @@ std::string landscape_file_name(const std::string& robot, long long tick) {
 }
 
 void write_landscape(const std::string& file, const Landscape& l) {
-  std::ofstream out(file);
-  if (!out) throw LandscapeError(file + ": cannot write");
+  std::ostringstream out;
   out << "# binn landscape robot=" << l.robot << " tick=" << l.tick << " width=" << l.width << " height=" << l.height
       << " resolution=" << l.resolution << "\n";
   char b[32];
@@ -26,7 +27,7 @@ void write_landscape(const std::string& file, const Landscape& l) {
     }
     out << "\n";
   }
-  if (!out) throw LandscapeError(file + ": cannot write");
+  write_file_atomically(file, out.str());  // WriteError: "cannot write FILE: REASON"
 }
 
 Landscape read_landscape(const std::string& file) {

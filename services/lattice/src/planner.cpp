@@ -73,7 +73,9 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   }
   while (r.iterations < cap) {
     ++r.iterations;
-    if (net.step(kSteadyStep, opt.tolerance) == 0) {
+    const std::size_t changing = net.step(kSteadyStep, opt.tolerance);
+    if (opt.on_iteration) opt.on_iteration(r.iterations, cap, changing);
+    if (changing == 0) {
       r.settled = true;
       break;
     }

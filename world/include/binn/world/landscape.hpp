@@ -23,7 +23,8 @@ struct Landscape {
 /// The file name of robot `robot`'s snapshot at `tick`: landscape-ROBOT-TICK.csv (tick zero-padded to 6).
 std::string landscape_file_name(const std::string& robot, long long tick);
 /// Writes "# binn landscape robot=R tick=K width=W height=H resolution=S", then `height`
-/// lines of `width` comma-separated values. @throws LandscapeError if it cannot be written.
+/// lines of `width` comma-separated values, whole (write_file_atomically). @throws WriteError
+/// ("cannot write FILE: REASON") if it cannot be written.
 void write_landscape(const std::string& file, const Landscape& l);
 /// @throws LandscapeError naming the file, the line and what was expected.
 Landscape read_landscape(const std::string& file);

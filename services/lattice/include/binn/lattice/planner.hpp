@@ -2,7 +2,9 @@
 /// Static planning facade: settle the landscape for one target, then follow eq. (2.8).
 /// What `binn plan` runs; the dynamic scene driver comes with the model-family work.
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -30,6 +32,9 @@ struct PlanOptions {
   /// Iteration cap; 0 = 20 × (sum of the lattice's sizes) + 100.
   int max_iterations{0};
   int threads{1};
+  /// Called after every steady-state iteration: the iteration (1, 2, …), the cap, and how
+  /// many neurons still changed by more than the tolerance (0: settled). For progress reports.
+  std::function<void(int iteration, int cap, std::size_t changing)> on_iteration;
 
   /// @throws ParameterError naming the field and range.
   void validate() const;
