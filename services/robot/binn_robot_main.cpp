@@ -19,6 +19,7 @@
 #include "robot_io.hpp"
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "binn/world/files.hpp"
 #include "binn/world/service.hpp"
 #include "binn/lattice/coordination.hpp"
 #include "binn/lattice/cspace.hpp"
@@ -141,6 +142,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   std::optional<lat::Cell> commanded;        // the cell this robot last commanded
   std::uint64_t off_goal_since = 0;          // tick since which it has been off its target (priority)
   std::size_t pushed_ticks = 0, vetoes = 0;
+  bool write_failed = false;  // a landscape snapshot could not be written (exit 3)
+  int snap_every = snap.every;
   spdlog::info("robot {}: {}x{}{} lattice, model {}, {} thread{}, {}, waiting for ticks", id, nx, ny,
                holonomic ? fmt::format("x{}", me.headings) : std::string(), lat::to_string(me.model.model), threads,
                threads == 1 ? "" : "s",
@@ -192,16 +195,22 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // through the walls, when their own pose of tick 0 came late).
     pose = hello.pose();
   }
-  // The dead ends of this robot's lattice as it is now (static and moving obstacles; its
-  // coordinating peers are not in it), marked where they hold a coordinating peer's goal.
-  auto goal_pockets = [&] {
+  // The cells of the coordinating peers' goals (their targets as the world publishes them).
+  auto peer_goal_cells = [&] {
     const lat::Indexer dix(shape);
-    const auto& net = planner.network();
-    const auto& offsets = net.neighbourhood().offsets();
     std::vector<std::size_t> goals;
     for (const auto& [tid, t] : peer_targets)
       if (t.present())
         if (const auto c = binn::dds::to_cell(shape, t.pose())) goals.push_back(static_cast<std::size_t>(dix.index(*c)));
+    std::sort(goals.begin(), goals.end());
+    return goals;
+  };
+  // The dead ends of this robot's lattice as it is now (static and moving obstacles; its
+  // coordinating peers are not in it), marked where they hold one of `goals`.
+  auto goal_pockets = [&](const std::vector<std::size_t>& goals) {
+    const lat::Indexer dix(shape);
+    const auto& net = planner.network();
+    const auto& offsets = net.neighbourhood().offsets();
     if (goals.empty()) return lat::coord::DeadEnds{};  // no pocket to flag
     return lat::coord::dead_ends(shape.cells(), [&](std::size_t v, std::vector<std::size_t>& out) {
       const lat::Cell c = dix.cell(static_cast<std::int64_t>(v));
@@ -230,8 +239,14 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     const auto dest = at_rest ? here : binn::dds::to_pose(shape, going);
     own.to().x(dest.x());
     own.to().y(dest.y());
+    own.has_goal(target_cells.size() == 1);  // one target: its cell (pushed peers keep off it)
+    if (own.has_goal()) {
+      const auto g = binn::dds::to_pose(shape, target_cells[0]);
+      own.goal().x(g.x());
+      own.goal().y(g.y());
+    }
     if (at_rest) {
-      const auto pockets = goal_pockets();
+      const auto pockets = goal_pockets(peer_goal_cells());
       const lat::Indexer dix(shape);
       for (const auto& mv : planner.network().ranked_moves(cur)) {
         const auto q = binn::dds::to_pose(shape, mv.to);
@@ -239,7 +254,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         v.x(q.x());
         v.y(q.y());
         own.candidates().push_back(v);
-        own.pocket().push_back(pockets.into_goal_pocket(static_cast<std::size_t>(dix.index(cur)), static_cast<std::size_t>(dix.index(mv.to))));
+        const auto to = static_cast<std::size_t>(dix.index(mv.to));
+        own.pocket().push_back(pockets.into_goal_pocket(static_cast<std::size_t>(dix.index(cur)), to));
       }
     }
     // PIBT's priority: how long it has been off its target, and a fixed tie-break in (0, 1).
@@ -289,6 +305,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         a.to = {x.to().x(), x.to().y()};
         for (const auto& c : x.candidates()) a.candidates.push_back({c.x(), c.y()});
         a.pocket.assign(x.pocket().begin(), x.pocket().end());
+        if (x.has_goal()) a.goal = lat::Vec2{x.goal().x(), x.goal().y()};
         a.priority = x.priority();
       } else {  // silent: a fixed obstacle on its last known way (it may be going on to it)
         if (!silent.count(r.id)) {
@@ -495,7 +512,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
     // After the answer: a landscape snapshot for the run folder's pictures (binn render).
-    if (!snap.dir.empty() && snap.every > 0 && tick.tick() % static_cast<std::uint64_t>(snap.every) == 0) {
+    if (!snap.dir.empty() && snap_every > 0 && tick.tick() % static_cast<std::uint64_t>(snap_every) == 0) {
       const auto act = planner.network().activity();
       binn::world::Landscape l;
       l.robot = id;
@@ -509,8 +526,11 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
         for (std::size_t i = 0; i < plane; ++i) l.activity[i] = std::max(l.activity[i], act[z * plane + i]);
       try {
         binn::world::write_landscape(snap.dir + "/" + binn::world::landscape_file_name(id, l.tick), l);
-      } catch (const binn::world::LandscapeError& e) {
-        spdlog::warn("robot {}: {}", id, e.what());
+      } catch (const binn::world::WriteError& e) {
+        // The run goes on (its verdict is the world's); the robot's exit status says a file is missing.
+        spdlog::error("robot {}: {}; no more landscape snapshots", id, e.what());
+        snap_every = 0;
+        write_failed = true;
       }
     }
   }
@@ -525,7 +545,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   // also when a stop signal came after the run's end (a launcher stopping what is left); not
   // when it stopped the run itself: the launcher that sent it waits 5 s before SIGKILL.
   if (summary_seen || !g_stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
-  return world_left ? 3 : 0;
+  return world_left || write_failed ? 3 : 0;
 }
 
 }  // namespace
@@ -534,7 +554,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("binn-robot: %^%l%$: %v");
   CLI::App app{"binn-robot — one robot's neural-lattice planning service over DDS"};
   app.footer("Exit codes: 0 the run ended (the world's summary came), 2 bad input (the scenario, an option, an unknown --id), "
-             "3 a world or DDS failure (no world within the start's wait, or the world left mid-run without a summary).");
+             "3 a world, DDS or file failure (no world within the start's wait, the world left mid-run without a summary, or a "
+             "landscape snapshot or log that could not be written: the message names the file and why).");
   std::string scenario, id, profile;
   int domain = 0;
   app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();

@@ -83,7 +83,8 @@ json j(const m::Intent& x) {
   json c = json::array();
   for (const auto& v : x.candidates()) c.push_back(j(v));
   return {{"robot_id", x.robot_id()}, {"tick", x.tick()}, {"at_rest", x.at_rest()}, {"at", j(x.at())},
-          {"to", j(x.to())},          {"candidates", c},  {"pocket", x.pocket()}, {"priority", x.priority()}};
+          {"to", j(x.to())},          {"candidates", c},  {"pocket", x.pocket()},
+          {"goal", x.has_goal() ? j(x.goal()) : json(nullptr)}, {"priority", x.priority()}};
 }
 
 // Numbers as a person reads them: 6 significant digits (a footprint's 0.30000000000000004 is 0.3).

@@ -89,8 +89,10 @@ coord::DeadEnds dead_ends(const Grid& g, const std::vector<Cell>& goals) {
 }
 
 // Runs until every robot stands on its goal (or max_steps), checking every step. Each robot
-// flags its moves into dead ends holding another robot's goal (`pockets`; the robots' rule).
-Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double radius = 0.3, bool pockets = true) {
+// flags its moves into dead ends holding another robot's goal (`pockets`) and announces its
+// goal (`goals`), as the robots do.
+Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double radius = 0.3, bool pockets = true,
+             bool goals = true) {
   Run run;
   run.paths.resize(robots.size());
   run.waits.assign(robots.size(), 0);
@@ -120,6 +122,7 @@ Run simulate(const Grid& g, std::vector<Robot> robots, int max_steps, double rad
       a.radius = radius;
       a.speed = 1.0;
       a.grid_speed = true;  // every step the same duration, as on a MAPF grid
+      if (goals) a.goal = centre(r.goal);
       std::vector<Cell> cands = g.moves(r.at);
       cands.push_back(r.at);
       std::stable_sort(cands.begin(), cands.end(), [&](const Cell& p, const Cell& q) { return dist[i][g.idx(p)] < dist[i][g.idx(q)]; });
@@ -303,6 +306,28 @@ TEST(Coordination, APairSwapsOutOfADeadEndCorridor) {
   // Without the pocket flags the pull stops inside the corridor and the pair pushes and pulls
   // each other for ever.
   EXPECT_FALSE(simulate(g, {{{5, 2}, {6, 2}}, {{6, 2}, {1, 2}}}, 40, 0.3, false).all_on_goal);
+}
+
+TEST(Coordination, APushedRobotKeepsOffItsPushersGoal) {
+  // MovingAI random-32-32-20, k = 64, rows 65-128 (session 11), map cells (0..5, 18..23): r1
+  // parked on its goal (2, 3) below a 1-cell corridor cell (2, 2), r0's goal, and r2 parked on
+  // its goal east of r1. r0 came from the west and pushed r1 up onto r0's goal; r0 pushed it
+  // on to reach its goal, r1 pushed r0 back down to reach its own, and so on: the two traded
+  // goals every 4 s until the time limit. Pushed, r1 now steps east (pushing r2 aside) and
+  // both come back.
+  const Grid g({"@.....",
+                "......",
+                ".@.@..",
+                "......",
+                "..@.@.",
+                "......"});
+  const std::vector<Robot> robots{{{1, 3}, {2, 2}}, {{2, 3}, {2, 3}}, {{3, 3}, {3, 3}}};
+  const auto run = simulate(g, robots, 60);
+  ASSERT_TRUE(run.all_on_goal);
+  EXPECT_FALSE(visits(run.paths[1], {2, 2})) << "r1 was pushed onto r0's goal";
+  EXPECT_LE(run.steps, 8);
+  // Without the goals: the livelock.
+  EXPECT_FALSE(simulate(g, robots, 60, 0.3, true, false).all_on_goal);
 }
 
 TEST(Coordination, InTransitRobotsAreKeptClearOf) {

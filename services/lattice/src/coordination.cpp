@@ -113,26 +113,42 @@ class Pibt {
 
   static bool same(const Vec2& p, const Vec2& q) { return std::abs(p.x - q.x) < 1e-9 && std::abs(p.y - q.y) < 1e-9; }
   bool pocket(std::size_t i, std::size_t c) const { return c < a_[i].pocket.size() && a_[i].pocket[c]; }
+  // Whether p is another agent's goal: 0 no, 1 yes, 2 the goal of an agent pushing i (on the stack).
+  int goal_at(std::size_t i, const Vec2& p) const {
+    int found = 0;
+    for (std::size_t j = 0; j < a_.size(); ++j)
+      if (j != i && a_[j].goal && same(*a_[j].goal, p)) found = std::max(found, on_stack_[j] ? 2 : 1);
+    return found;
+  }
 
   // Agent i's candidates in the order it tries them. Pushed by a motion in direction `push`,
   // the moves that do not improve on staying (those after staying in its own order) go aside
   // of the pusher's way before along it: a robot parked in a corridor with a niche steps into
-  // the niche instead of being driven ahead of the pusher to the corridor's end. Moves into a
-  // goal pocket come last of all: a robot pushed into another's pocket blocks it (the pocket's
-  // robot would have to swap with it in a dead end).
+  // the niche instead of being driven ahead of the pusher to the corridor's end. Moves onto
+  // another robot's goal come after those, then moves into a goal pocket (a robot pushed into
+  // another's pocket blocks it: the pocket's robot would have to swap with it in a dead end),
+  // and moves onto the goal of a robot pushing it (up the recursion) last of all: pushed off
+  // its own goal onto its pusher's, it is pushed on when the pusher arrives, rises to the top
+  // priority, pushes the pusher back off its goal, and the two trade goals for ever (seen on
+  // random-32-32-20 at k = 64).
   std::vector<Vec2> order_of(std::size_t i, const Vec2* push) const {
     const auto& c = a_[i].candidates;
     if (!push) return c;
     const auto stay = std::find_if(c.begin(), c.end(), [&](const Vec2& v) { return v.x == a_[i].at.x && v.y == a_[i].at.y; });
     if (stay == c.end()) return c;
-    std::vector<Vec2> out(c.begin(), stay + 1), along, pockets_aside, pockets_along;
+    // Groups after the improving moves and staying: [class][along], class 0 free, 1 another's
+    // goal, 2 a pocket, 3 a pusher's goal.
+    std::vector<Vec2> out(c.begin(), stay + 1), group[4][2];
     const double n = std::hypot(push->x, push->y);
     for (auto it = stay + 1; it != c.end(); ++it) {
+      const auto k = static_cast<std::size_t>(it - c.begin());
       const double dot = ((it->x - a_[i].at.x) * push->x + (it->y - a_[i].at.y) * push->y) / (n > 0 ? n : 1.0);
-      const bool p = pocket(i, static_cast<std::size_t>(it - c.begin()));
-      (dot > 1e-9 ? (p ? pockets_along : along) : (p ? pockets_aside : out)).push_back(*it);
+      const int goal = goal_at(i, *it);
+      const int cls = goal == 2 ? 3 : pocket(i, k) ? 2 : goal == 1 ? 1 : 0;
+      group[cls][dot > 1e-9 ? 1 : 0].push_back(*it);
     }
-    for (const auto* v : {&along, &pockets_aside, &pockets_along}) out.insert(out.end(), v->begin(), v->end());
+    for (auto& cls : group)
+      for (auto& g : cls) out.insert(out.end(), g.begin(), g.end());
     return out;
   }
 

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,12 @@ struct Agent {
   /// last; and a robot that can leave only into such pockets or the pusher's cell is pulled
   /// out instead of pushed (PIBT's swap, decide()).
   std::vector<bool> pocket;
+  /// Its goal cell, if it has one. Pushed, a robot takes the moves onto another robot's goal
+  /// after its other moves that do not improve on staying, and the moves onto the goal of a
+  /// robot pushing it last of all: pushed off its goal onto its pusher's, it is pushed on as
+  /// soon as the pusher arrives, and the pair can trade the two goals for ever (PIBT's
+  /// livelock, docs/multi-robot.md).
+  std::optional<Vec2> goal;
   double priority{0.0};  ///< higher decides first; ties: lower index first
 };
 
