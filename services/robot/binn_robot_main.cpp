@@ -585,6 +585,7 @@ int main(int argc, char** argv) {
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
+    binn::dds::set_participant_name("binn-robot " + id);  // what discovery shows (binn echo --list --live)
     if (sc.robot(id).is_arm())
       return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every, landscape_every, threads);
     return run(sc, id, domain, profile, landscape_every, state_every, snap, threads);

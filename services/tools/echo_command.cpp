@@ -2,14 +2,19 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <optional>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -21,6 +26,7 @@ namespace {
 
 using nlohmann::json;
 namespace m = binn::msg;
+namespace fdds = eprosima::fastdds::dds;
 
 json j(const m::Vec2& v) { return {{"x", v.x()}, {"y", v.y()}}; }
 json j(const m::Pose2D& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.theta()}}; }
@@ -136,6 +142,7 @@ std::string keys_of(const json& v) {
 struct EchoArgs {
   std::string topic;
   bool list{false};
+  bool live{false};
   bool once{false};
   bool rate{false};
   bool full_precision{false};
@@ -219,6 +226,93 @@ int echo(const EchoArgs& a) {
   return 0;
 }
 
+// The domain's participants and writers as discovery reports them (binn echo --list --live).
+class Discovery : public fdds::DomainParticipantListener {
+ public:
+  struct Writer {
+    std::string topic, type;
+  };
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::lock_guard<std::mutex> l(m_);
+    const auto prefix = info.info.m_guid.guidPrefix;
+    if (info.status == S::DISCOVERED_PARTICIPANT || info.status == S::CHANGED_QOS_PARTICIPANT) {
+      names_[prefix] = info.info.m_participantName.to_string();
+      return;
+    }
+    names_.erase(prefix);  // left or dropped: its writers with it
+    for (auto it = writers_.begin(); it != writers_.end();) it = it->first.guidPrefix == prefix ? writers_.erase(it) : std::next(it);
+  }
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    std::lock_guard<std::mutex> l(m_);
+    if (info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER)
+      writers_[info.info.guid()] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+    else
+      writers_.erase(info.info.guid());
+  }
+  /// Per topic: the writers' participant names ("?" where it announced none), sorted.
+  std::map<std::string, std::vector<std::string>> by_topic(std::map<std::string, std::string>* types) const {
+    std::lock_guard<std::mutex> l(m_);
+    std::map<std::string, std::vector<std::string>> out;
+    for (const auto& [guid, w] : writers_) {
+      const auto n = names_.find(guid.guidPrefix);
+      out[w.topic].push_back(n == names_.end() || n->second.empty() ? "?" : n->second);
+      (*types)[w.topic] = w.type;
+    }
+    for (auto& [t, v] : out) std::sort(v.begin(), v.end());
+    return out;
+  }
+  std::size_t participants() const {
+    std::lock_guard<std::mutex> l(m_);
+    return names_.size();
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, Writer> writers_;
+};
+
+// "binn-robot r1, binn-robot r2, binn-world swap" (runs of one name counted: "binn-robot r1 ×2").
+std::string names_text(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size();) {
+    std::size_t k = i;
+    while (k < names.size() && names[k] == names[i]) ++k;
+    out += (out.empty() ? "" : ", ") + names[i] + (k - i > 1 ? " x" + std::to_string(k - i) : "");
+    i = k;
+  }
+  return out;
+}
+
+// binn echo --list --live: join the domain, listen to discovery for `timeout` seconds, then
+// print every binn topic with its live writers, and any other topic written on the domain.
+int list_live(const EchoArgs& a) {
+  Discovery d;
+  dds::set_participant_name("binn echo --list");
+  dds::Participant p(a.domain, a.profile.empty() ? dds::default_profile_file() : a.profile, "", 0.0, &d);
+  const double wait = a.timeout > 0 ? a.timeout : 3.0;
+  std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+  std::map<std::string, std::string> types;
+  const auto writers = d.by_topic(&types);
+  std::printf("domain %d: %zu other participant(s) after %.1f s of discovery\n", a.domain, d.participants(), wait);
+  for (const auto& t : dds::topics()) {
+    const auto it = writers.find(t.name);
+    const std::size_t n = it == writers.end() ? 0 : it->second.size();
+    std::printf("%-24s %3zu writer(s)%s%s\n", t.name, n, n ? ": " : "", n ? names_text(it->second).c_str() : "");
+  }
+  for (const auto& [topic, names] : writers) {
+    bool ours = false;
+    for (const auto& t : dds::topics()) ours = ours || topic == t.name;
+    if (!ours)
+      std::printf("%-24s %3zu writer(s): %s (not a binn topic; type %s)\n", topic.c_str(), names.size(), names_text(names).c_str(),
+                  types[topic].c_str());
+  }
+  std::fflush(stdout);
+  return 0;
+}
+
 int run(const EchoArgs& a) {
   const std::string type = dds::topic(a.topic).type;
   if (type == "binn::msg::WorldMap") return echo<m::WorldMap>(a);
@@ -245,6 +339,9 @@ void add_echo_command(CLI::App& app, int* exit_code) {
       "failure (the message says which).");
   cmd->add_option("topic", args->topic, "topic name, e.g. binn/robot/state");
   cmd->add_flag("--list", args->list, "list the topics, their types and QoS");
+  cmd->add_flag("--live", args->live,
+                "with --list: join --domain, listen to discovery for --timeout seconds (default 3) and list each topic's live "
+                "writers by participant name (binn-world NAME, binn-robot ID), and any other topic written on the domain");
   cmd->add_option("--field", args->field, "print only this field of each sample, a dotted path: pose.x, candidates.0.y, status");
   cmd->add_flag("--once", args->once, "print one sample and exit (--count 1)");
   cmd->add_flag("--rate", args->rate,
@@ -258,6 +355,16 @@ void add_echo_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
   cmd->callback([args, exit_code]() {
     const auto& a = *args;
+    if (a.live && !a.list) throw CLI::ValidationError("echo", "--live goes with --list");
+    if (a.list && a.live) {
+      try {
+        *exit_code = list_live(a);
+      } catch (const dds::DdsError& e) {
+        spdlog::error("echo: {}", e.what());
+        *exit_code = 2;
+      }
+      return;
+    }
     if (a.list) {
       for (const auto& t : dds::topics())
         std::printf("%-24s %-26s %-11s %-15s %s%s\n", t.name, t.type,
@@ -274,6 +381,7 @@ void add_echo_command(CLI::App& app, int* exit_code) {
     try {
       EchoArgs b = a;
       if (b.once) b.count = 1;
+      dds::set_participant_name("binn echo");
       *exit_code = run(b);
     } catch (const dds::DdsError& e) {
       spdlog::error("echo: {}", e.what());

@@ -511,6 +511,39 @@ TEST(DdsEcho, PrintsSamplesOfAnyTopicAsJsonLines) {
 
 // `binn echo --once --field`: one value of one sample; numbers at 6 significant digits unless
 // --full-precision; a field that is not there is exit 2 naming the sample's fields.
+// binn echo --list --live: the writers of each topic by participant name, and a topic that is
+// not binn's (a stranger's) named as such. The writers here are this test's own participant,
+// announced as "binn-robot r9", with a writer on binn/robot/state and one on stranger/commands.
+TEST(DdsEcho, ListLiveNamesEachTopicsWriters) {
+  set_participant_name("binn-robot r9");
+  Participant p(test_domain(48));
+  set_participant_name("");
+  Writer<binn::msg::RobotState> w(p, "binn/robot/state");
+  auto* type = new binn::msg::RobotStatePubSubType();
+  eprosima::fastdds::dds::TypeSupport ts(type);
+  ASSERT_EQ(ts.register_type(p.get()), RETCODE_OK_);
+  auto* topic = p.get()->create_topic("stranger/commands", ts.get_type_name(), eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(topic, nullptr);
+  auto* stranger = p.publisher()->create_datawriter(topic, eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT);
+  ASSERT_NE(stranger, nullptr);
+  const std::string cmd = std::string(BINN_EXE) + " echo --list --live --timeout 4 --domain " + domain_arg(48) + " 2>&1";
+  FILE* out = popen(cmd.c_str(), "r");
+  ASSERT_NE(out, nullptr);
+  std::string text;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, out)) text += buf;
+  const int st = pclose(out);
+  EXPECT_EQ(WEXITSTATUS(st), 0) << text;
+  EXPECT_NE(text.find("domain " + domain_arg(48) + ": 1 other participant(s) after 4.0 s of discovery"), std::string::npos) << text;
+  EXPECT_NE(text.find("binn/robot/state           1 writer(s): binn-robot r9\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("binn/world/robot_pose      0 writer(s)\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("stranger/commands          1 writer(s): binn-robot r9 (not a binn topic; type binn::msg::RobotState)"),
+            std::string::npos)
+      << text;
+  p.publisher()->delete_datawriter(stranger);
+  p.get()->delete_topic(topic);
+}
+
 TEST(DdsEcho, OnceFieldAndCompactNumbers) {
   auto echo = [](const std::string& args, int n) {
     return std::string(BINN_EXE) + " echo binn/robot/state " + args + " --timeout 20 --domain " + domain_arg(n) + " 2>&1";

@@ -75,6 +75,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       return 3;
     }
   }
+  binn::dds::set_participant_name("binn-world " + sc.name);  // what discovery shows (binn echo --list --live)
   binn::dds::Participant p(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "",
                            binn::dds::lease_for(sc.robots.size()));
   if (sc.map && sc.map->occupancy)

@@ -118,6 +118,15 @@ fdds::DomainParticipantQos profile_qos(const std::string& profile, const std::st
 
 }  // namespace
 
+namespace {
+std::string& participant_name() {
+  static std::string name;
+  return name;
+}
+}  // namespace
+
+void set_participant_name(const std::string& name) { participant_name() = name; }
+
 // The participant profile to use from `file`: `wanted` (an error if the file lacks it); none
 // wanted: binn.local, else the file's one participant profile or the one it marks
 // is_default_profile="true" (the shipped multi-host and discovery-server files name theirs
@@ -158,7 +167,8 @@ std::string resolve_profile(const std::string& wanted, const std::string& file) 
 
 double lease_for(std::size_t robots) { return 2.0 + 0.125 * static_cast<double>(robots); }
 
-Participant::Participant(int domain, const std::string& profile_file, const std::string& wanted_profile, double lease_at_least)
+Participant::Participant(int domain, const std::string& profile_file, const std::string& wanted_profile, double lease_at_least,
+                         fdds::DomainParticipantListener* listener)
     : domain_(domain) {
   if (domain < 0 || domain > 232) throw DdsError("domain id " + std::to_string(domain) + ": must be in [0, 232]");
   // The types' TypeObjects are registered locally (content filters, local introspection) but
@@ -199,11 +209,14 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
                  port.participantIDGain * id;
       peers.push_back(loc);
     }
-    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
-  } else if (lease_at_least > 0) {
-    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), profile_qos(profile, profile_file, lease_at_least));
+    if (!participant_name().empty()) qos.name(participant_name());
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener);
+  } else if (lease_at_least > 0 || !participant_name().empty()) {
+    fdds::DomainParticipantQos qos = profile_qos(profile, profile_file, lease_at_least);
+    if (!participant_name().empty()) qos.name(participant_name());
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener);
   } else {
-    p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile);
+    p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile, listener);
   }
   if (!p_)
     throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +

@@ -40,6 +40,10 @@ inline const ReturnCode RETCODE_OK_ = ReturnCode::RETCODE_OK;
 /// (confined to this host: shared memory and UDP on 127.0.0.1).
 std::string default_profile_file();
 
+/// The name this process's participants announce (DDS discovery: `binn echo --list --live`,
+/// Fast DDS Monitor), e.g. "binn-robot r1"; empty (the default): none.
+void set_participant_name(const std::string& name);
+
 class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates a participant on `domain` with the
@@ -49,8 +53,10 @@ class Participant {
   /// profile).
   /// lease_at_least: a participant lease of at least that many seconds (announced every
   /// quarter of it) where the profile's is shorter; 0: the profile's (lease_for).
+  /// listener: gets the participant's discovery callbacks from its creation on (none: null).
   explicit Participant(int domain, const std::string& profile_file = default_profile_file(),
-                       const std::string& profile = "", double lease_at_least = 0.0);
+                       const std::string& profile = "", double lease_at_least = 0.0,
+                       fdds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
