@@ -151,7 +151,69 @@ void text(cairo_t* c, double x, double y, double size, const std::string& s) {
   cairo_show_text(c, s.c_str());
 }
 
-constexpr double kMargin = 40, kLegend = 170, kTitle = 40;
+constexpr double kMargin = 40, kLegend = 240, kTitle = 40;
+
+// A round step (1, 2 or 5 × 10^k) that divides `span` into at most about n parts.
+double nice_step(double span, int n) {
+  const double raw = span / n, p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw * (1 - 1e-9)) return m * p;
+  return 10 * p;
+}
+
+std::string number_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
+  return b;
+}
+
+// Text at (x, y), cut with "…" where it would pass `max_right`; returns its right end (px).
+double text_right(cairo_t* c, double x, double y, double size, std::string s, double max_right) {
+  cairo_set_font_size(c, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(c, s.c_str(), &e);
+  while (x + e.x_advance > max_right && s.size() > 1) {
+    std::size_t cut = s.size() - 1;
+    if (s.size() >= 3 && s.compare(s.size() - 3, 3, "…") == 0) cut = s.size() - 4;  // drop the char before the ellipsis
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // a UTF-8 character whole
+    s = s.substr(0, cut) + "…";
+    cairo_text_extents(c, s.c_str(), &e);
+  }
+  cairo_move_to(c, x, y);
+  cairo_show_text(c, s.c_str());
+  return x + e.x_advance;
+}
+
+// Metre axes on the world's border: ticks and labels along the bottom (x) and up the left (y).
+int draw_axes(cairo_t* c, const Frame& f, const world::Scenario& sc) {
+  int ticks = 0;
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_set_line_width(c, 1);
+  const double sx = nice_step(sc.width, 8), sy = nice_step(sc.height, 8);
+  cairo_set_font_size(c, 10);
+  for (double x = 0; x <= sc.width + 1e-9; x += sx, ++ticks) {
+    cairo_move_to(c, f.X(x), f.Y(0));
+    cairo_line_to(c, f.X(x), f.Y(0) + 5);
+    cairo_text_extents_t e;
+    const std::string t = number_text(x);
+    cairo_text_extents(c, t.c_str(), &e);
+    cairo_move_to(c, f.X(x) - e.x_advance / 2, f.Y(0) + 16);
+    cairo_show_text(c, t.c_str());
+  }
+  for (double y = 0; y <= sc.height + 1e-9; y += sy, ++ticks) {
+    cairo_move_to(c, f.X(0), f.Y(y));
+    cairo_line_to(c, f.X(0) - 5, f.Y(y));
+    cairo_text_extents_t e;
+    const std::string t = number_text(y);
+    cairo_text_extents(c, t.c_str(), &e);
+    cairo_move_to(c, f.X(0) - 7 - e.x_advance, f.Y(y) + 3.5);
+    cairo_show_text(c, t.c_str());
+  }
+  cairo_stroke(c);
+  cairo_move_to(c, f.X(sc.width) + 14, f.Y(0) + 16);
+  cairo_show_text(c, "m");
+  return ticks;
+}
 
 Frame frame_for(const world::Scenario& sc) {
   const double s = std::clamp(860.0 / std::max(sc.width, sc.height), 2.0, 200.0);
@@ -205,6 +267,9 @@ void draw_border(cairo_t* c, const Frame& f, const world::Scenario& sc) {
   cairo_stroke(c);
 }
 
+double picture_width(const world::Scenario& sc);
+double picture_height(const world::Scenario& sc);
+
 RunPictures draw_trajectories(cairo_t* c, const Run& run) {
   const auto& sc = run.sc;
   const Frame f = frame_for(sc);
@@ -238,21 +303,8 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
     }
   }
   draw_border(c, f, sc);
-  // Targets: static ones a triangle at their place; moving ones a triangle at 30 instants.
-  const double tri = std::clamp(0.3 * sc.resolution * f.s, 5.0, 10.0);
-  for (const auto& tg : sc.targets) {
-    cairo_set_source_rgb(c, 0.2, 0.2, 0.2);
-    const int marks = tg.moving() ? 30 : 1;
-    for (int k = 0; k < marks; ++k) {
-      const Vec2 p = tg.position(marks == 1 ? 0.0 : t_end * k / (marks - 1));
-      triangle(c, f.X(p.x), f.Y(p.y), tri);
-      if (k + 1 == marks) cairo_fill(c);
-      else cairo_stroke(c);
-      ++n.target_marks;
-    }
-    const Vec2 p = tg.position(0.0);
-    text(c, f.X(p.x) + tri, f.Y(p.y) - tri, 11, tg.id);
-  }
+  n.axis_ticks = draw_axes(c, f, sc);
+  const double time_step = t_end > 0 ? nice_step(t_end, 6) : 1.0;
   // Robots: a circle every few samples (at most 80 per robot), the footprint at ten instants.
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
     const auto& rb = sc.robots[i];
@@ -303,6 +355,31 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
     cairo_set_source_rgb(c, col[0], col[1], col[2]);
     cairo_rectangle(c, f.X(s.front().x) - rad * 1.5, f.Y(s.front().y) - rad * 1.5, 3 * rad, 3 * rad);
     cairo_fill(c);
+    // Time marks: a dot and "T s" every time_step along the path (nearness in time can be read).
+    for (double t = time_step; t < s.back().t - 1e-9; t += time_step)
+      if (const Sample* p = sample_at(s, t)) {
+        cairo_new_sub_path(c);
+        cairo_arc(c, f.X(p->x), f.Y(p->y), 2.5, 0, 2 * std::numbers::pi);
+        cairo_fill(c);
+        text(c, f.X(p->x) + 4, f.Y(p->y) - 4, 9, number_text(t) + " s");
+        ++n.time_marks;
+      }
+  }
+  // Targets (above the robots' start squares, which may stand on another's target): static
+  // ones a triangle at their place; moving ones a triangle at 30 instants.
+  const double tri = std::clamp(0.3 * sc.resolution * f.s, 5.0, 10.0);
+  for (const auto& tg : sc.targets) {
+    cairo_set_source_rgb(c, 0.2, 0.2, 0.2);
+    const int marks = tg.moving() ? 30 : 1;
+    for (int k = 0; k < marks; ++k) {
+      const Vec2 p = tg.position(marks == 1 ? 0.0 : t_end * k / (marks - 1));
+      triangle(c, f.X(p.x), f.Y(p.y), tri);
+      if (k + 1 == marks) cairo_fill(c);
+      else cairo_stroke(c);
+      ++n.target_marks;
+    }
+    const Vec2 p = tg.position(0.0);
+    text(c, f.X(p.x) + tri, f.Y(p.y) - tri, 11, tg.id);
   }
   // Collisions: a red cross where the robot was.
   cairo_set_source_rgb(c, 0.9, 0.0, 0.0);
@@ -321,24 +398,37 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
     }
   }
   cairo_stroke(c);
-  // Legend.
+  // Legend, inside the picture (kLegend wide): the robots as many as fit above the key (the
+  // rest counted), then the key.
   const double lx = f.X(sc.width) + 20;
-  double ly = f.Y(sc.height) + 10;
-  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+  double ly = f.Y(sc.height) + 10, right = lx;
+  const double edge = picture_width(sc) - 6;
+  const std::vector<std::string> key{"○  path (every few ticks)", "•  time mark every " + number_text(time_step) + " s",
+                                     "■  start", "▲  target (route: outlines)", "✕  collision", "dark cells: obstacles",
+                                     "dashed: added/removed by events", "axes: metres"};
+  const double key_h = 16.0 * static_cast<double>(key.size());
+  const auto fit = static_cast<std::size_t>(std::max(1.0, std::floor((picture_height(sc) - ly - key_h - 20) / 20)));
+  const std::size_t shown = sc.robots.size() <= fit ? sc.robots.size() : fit - 1;
+  for (std::size_t i = 0; i < shown; ++i) {
     const auto& col = kPalette[i % kPalette.size()];
     cairo_set_source_rgb(c, col[0], col[1], col[2]);
     cairo_arc(c, lx + 6, ly, 5, 0, 2 * std::numbers::pi);
     cairo_fill(c);
     cairo_set_source_rgb(c, 0, 0, 0);
-    text(c, lx + 18, ly + 4, 12, sc.robots[i].id + " (" + sc.robots[i].kind + ")");
+    right = std::max(right, text_right(c, lx + 18, ly + 4, 12, sc.robots[i].id + " (" + sc.robots[i].kind + ")", edge));
     ly += 20;
   }
   cairo_set_source_rgb(c, 0, 0, 0);
-  for (const char* line : {"○  path (every few ticks)", "■  start", "▲  target (route: outlines)", "✕  collision",
-                           "dark cells: obstacles", "dashed: added/removed by events"}) {
-    text(c, lx, ly + 4, 11, line);
+  if (shown < sc.robots.size()) {
+    right = std::max(right, text_right(c, lx + 18, ly + 4, 12, "… and " + std::to_string(sc.robots.size() - shown) + " more", edge));
+    ly += 20;
+  }
+  for (const auto& line : key) {
+    right = std::max(right, text_right(c, lx, ly + 4, 11, line, edge));
     ly += 16;
   }
+  n.legend_right = right;
+  n.width = picture_width(sc);
   return n;
 }
 
@@ -420,7 +510,8 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
 }
 
 double picture_width(const world::Scenario& sc) { return frame_for(sc).X(sc.width) + kLegend; }
-double picture_height(const world::Scenario& sc) { return frame_for(sc).Y(0) + kMargin; }
+// Tall enough for the legend's key and a robot line beside a flat world.
+double picture_height(const world::Scenario& sc) { return std::max(frame_for(sc).Y(0) + kMargin, kTitle + 10 + 20 + 16 * 8 + 40); }
 
 // An arm's tracking log (arm-ID.csv, written by binn-robot) as the pictures of thesis
 // figs. 6.3-6.4: the tip's desired and actual paths, the joint error, the torque split.

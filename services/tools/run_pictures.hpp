@@ -16,6 +16,10 @@ struct RunPictures {
   int target_marks{0};             ///< target positions drawn (triangles)
   int collision_marks{0};          ///< collisions marked
   int obstacle_cells{0};           ///< static obstacle cells filled
+  int time_marks{0};               ///< time marks along the robots' paths (dots labelled "T s")
+  int axis_ticks{0};               ///< ticks of the metre axes (x along the bottom, y up the left)
+  double width{0};                 ///< trajectories picture width (px)
+  double legend_right{0};          ///< rightmost pixel of the legend's text (inside: <= width)
 };
 
 /// Reads DIR/scenario.yaml and DIR/summary.json (and DIR/landscape-*.csv) and writes the

@@ -1,9 +1,11 @@
 // binn render: the pictures of a run folder, drawn from a synthetic run whose content is known.
 #include "run_pictures.hpp"
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -86,6 +88,47 @@ TEST(RunPictures, DrawsEveryElementOfTheRun) {
   EXPECT_EQ(p.footprints, 11);   // the holonomic robot: every 5th sample and the last
   EXPECT_EQ(p.target_marks, 31); // a static target once, the moving one at 30 instants
   EXPECT_EQ(p.collision_marks, 1);
+}
+
+// Issue 18's picture rows: robot b starts on robot a's target, and the target is drawn above
+// b's start square; metre axes; time marks; a legend that stays inside the picture even for
+// a long robot id. The pixel is read back from the PNG at the target's place (the frame:
+// 860 px / 10 m = 86 px per metre, 40 px from the left, 50 px from the top).
+TEST(RunPictures, TargetsOverStartsAxesTimeMarksAndALegendInside) {
+  const auto d = fresh("binn-pictures-over");
+  std::ofstream(d / "scenario.yaml") << R"(name: over
+world: {width: 10, height: 8, resolution: 1.0}
+time: {dt: 0.1, max: 20}
+targets:
+  - {id: ta, at: [9, 7]}
+  - {id: tb, at: [1, 1]}
+robots:
+  - {id: a-robot-with-a-rather-long-name-that-would-not-fit, kind: point, radius: 0.3, start: [1, 1], target: ta, speed: 1}
+  - {id: b, kind: point, radius: 0.3, start: [9, 7], target: tb, speed: 1}
+)";
+  nlohmann::json tr;
+  for (int k = 0; k < 50; ++k) {  // 0 .. 4.9 s
+    tr["a-robot-with-a-rather-long-name-that-would-not-fit"].push_back({0.1 * k, 1 + 0.1 * k, 1 + 0.05 * k, 0.0});
+    tr["b"].push_back({0.1 * k, 9 - 0.1 * k, 7 - 0.05 * k, 0.0});
+  }
+  std::ofstream(d / "summary.json") << nlohmann::json{{"detail", "2/2 reached"}, {"success", true}, {"trajectories", tr},
+                                                      {"collisions", nlohmann::json::array()}}
+                                           .dump();
+  const RunPictures p = render_run(d.string());
+  EXPECT_EQ(p.time_marks, 8) << "1, 2, 3 and 4 s on each of two paths";
+  EXPECT_EQ(p.axis_ticks, 6 + 9) << "x: 0, 2, .., 10 m; y: 0, 1, .., 8 m";
+  EXPECT_GT(p.legend_right, p.width - 240);
+  EXPECT_LE(p.legend_right, p.width) << "the legend is cut at the right edge";
+  auto* img = cairo_image_surface_create_from_png((d / "trajectories.png").c_str());
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(img);
+  const int x = 40 + 86 * 9, y = 50 + 86 * (8 - 7);
+  const auto* px = reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(img) + y * cairo_image_surface_get_stride(img)) + x;
+  const int r = static_cast<int>((*px >> 16) & 0xff), g = static_cast<int>((*px >> 8) & 0xff), b = static_cast<int>(*px & 0xff);
+  cairo_surface_destroy(img);
+  EXPECT_EQ(r, 51) << "the target's grey, not b's blue start square";
+  EXPECT_EQ(g, 51);
+  EXPECT_EQ(b, 51);
 }
 
 TEST(RunPictures, LongRunsAreThinnedToEightyMarksPerRobot) {
