@@ -123,7 +123,11 @@ int run_single(const PlanArgs& a) {
   const lat::Cell s = parse_xy(a.start, "--start"), g = parse_xy(a.goal, "--goal");
   const lat::PlanResult r = lat::plan(shape, m.blocked, s, g, with_progress(a));
   const lat::ShortestPath best = lat::dijkstra(shape, m.blocked, s, g, a.opt.neighbourhood);
-  if (!a.png.empty()) write_plan_png(a.png, m, r.path, s, g);
+  if (!a.png.empty())
+    write_plan_png(a.png, m, r.path, s, g, {},
+                   fmt::format("{} ({},{}) -> ({},{}): {}, length {:.3f}{}", std::filesystem::path(a.map).filename().string(), s[0], s[1], g[0], g[1],
+                               r.reached ? "reached" : "NOT reached", r.length,
+                               best.found && best.length > 0 ? fmt::format(" (shortest {:.3f}, ratio {:.4f})", best.length, r.length / best.length) : ""));
   if (a.json_out) {
     json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
@@ -232,7 +236,10 @@ int run_kind(const PlanArgs& a) {
                                          : lat::dijkstra(shape, blocked, s, g, opt.neighbourhood);
   if (!a.png.empty()) {
     if (!map_ptr) throw lat::ParameterError("--png draws a map: not available for --robot arm");
-    write_plan_png(a.png, *map_ptr, r.path, s, g);
+    write_plan_png(a.png, *map_ptr, r.path, s, g, {},
+                   fmt::format("{} robot {} -> {}: {}, length {:.3f}{}", a.robot, config_text(s, shape.axes()), config_text(g, shape.axes()),
+                               r.reached ? "reached" : "NOT reached", r.length,
+                               best.found && best.length > 0 ? fmt::format(" (shortest {:.3f}, ratio {:.4f})", best.length, r.length / best.length) : ""));
   }
   json path = json::array();
   for (const auto& c : r.path) {

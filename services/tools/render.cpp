@@ -9,13 +9,48 @@
 namespace binn::tools {
 
 void write_plan_png(const std::string& file, const GridMap& map, const std::vector<lattice::Cell>& path,
-                    const lattice::Cell& start, const lattice::Cell& goal, const std::vector<double>& activity) {
+                    const lattice::Cell& start, const lattice::Cell& goal, const std::vector<double>& activity,
+                    const std::string& title) {
   const double px = std::clamp(1024.0 / std::max(map.width, map.height), 2.0, 24.0);
-  const int W = static_cast<int>(std::ceil(map.width * px)), H = static_cast<int>(std::ceil(map.height * px));
+  const int W = std::max(360, static_cast<int>(std::ceil(map.width * px)));
+  const int H = static_cast<int>(std::ceil(map.height * px)) + kPlanTitleStrip;
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H), &cairo_surface_destroy);
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
   cairo_t* c = cr.get();
+  // The strip: the title, then the legend of the marks below.
+  cairo_set_source_rgb(c, 1, 1, 1);
+  cairo_paint(c);
+  cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_set_font_size(c, 13);
+  cairo_move_to(c, 6, 17);
+  cairo_show_text(c, title.c_str());
+  cairo_set_font_size(c, 11);
+  double lx = 6;
+  auto key = [&](double r, double g, double b, bool line, const char* what) {
+    cairo_set_source_rgb(c, r, g, b);
+    if (line) {
+      cairo_set_line_width(c, 3);
+      cairo_move_to(c, lx, 34);
+      cairo_line_to(c, lx + 14, 34);
+      cairo_stroke(c);
+    } else {
+      cairo_arc(c, lx + 6, 34, 5, 0, 2 * M_PI);
+      cairo_fill(c);
+    }
+    cairo_set_source_rgb(c, 0, 0, 0);
+    cairo_move_to(c, lx + 18, 38);
+    cairo_show_text(c, what);
+    cairo_text_extents_t e;
+    cairo_text_extents(c, what, &e);
+    lx += 18 + e.x_advance + 14;
+  };
+  key(0.1, 0.65, 0.2, false, "start");
+  key(0.1, 0.3, 0.9, false, "goal");
+  key(0.85, 0.1, 0.1, true, "path");
+  key(0.15, 0.15, 0.18, false, activity.empty() ? "obstacles" : "obstacles (blue: activity, log scale)");
+  cairo_translate(c, 0, kPlanTitleStrip);
   // Activity on a log scale between the smallest positive value and B: the landscape's shape.
   double lo = 0.0, hi = 0.0;
   if (!activity.empty()) {

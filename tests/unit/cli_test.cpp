@@ -123,9 +123,13 @@ TEST(Cli, HumanSummaryAndPicture) {
   EXPECT_NE(r.out.find("reached: 42 steps, length 56.083 (shortest 56.083, ratio 1.0000)"), std::string::npos) << r.out;
   ASSERT_TRUE(std::filesystem::exists(png));
   std::ifstream f(png, std::ios::binary);
-  char sig[8] = {};
-  f.read(sig, 8);
-  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  unsigned char head[24] = {};
+  f.read(reinterpret_cast<char*>(head), 24);
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(head) + 1, 3), "PNG");
+  // IHDR: 49 x 49 cells at 1024 / 49 px each, and a 44 px strip above them (title, legend).
+  auto be32 = [&](int at) { return (head[at] << 24) | (head[at + 1] << 16) | (head[at + 2] << 8) | head[at + 3]; };
+  EXPECT_EQ(be32(16), 1024);
+  EXPECT_EQ(be32(20), 1024 + 44) << "no title strip above the map";
 }
 
 TEST(Cli, ALongSinglePlanShowsProgressOnStderr) {
