@@ -417,6 +417,8 @@ TEST(Launch, AFullDiskIsAnErrorNotASuccess) {
   EXPECT_NE(out.find("robot r1: cannot write " + run_dir + "/landscape-r1-000000.csv: No space left on device; no more landscape snapshots"),
             std::string::npos)
       << out;
+  EXPECT_NE(out.find("launch: binn-world ended with exit 3"), std::string::npos) << "the world's own exit code: " << out;
+  EXPECT_NE(out.find("robot 'r1' ended with exit 3 after the run's end"), std::string::npos) << out;
   EXPECT_NE(out.find("binn launch: FAILED"), std::string::npos) << out;
   EXPECT_EQ(out.find("binn launch: success"), std::string::npos) << out;
   EXPECT_FALSE(services_left(test_domain(46)));
