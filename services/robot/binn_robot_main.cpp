@@ -202,7 +202,6 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     for (const auto& [tid, t] : peer_targets)
       if (t.present())
         if (const auto c = binn::dds::to_cell(shape, t.pose())) goals.push_back(static_cast<std::size_t>(dix.index(*c)));
-    std::sort(goals.begin(), goals.end());
     return goals;
   };
   // The dead ends of this robot's lattice as it is now (static and moving obstacles; its

@@ -229,9 +229,8 @@ int run_kind(const PlanArgs& a) {
     if (shape.contains(c) && blocked[lat::Indexer(shape).index(c)])
       throw lat::ParameterError(std::string(name) + " " + config_text(c, shape.axes()) +
                                 " is a forbidden configuration: the robot would overlap an obstacle");
-  lat::PlanOptions shown = with_progress(a);
-  shown.car = opt.car;
-  const lat::PlanResult r = lat::plan(shape, blocked, s, g, shown);
+  opt.on_iteration = with_progress(a).on_iteration;
+  const lat::PlanResult r = lat::plan(shape, blocked, s, g, opt);
   const lat::ShortestPath best = opt.car ? lat::dijkstra(shape, blocked, s, g, lat::Neighbourhood::car(shape, *opt.car))
                                          : lat::dijkstra(shape, blocked, s, g, opt.neighbourhood);
   if (!a.png.empty()) {

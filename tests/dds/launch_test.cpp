@@ -380,12 +380,8 @@ TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
   EXPECT_FALSE(fs::exists(dir / "used" / "old.txt"));
   EXPECT_TRUE(fs::exists(dir / "used" / "summary.json"));
   // No --out: a fresh folder under ./runs, named after the scenario and the time, printed.
-  const std::string cmd = "cd " + dir.string() + " && " + std::string(BINN_EXE) + " launch " + swap + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  EXPECT_EQ(pclose(p), 0) << out;
+  const auto [code, out] = run_shell("cd " + dir.string() + " && " + std::string(BINN_EXE) + " launch " + swap);
+  EXPECT_EQ(code, 0) << out;
   const auto at = out.find("binn launch: run folder runs/swap-");
   ASSERT_NE(at, std::string::npos) << out;
   const std::string folder = out.substr(at + 24, out.find('\n', at) - at - 24);
@@ -404,15 +400,10 @@ TEST(Launch, AFullDiskIsAnErrorNotASuccess) {
   const auto dir = fresh_dir("binn-launch-full-disk");
   fs::create_directories(dir / "disk");
   const std::string run_dir = (dir / "disk" / "run").string();
-  const std::string cmd = "unshare -m sh -c 'mount -t tmpfs -o size=4k binn-full " + (dir / "disk").string() + " && " +
-                          std::string(BINN_EXE) + " launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(46) +
-                          " --snapshot-every 20 --out " + run_dir + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 3) << out;
+  const auto [code, out] = run_shell("unshare -m sh -c 'mount -t tmpfs -o size=4k binn-full " + (dir / "disk").string() + " && " +
+                                     std::string(BINN_EXE) + " launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " +
+                                     domain_arg(46) + " --snapshot-every 20 --out " + run_dir + "'");
+  EXPECT_EQ(code, 3) << out;
   EXPECT_NE(out.find("world: cannot write " + run_dir + "/summary.json: No space left on device"), std::string::npos) << out;
   EXPECT_NE(out.find("robot r1: cannot write " + run_dir + "/landscape-r1-000000.csv: No space left on device; no more landscape snapshots"),
             std::string::npos)

@@ -33,16 +33,19 @@ struct Result {
   std::string out;
 };
 
-inline Result run(const std::string& args) {
-  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>&1";
+// A shell command line; its exit code and its stdout and stderr together.
+inline Result run_shell(const std::string& cmd) {
   Result r;
-  FILE* p = popen(cmd.c_str(), "r");
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   char buf[4096];
   while (std::fgets(buf, sizeof buf, p)) r.out += buf;
   const int st = pclose(p);
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+// `binn ARGS`.
+inline Result run(const std::string& args) { return run_shell(std::string(BINN_EXE) + " " + args); }
 
 inline bool services_left(int domain) {
   const std::string cmd = "pgrep -f 'binn-(world|robot) .*--domain " + std::to_string(domain) + "( |$)' > /dev/null";
