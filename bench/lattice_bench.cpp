@@ -12,6 +12,7 @@
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/statistics.hpp"
 #include "binn/lattice/scene.hpp"
 #include "movingai.hpp"
 
@@ -152,9 +153,8 @@ void BM_PlannerCycle(benchmark::State& state) {
     benchmark::DoNotOptimize(planner.next_move({10, 10, 0}));
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(ms.begin(), ms.end());
-  state.counters["p50_ms"] = ms[ms.size() / 2];
-  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  state.counters["p50_ms"] = binn::lattice::percentile(ms, 0.5);
+  state.counters["p99_ms"] = binn::lattice::percentile(ms, 0.99);
 }
 // One robot's tick at dt 0.05: /5/1 as binn-robot by default (time.step 0.01: five sub-steps,
 // one thread), /1/1 with time.step 0.05 (one step per tick, as the engine's scene driver),

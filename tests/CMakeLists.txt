@@ -19,6 +19,8 @@ add_executable(binn_unit_tests
   unit/arm_world_test.cpp
   unit/coordination_test.cpp
   unit/files_test.cpp
+  unit/reproduction_test.cpp
+  unit/statistics_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core PkgConfig::CAIRO GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
@@ -56,7 +58,14 @@ foreach(scenario ${BINN_SCENARIO_FILES})
            COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DSCENARIO=${scenario} -DDOMAIN=${binn_scenario_domain}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scenario-runs/${name}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario_check.cmake)
-  set_tests_properties(scenario.${name} PROPERTIES LABELS "dds;scenario" TIMEOUT 300)
+  # A scenario that states deviations from the thesis (`deviation:`) also gets the label
+  # `deviation`: `ctest -L deviation` lists them (docs/reproduction.md).
+  file(STRINGS ${scenario} deviation_lines REGEX "^[ -]*deviation:")
+  if(deviation_lines)
+    set_tests_properties(scenario.${name} PROPERTIES LABELS "dds;scenario;deviation" TIMEOUT 300)
+  else()
+    set_tests_properties(scenario.${name} PROPERTIES LABELS "dds;scenario" TIMEOUT 300)
+  endif()
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
 

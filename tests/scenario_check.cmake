@@ -1,8 +1,11 @@
 # A shipped scenario as a user runs it: `binn launch SCENARIO --domain D --out DIR` (world +
 # one process per robot over DDS, lockstep). Fails unless the launch succeeded, the summary
 # lists the scenario's checks (its success criteria and the thesis claim in its `expect`) and
-# every one passed, a scenario with an `expect` list has checks beyond the collision count, and
-# the run's pictures were drawn. DOMAIN: the test's number (tests/test_domain.cmake).
+# every one held, a scenario with an `expect` list has checks beyond the collision count, and
+# the run's pictures were drawn. A scenario with `deviation:` claims must end with exit code 4
+# and exactly that many checks of status "deviation" (binn measures something else than the
+# thesis, as the file states); any other scenario with exit code 0 and none. DOMAIN: the test's
+# number (tests/test_domain.cmake).
 include(${CMAKE_CURRENT_LIST_DIR}/test_domain.cmake)
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${BINN} launch ${SCENARIO} --domain ${DOMAIN} --out ${OUT}
@@ -14,22 +17,35 @@ file(READ ${OUT}/summary.json summary)
 string(JSON n LENGTH "${summary}" checks)
 math(EXPR last "${n} - 1")
 set(failed "")
+set(deviations 0)
 foreach(i RANGE ${last})
   string(JSON what GET "${summary}" checks ${i} check)
-  string(JSON passed GET "${summary}" checks ${i} passed)
+  string(JSON status GET "${summary}" checks ${i} status)
   string(JSON measured GET "${summary}" checks ${i} measured)
-  message(STATUS "${what}: ${passed} (${measured})")
-  if(NOT passed)
+  message(STATUS "${what}: ${status} (${measured})")
+  if(status STREQUAL "deviation")
+    math(EXPR deviations "${deviations} + 1")
+  elseif(NOT status STREQUAL "passed")
     string(APPEND failed "\n  ${what} (${measured})")
   endif()
 endforeach()
 if(NOT failed STREQUAL "")
   message(FATAL_ERROR "failed checks:${failed}\n${err}")
 endif()
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "binn launch exited ${rc}:\n${out}\n${err}")
-endif()
 file(READ ${SCENARIO} text)
+string(REGEX MATCHALL "\n[ -]*deviation:" stated "${text}")
+list(LENGTH stated stated)
+if(NOT deviations EQUAL stated)
+  message(FATAL_ERROR "the scenario states ${stated} deviation(s) from the thesis, the world reported ${deviations}")
+endif()
+set(expected_rc 0)
+if(stated GREATER 0)
+  set(expected_rc 4)
+  message(STATUS "${deviations} deviation(s) from the thesis, as the scenario states (docs/reproduction.md)")
+endif()
+if(NOT rc EQUAL expected_rc)
+  message(FATAL_ERROR "binn launch exited ${rc}, expected ${expected_rc}:\n${out}\n${err}")
+endif()
 if(text MATCHES "\nexpect:" AND n LESS 2)
   message(FATAL_ERROR "the scenario's expectations are missing from the summary's checks")
 endif()

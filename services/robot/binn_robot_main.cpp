@@ -24,6 +24,7 @@
 #include "binn/lattice/coordination.hpp"
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
+#include "binn/lattice/statistics.hpp"
 #include "binn/lattice/scene.hpp"
 #include "binn/world/landscape.hpp"
 #include "binn/world/scenario.hpp"
@@ -538,7 +539,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
                  pushed_ticks, vetoes);
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
-                 answer_ms.size(), binn::world::percentile(answer_ms, 50), binn::world::percentile(answer_ms, 99));
+                 answer_ms.size(), binn::lattice::percentile(answer_ms, 0.5), binn::lattice::percentile(answer_ms, 0.99));
   if (last_state && !state_written) io.state.write(*last_state);  // the final state, always
   // The last state reaches its readers before this writer goes away (lossy links included),
   // also when a stop signal came after the run's end (a launcher stopping what is left); not

@@ -79,7 +79,7 @@ json j(const m::CollisionEvent& x) {
 }
 json j(const m::RunSummary& x) {
   return {{"scenario", x.scenario()}, {"ticks", x.ticks()},     {"time", x.time()},    {"reached", x.reached()},
-          {"collisions", x.collisions()}, {"success", x.success()}, {"detail", x.detail()}};
+          {"collisions", x.collisions()}, {"success", x.success()}, {"deviations", x.deviations()}, {"detail", x.detail()}};
 }
 json j(const m::LandscapeSlice& x) {
   return {{"robot_id", x.robot_id()}, {"tick", x.tick()},       {"width", x.width()},

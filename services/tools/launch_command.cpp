@@ -28,6 +28,9 @@
 namespace binn::tools {
 namespace {
 
+// The run went as its scenario states: every check passed, or held as a stated deviation.
+bool held(int code) { return code == 0 || code == world::kExitDeviation; }
+
 volatile sig_atomic_t g_interrupted = 0;
 void on_interrupt(int) { g_interrupted = 1; }
 
@@ -244,7 +247,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
     const pid_t done = reap(st);
     if (done == world) {
       code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
-      if (WIFSIGNALED(st) || code > 1) spdlog::error("launch: binn-world ended with {}; stopping the robots", how_it_ended(st));
+      if (WIFSIGNALED(st) || (code > 1 && code != world::kExitDeviation)) spdlog::error("launch: binn-world ended with {}; stopping the robots", how_it_ended(st));
       world = -1;
       break;
     }
@@ -284,7 +287,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       world::write_file_atomically(summary_file, j.dump(2) + "\n");
     } catch (const std::exception& e) {
       spdlog::error("launch: could not record why the run stopped in {}: {}", summary_file.string(), e.what());
-      if (code == 0) code = 3;
+      if (held(code)) code = 3;
     }
   }
   if (!a.out.empty() && a.pictures) {
@@ -297,15 +300,18 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
                     p.files[1].c_str(), p.files.size() - 2, a.out.c_str());
       } catch (const std::exception& e) {
         spdlog::error("launch: could not draw the run's pictures: {}", e.what());
-        if (code == 0) code = 3;  // the run succeeded, its folder did not
+        if (held(code)) code = 3;  // the run succeeded, its folder did not
       }
     }
   }
-  if (exited_after_end && code == 0) code = 3;
+  if (exited_after_end && held(code)) code = 3;
   if (!result.failed_after_end.empty())
     std::printf("binn launch: %zu robot process(es) failed after the run's end (see the log above); the verdict is the world's\n",
                 result.failed_after_end.size());
-  std::printf("binn launch: %s\n", code == 0 ? "success" : "FAILED");
+  std::printf("binn launch: %s\n", code == 0                      ? "success"
+                                   : code == world::kExitDeviation ? "success, with deviations from the thesis (the scenario's "
+                                                                     "deviation: claims; summary.json: checks with status deviation)"
+                                                                   : "FAILED");
   result.code = code;
   return result;
 }
@@ -318,7 +324,8 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       "Run a scenario: binn-world and one binn-robot per robot as separate processes over DDS, in lockstep "
       "(or in real time with --real-time).\n"
       "Exit codes: 0 the scenario succeeded (every check of its success criteria and expectations passed), 1 it did not\n"
-      "(or a process failed), 2 bad input, 3 a DDS or system failure (the message says which), 130 interrupted.");
+      "(or a process failed), 4 every check held but some as deviations from the thesis (the scenario's deviation: claims),\n"
+      "2 bad input, 3 a DDS or system failure (the message says which), 130 interrupted.");
   cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");

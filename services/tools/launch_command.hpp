@@ -34,7 +34,7 @@ void prepare_run_folder(const std::string& dir, bool force);
 
 /// How a launched run ended.
 struct LaunchResult {
-  int code{1};  ///< the world's exit code (0: the scenario succeeded); 1 also when a robot failed before the end; 130 interrupted
+  int code{1};  ///< the world's exit code (0: the scenario succeeded; 4: it held with deviations from the thesis); 1 also when a robot failed before the end; 130 interrupted
   /// Robots that ended with a failure or a signal after the run's end (only known with a run
   /// folder: after the world wrote summary.json). They do not change the verdict.
   std::vector<std::string> failed_after_end;

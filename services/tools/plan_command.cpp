@@ -18,6 +18,7 @@
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/statistics.hpp"
 #include "movingai.hpp"
 #include "render.hpp"
 
@@ -73,15 +74,6 @@ json path_json(const std::vector<lat::Cell>& p) {
   json a = json::array();
   for (const auto& c : p) a.push_back({c[0], c[1]});
   return a;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (static_cast<double>(v.size()) - 1);
-  const auto i = static_cast<std::size_t>(std::floor(pos));
-  const auto j = std::min(i + 1, v.size() - 1);
-  return v[i] + (v[j] - v[i]) * (pos - static_cast<double>(i));
 }
 
 std::string model_text(const lat::PlanOptions& o) {
@@ -335,9 +327,9 @@ int run_scen(const PlanArgs& a) {
   const double rate = rows.empty() ? 0.0 : static_cast<double>(reached) / static_cast<double>(rows.size());
   json summary{{"rows", rows.size()},
                {"success_rate", rate},
-               {"median_ratio", percentile(ratios, 0.5)},
-               {"p95_ratio", percentile(ratios, 0.95)},
-               {"p99_ratio", percentile(ratios, 0.99)},
+               {"median_ratio", lat::percentile(ratios, 0.5)},
+               {"p95_ratio", lat::percentile(ratios, 0.95)},
+               {"p99_ratio", lat::percentile(ratios, 0.99)},
                {"max_ratio", ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end())},
                {"total_ms", total_ms}};
   if (a.json_out) {

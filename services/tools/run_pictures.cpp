@@ -103,12 +103,7 @@ const Sample* sample_at(const std::vector<Sample>& s, double t) {
 
 bool inside(const lattice::Obstacle& o, Vec2 p) {
   if (const auto* c = std::get_if<lattice::Circle>(&o)) return std::hypot(p.x - c->c.x, p.y - c->c.y) <= c->r;
-  const auto& v = std::get<lattice::Polygon>(o).v;  // convex, counter-clockwise
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec2 a = v[i], b = v[(i + 1) % v.size()];
-    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < -1e-12) return false;
-  }
-  return true;
+  return lattice::contains(std::get<lattice::Polygon>(o), p, 1e-12);
 }
 
 // World metres → picture pixels (y up).

@@ -75,9 +75,10 @@ TEST(ArmClaims, Fig3_4_3_5_ObstaclesSendTheArmToTheOtherTarget) {
   }
 }
 
-// Figs. 3.6–3.8: three obstacles; β = 0 gives the shortest path, β = 1 with σ = −0.8 and −0.5
-// longer ones with more clearance (joint-space cells).
-TEST(ArmClaims, Fig3_6_3_8_ClearanceOrdering) {
+// Figs. 3.6–3.8: three obstacles; β = 0 gives the shortest path, β = 1 with σ = −0.8 a longer
+// one with more clearance (joint-space cells). The thesis' σ = −0.5, safer still, is the
+// deviation below.
+TEST(ArmClaims, Fig3_6_3_7_ClearanceOrdering) {
   const std::vector<Circle> three{kRight, kBelow, kAbove};
   Scene s = arm_scene(three);
   const SceneResult shortest = run_scene(s);
@@ -93,9 +94,31 @@ TEST(ArmClaims, Fig3_6_3_8_ClearanceOrdering) {
   }
   EXPECT_LE(shortest.min_clearance, 1.0) << "the shortest path runs along the obstacles' edges";
   EXPECT_GT(comfortable.min_clearance, shortest.min_clearance);
-  EXPECT_GE(safest.min_clearance, comfortable.min_clearance);
   EXPECT_GT(comfortable.length, shortest.length);
-  EXPECT_GE(safest.length, comfortable.length);
+  EXPECT_GT(safest.min_clearance, shortest.min_clearance);
+}
+
+// Fig. 3.8, the thesis: σ = −0.5 is the safest, with more clearance than σ = −0.8 (it avoids
+// the small gate). binn: σ = −0.5 plans exactly as σ = −0.8, for the reason of fig. 3.1
+// (docs/reproduction.md, "Why the safety model cannot squeeze"): both make every neighbour of an
+// obstacle negative and neither reaches a cell further. Asserted as measured, and the thesis'
+// claim asserted false.
+TEST(ArmClaims, Fig3_8_MeasuredDeviation_SigmaMinusHalfPlansAsMinusPointEight) {
+  const std::vector<Circle> three{kRight, kBelow, kAbove};
+  Scene s = arm_scene(three);
+  const SceneResult shortest = run_scene(s);
+  s.model.model = Model::Safety;
+  s.model.beta = 1;
+  s.model.sigma = -0.8;
+  const SceneResult comfortable = run_scene(s);
+  s.model.sigma = -0.5;
+  const SceneResult safest = run_scene(s);
+  ASSERT_EQ(reached(comfortable), 1);
+  ASSERT_EQ(reached(safest), 1);
+  EXPECT_GT(safest.min_clearance, shortest.min_clearance) << "the safety model keeps clear (fails without its inhibition)";
+  EXPECT_EQ(safest.length, comfortable.length);
+  EXPECT_EQ(safest.min_clearance, comfortable.min_clearance);
+  EXPECT_FALSE(safest.min_clearance > comfortable.min_clearance) << "the thesis' claim holds now: update docs/reproduction.md";
 }
 
 // Figs. 3.9–3.11 (A = 20, E = 80): obstacle (0, −1.5) static; while the arm heads for target 2
@@ -120,7 +143,7 @@ TEST(ArmClaims, Fig3_9_3_11_SuddenObstacleSendsTheArmToTheOtherTarget) {
   const SceneResult safe = run_scene(s);
   ASSERT_EQ(reached(safe), 1);
   EXPECT_EQ(safe.collisions, 0);
-  EXPECT_GE(safe.mean_clearance(), plain.mean_clearance());
+  EXPECT_GT(safe.mean_clearance(), plain.mean_clearance());
 }
 
 }  // namespace

@@ -36,17 +36,29 @@ bool stalled_after(const SceneResult& r, const Scene& s, double t0) {
 }
 
 // Figs. 2.3/2.4: robots at 10, 20, 30 blocks/min track the target moving at 25.
-TEST(Claims, Fig2_3_FasterRobotsCatchSoonerAndTheSlowestTakesFewerSteps) {
+TEST(Claims, Fig2_3_FasterRobotsCatchSooner) {
   const SceneResult v10 = run_scene(tracking(10)), v20 = run_scene(tracking(20)), v30 = run_scene(tracking(30));
   ASSERT_TRUE(caught(v10) && caught(v20) && caught(v30));
   EXPECT_LT(v30.catch_time[0], v20.catch_time[0]);
   EXPECT_LT(v20.catch_time[0], v10.catch_time[0]);
-  EXPECT_LT(v10.steps, v20.steps) << "the slow robot 'waits and sees'";
   // Thesis: 3.06, 2.04 and 0.67 minutes; binn (this route): 3.00, 1.60, 0.47.
   EXPECT_NEAR(v10.catch_time[0], 3.06, 0.25);
   // The fast robot catches the target before it reaches its final position (25,25).
   EXPECT_LT(v30.catch_time[0], tracking(30).targets[0].route.end_time());
   for (const auto* r : {&v10, &v20, &v30}) EXPECT_EQ(r->collisions, 0);
+}
+
+// Figs. 2.3/2.4, the thesis: "the robot with a slower moving speed takes less steps (not time)",
+// since it has more time to "wait and see". binn: the slowest (v = 10) takes fewer steps than
+// v = 20 (30 against 32), but the fastest (v = 30) takes the fewest of all (14): it meets the
+// target head-on before the target's route turns, so it has no detour to wait out. A deviation
+// (docs/reproduction.md): asserted as binn measures it, and the thesis' ordering asserted false.
+TEST(Claims, Fig2_3_MeasuredDeviation_TheFastestRobotTakesTheFewestSteps) {
+  const SceneResult v10 = run_scene(tracking(10)), v20 = run_scene(tracking(20)), v30 = run_scene(tracking(30));
+  ASSERT_TRUE(caught(v10) && caught(v20) && caught(v30));
+  EXPECT_LT(v10.steps, v20.steps) << "the slow robot 'waits and sees' (the part that reproduces)";
+  EXPECT_LT(v30.steps, v10.steps) << "binn: the fastest robot takes the fewest steps";
+  EXPECT_FALSE(v10.steps < v20.steps && v10.steps < v30.steps) << "the thesis' claim holds now: update docs/reproduction.md";
 }
 
 // Fig. 2.8: A = 2, μ = 1 saturates (gain 3.4: refused unless allowed) and the robot stalls.
@@ -89,13 +101,19 @@ TEST(Claims, Fig2_6_RobotTurnsBackAndCatchesThroughTheLeftChannel) {
   const SceneResult r = run_scene(two_channels());
   ASSERT_TRUE(caught(r));
   EXPECT_EQ(r.collisions, 0);
-  bool went_right = false, crossed_left = false;
-  for (const auto& p : r.robot) {
-    if (p.cell[0] > 14 && p.cell[1] >= 15) went_right = true;                 // headed for the right channel
-    if (p.cell[1] == 19 && p.cell[0] >= 5 && p.cell[0] <= 13) crossed_left = true;  // passed the left one
+  // The thesis: first into the right channel, then (it closes) back and through the left one.
+  std::ptrdiff_t went_right = -1, crossed_left = -1;  // the first move of each, in order
+  for (std::size_t k = 0; k < r.robot.size(); ++k) {
+    const auto& p = r.robot[k];
+    if (went_right < 0 && p.cell[0] > 14 && p.cell[1] >= 15) went_right = static_cast<std::ptrdiff_t>(k);  // the right channel
+    if (crossed_left < 0 && p.cell[1] == 19 && p.cell[0] >= 5 && p.cell[0] <= 13) crossed_left = static_cast<std::ptrdiff_t>(k);  // the left one
   }
-  EXPECT_TRUE(went_right);
-  EXPECT_TRUE(crossed_left);
+  ASSERT_GE(went_right, 0) << "it never headed into the right channel";
+  ASSERT_GE(crossed_left, 0) << "it never passed the left channel";
+  EXPECT_LT(went_right, crossed_left) << "first right, then left";
+  // And it did not pass the left channel before the right one closed on it: no move in the
+  // left channel's row between the start and its turn back.
+  for (std::ptrdiff_t k = 0; k < went_right; ++k) EXPECT_FALSE(r.robot[static_cast<std::size_t>(k)].cell[1] == 19 && r.robot[static_cast<std::size_t>(k)].cell[0] <= 13);
 }
 
 // Fig. 3.2: the same moving scene with β = 0.01, σ = −0.6 keeps clearance and still catches.
@@ -158,6 +176,25 @@ TEST(Claims, Fig3_1_ThresholdSetsTheClearance) {
     EXPECT_GT(safe.min_clearance, none.min_clearance) << sigma;
     EXPECT_GT(safe.steps, none.steps) << sigma;
   }
+}
+
+// Fig. 3.1, the thesis: σ = −0.5 keeps more clearance than σ = −0.7, on a longer path (26
+// against 19 steps). binn: the two plan the same path (22 steps, clearance 2): both make every
+// neighbour of an obstacle negative and neither reaches a cell further (docs/reproduction.md,
+// "Why the safety model cannot squeeze"). Asserted as measured, the thesis' claim asserted false.
+TEST(Claims, Fig3_1_MeasuredDeviation_SigmaMinusHalfPlansAsMinusPointSeven) {
+  auto scene = [](Model m, double sigma) {
+    Scene s = clearance_case(m, sigma);
+    s.static_obstacles.erase(std::find(s.static_obstacles.begin(), s.static_obstacles.end(), Cell{12, 13, 0}));
+    return s;
+  };
+  const SceneResult none = run_scene(scene(Model::Shunting, 0));
+  const SceneResult s07 = run_scene(scene(Model::Safety, -0.7)), s05 = run_scene(scene(Model::Safety, -0.5));
+  ASSERT_TRUE(caught(s07) && caught(s05));
+  EXPECT_GT(s05.min_clearance, none.min_clearance) << "the safety model keeps clear (fails without its inhibition)";
+  EXPECT_EQ(s05.steps, s07.steps);
+  EXPECT_EQ(s05.min_clearance, s07.min_clearance);
+  EXPECT_FALSE(s05.steps > s07.steps) << "the thesis' claim holds now: update docs/reproduction.md";
 }
 
 // Fig. 3.1's "squeezes through when it must" does not reproduce: a passage whose every cell

@@ -159,12 +159,16 @@ TEST(Control, Fig6_8_LoadDroppedPdShareSpikesThenDecays) {
   EXPECT_LT(rms_error(r, 2 * kLap - 200, 2 * kLap), 2.0 * rms_error(r, kLap, o.change_at));
 }
 
-// Fig. 6.9: the alternative law (no acceleration needed), Kp = 100 I, Kd = 20 I, Γ = 10 I.
-TEST(Control, Fig6_9_AlternativeLawTracksAtLeastAsWell) {
+// Fig. 6.9: the alternative law (no acceleration needed), Kp = 100 I, Kd = 20 I, Γ = 10 I. The
+// thesis: "a similar level of real-time fine motion control" as law A. binn: law B tracks far
+// better than law A (lap-2 RMS 0.0063 against 0.069 rad, 11x), not at a similar level: a
+// deviation (docs/reproduction.md; law A as printed does not reach "near zero", fig. 6.3's row).
+// Asserted as measured: law B at least 3x better than law A, and finely (the target of fig. 6.3).
+TEST(Control, Fig6_9_MeasuredDeviation_TheAlternativeLawTracksFarBetter) {
   const TrackRun b = track_ellipse(thesis(Law::B));
   ASSERT_FALSE(b.diverged);
   const double lap2_b = rms_error(b, kLap, 2 * kLap), lap2_a = rms_error(track_ellipse(thesis()), kLap, 2 * kLap);
-  EXPECT_LT(lap2_b, lap2_a) << "law B lap-2 RMS " << lap2_b << " rad vs law A " << lap2_a;
+  EXPECT_LT(3 * lap2_b, lap2_a) << "law B lap-2 RMS " << lap2_b << " rad vs law A " << lap2_a;
   EXPECT_LT(lap2_b, 0.02);
   EXPECT_LT(b.samples.back().e.norm(), 0.01);
 }

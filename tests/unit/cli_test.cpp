@@ -5,26 +5,35 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace {
 
 struct Result {
   int code{-1};
-  std::string out;  // stdout and stderr together
+  std::string out;     // stdout, then stderr (messages are searched in it)
+  std::string std_out;  // stdout alone: the JSON of --json (progress lines go to stderr on a slow host)
 };
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>&1";
+  static int calls = 0;
+  const auto err_file = std::filesystem::temp_directory_path() / ("binn-cli-test-" + std::to_string(getpid()) + "-" + std::to_string(++calls) + ".err");
+  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>" + err_file.string();
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  while (std::fgets(buf.data(), buf.size(), p)) r.std_out += buf.data();
   const int st = pclose(p);
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err_file);
+  r.out = r.std_out + std::string(std::istreambuf_iterator<char>(in), {});
+  std::filesystem::remove(err_file);
   return r;
 }
 
@@ -33,7 +42,7 @@ const std::string kData = BINN_DATA_DIR;
 TEST(Cli, SingleQueryJsonHasTheDocumentedFields) {
   const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = nlohmann::json::parse(r.std_out);
   EXPECT_TRUE(j.at("reached").get<bool>());
   EXPECT_EQ(j.at("steps").get<int>() + 1, static_cast<int>(j.at("path").size()));
   EXPECT_EQ(j.at("path").front(), (nlohmann::json{1, 3}));
@@ -47,16 +56,16 @@ TEST(Cli, SingleQueryJsonHasTheDocumentedFields) {
 // the thesis model's is not.
 TEST(Cli, ModelSelectionAndClearance) {
   const std::string arena = "plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json";
-  const auto base = nlohmann::json::parse(run(arena).out);
+  const auto base = nlohmann::json::parse(run(arena).std_out);
   const Result safe = run(arena + " --model safety --beta 1 --sigma -0.7");
   ASSERT_EQ(safe.code, 0) << safe.out;
-  const auto s = nlohmann::json::parse(safe.out);
+  const auto s = nlohmann::json::parse(safe.std_out);
   EXPECT_EQ(s.at("model"), "safety");
   EXPECT_GE(s.at("min_clearance").get<double>(), base.at("min_clearance").get<double>());
   EXPECT_GT(s.at("length").get<double>(), base.at("length").get<double>());
   const std::string room = "plan " + kData + "/room-32-32-4.map --start 1,1 --goal 30,30 --json";
-  const auto thesis = nlohmann::json::parse(run(room).out);
-  const auto exact = nlohmann::json::parse(run(room + " --model max-lateral").out);
+  const auto thesis = nlohmann::json::parse(run(room).std_out);
+  const auto exact = nlohmann::json::parse(run(room + " --model max-lateral").std_out);
   EXPECT_NEAR(exact.at("length").get<double>(), exact.at("optimal").get<double>(), 1e-9);
   EXPECT_GT(thesis.at("length").get<double>(), exact.at("length").get<double>() + 0.5);
 }
@@ -66,13 +75,13 @@ TEST(Cli, RobotKindsPlanInTheirConfigurationSpaces) {
   const std::string arena = "plan " + kData + "/arena.map ";
   Result r = run(arena + "--robot holonomic --start 5,5,0 --goal 40,40,12 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  auto j = nlohmann::json::parse(r.out);
+  auto j = nlohmann::json::parse(r.std_out);
   EXPECT_EQ(j.at("robot"), "holonomic");
   EXPECT_EQ(j.at("path").front(), (nlohmann::json{5, 5, 0}));
   EXPECT_EQ(j.at("path").back(), (nlohmann::json{40, 40, 12}));
   r = run(arena + "--robot car --start 3,3,0 --goal 40,40,6 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  j = nlohmann::json::parse(r.out);
+  j = nlohmann::json::parse(r.std_out);
   const auto& path = j.at("path");
   for (std::size_t i = 1; i < path.size(); ++i) {
     const int dk = ((path[i][2].get<int>() - path[i - 1][2].get<int>()) % 24 + 24) % 24;
@@ -81,7 +90,7 @@ TEST(Cli, RobotKindsPlanInTheirConfigurationSpaces) {
   }
   r = run("plan --robot arm --start 30,30 --goal 300,30 --obstacle 0.8,0,0.1 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  j = nlohmann::json::parse(r.out);
+  j = nlohmann::json::parse(r.std_out);
   EXPECT_EQ(j.at("path").front(), (nlohmann::json{30.0, 30.0}));
   EXPECT_EQ(j.at("path").back(), (nlohmann::json{300.0, 30.0}));
   EXPECT_NEAR(j.at("length").get<double>(), j.at("optimal").get<double>(), 1e-9);
@@ -155,7 +164,7 @@ TEST(Cli, ALongSinglePlanShowsProgressOnStderr) {
 TEST(Cli, ScenarioJsonSummary) {
   const Result r = run("plan --scen " + kData + "/room-32-32-4-random-1.scen --rows 25 --json --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = nlohmann::json::parse(r.std_out);
   ASSERT_EQ(j.at("results").size(), 25u);
   const auto& row = j.at("results")[0];
   for (const char* k : {"row", "reached", "length", "optimal", "ratio"}) EXPECT_TRUE(row.contains(k)) << k;

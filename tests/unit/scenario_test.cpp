@@ -157,7 +157,7 @@ TEST(Scenario, BadEventsCriteriaAndExpectationsNameTheirPlace) {
   EXPECT_NE(err("e7.yaml", "success: {reach: most}\n").find("e7.yaml:12:18: success.reach 'most': expected all, none or a list of robot ids"),
             std::string::npos);
   EXPECT_NE(err("e8.yaml", "expect:\n  - {robot: r1, passes: [0, 0, 1, 1], avoids: [2, 2, 3, 3]}\n")
-                .find("expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches"),
+                .find("expect: expected exactly one of passes, avoids, ends_in, path_longer_than, path_shorter_than, reaches"),
             std::string::npos);
   EXPECT_NE(err("e9.yaml", "expect:\n  - {robot: r1, reaches: maybe}\n").find("expect.reaches = maybe: expected true or false"),
             std::string::npos);
@@ -192,14 +192,14 @@ TEST(Judge, ChecksCriteriaAndExpectationsAgainstTheRun) {
   run.reached_at[1] = 12.0;  // too late
   v = judge(s, run);
   EXPECT_FALSE(v.success);
-  EXPECT_FALSE(v.checks[1].passed);
+  EXPECT_FALSE(v.checks[1].held());
   run.reached_at[1] = 8.0;
   run.collisions = 1;  // default: none allowed
   EXPECT_FALSE(judge(s, run).success);
   run.collisions = 0;
   run.trajectories[0][2] = {2, 0.5, 3.5, 0};  // through the avoided region, not the passed one
   v = judge(s, run);
-  EXPECT_FALSE(v.checks[4].passed);
+  EXPECT_FALSE(v.checks[4].held());
   EXPECT_EQ(v.checks[4].detail, "it did enter");
   s.success.reach = SuccessCriteria::Reach::None;
   s.expect.clear();
@@ -207,6 +207,81 @@ TEST(Judge, ChecksCriteriaAndExpectationsAgainstTheRun) {
   v = judge(s, run);
   EXPECT_TRUE(v.success);  // a stall scenario: nobody has to arrive
   EXPECT_EQ(v.checks.size(), 1u);
+}
+
+// `deviation:` (docs/scenario-format.md): binn's measured claim must hold and the thesis' must
+// not; the check is then a deviation, not a pass. Once the thesis' claim holds the check fails,
+// so a file (and docs/reproduction.md) cannot go on calling a reproduced claim a deviation.
+TEST(Judge, ADeviationIsReportedAsOneAndFailsOnceTheThesisHolds) {
+  const Scenario s = load_scenario(write("dev1.yaml", kV1 +
+                                                          "success: {reach: none}\n"
+                                                          "expect:\n"
+                                                          "  - robot: r1\n"
+                                                          "    reaches: false\n"
+                                                          "    deviation:\n"
+                                                          "      thesis: {reaches: true}\n"
+                                                          "      why: the body turns a tick later than the engine's robot\n"
+                                                          "  - {robot: r1, ends_in: [3, 0, 4, 1]}\n"
+                                                          "  - robot: r1\n"
+                                                          "    passes: [1.5, 0, 3, 1]\n"
+                                                          "    deviation: {thesis: {ends_in: [0, 3, 1, 4]}, why: 'it stops elsewhere on the rebuilt route'}\n"));
+  ASSERT_EQ(s.expect.size(), 3u);
+  ASSERT_TRUE(s.expect[0].thesis);
+  EXPECT_EQ(s.expect[0].thesis->text, "r1 reaches its target");
+  EXPECT_EQ(s.expect[0].thesis->robot, "r1");
+  EXPECT_FALSE(s.expect[1].thesis);
+  RunRecord run;
+  run.trajectories = {{{0, 0.5, 0.5, 0}, {1, 2.5, 0.5, 0}, {2, 3.5, 0.5, 0}}, {{0, 5, 3, 0}}};
+  run.reached_at = {-1.0, -1.0};
+  Verdict v = judge(s, run);
+  ASSERT_EQ(v.checks.size(), 4u);  // collisions, 3 expectations
+  EXPECT_TRUE(v.success);
+  EXPECT_EQ(v.deviations, 2u);
+  EXPECT_EQ(v.checks[1].status, Check::Status::Deviation);
+  EXPECT_STREQ(v.checks[1].status_name(), "deviation");
+  EXPECT_EQ(v.checks[1].thesis, "r1 reaches its target");
+  EXPECT_EQ(v.checks[1].why, "the body turns a tick later than the engine's robot");
+  EXPECT_EQ(v.checks[1].detail, "never reached; the thesis: r1 reaches its target (never reached)");
+  EXPECT_EQ(v.checks[2].status, Check::Status::Passed);
+  EXPECT_EQ(v.checks[2].detail, "it ended at (3.50, 0.50)");
+  EXPECT_EQ(v.checks[3].status, Check::Status::Deviation);
+  // binn's own claim no longer holds: a failure, not a deviation.
+  run.reached_at[0] = 2.0;
+  v = judge(s, run);
+  EXPECT_FALSE(v.success);
+  EXPECT_EQ(v.deviations, 1u);
+  EXPECT_EQ(v.checks[1].status, Check::Status::Failed);
+  // binn's claim holds and so does the thesis': reproduced now, so the deviation is out of date.
+  run.reached_at[0] = -1.0;
+  run.trajectories[0].push_back({3, 0.5, 3.5, 0});
+  v = judge(s, run);
+  EXPECT_FALSE(v.success);
+  EXPECT_EQ(v.checks[3].status, Check::Status::Failed);
+  EXPECT_NE(v.checks[3].detail.find("it did; but the thesis' claim 'r1 ends the run inside [0, 3, 1, 4]' holds now (it ended at "
+                                    "(0.50, 3.50)): drop the deviation and update docs/reproduction.md"),
+            std::string::npos)
+      << v.checks[3].detail;
+}
+
+TEST(Scenario, BadDeviationsNameTheirPlace) {
+  auto err = [&](const std::string& name, const std::string& tail) { return error_of(write(name, kV1 + "expect:\n" + tail)); };
+  EXPECT_NE(err("d1.yaml", "  - {robot: r1, reaches: false, deviation: {why: 'the body turns a tick later'}}\n")
+                .find("d1.yaml:13:44: expect.deviation: missing 'thesis'"),
+            std::string::npos);
+  EXPECT_NE(err("d2.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {robot: r2, reaches: true}, why: 'the body turns'}}\n")
+                .find("d2.yaml:13:54: expect.deviation.thesis: unknown key 'robot'; allowed: avoids,"),
+            std::string::npos);
+  EXPECT_NE(err("d3.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {}, why: 'the body turns a tick later'}}\n")
+                .find("expect.deviation.thesis: expected exactly one of passes, avoids, ends_in"),
+            std::string::npos);
+  EXPECT_NE(err("d4.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: true}, why: later}}\n")
+                .find("expect.deviation.why: expected a sentence saying why binn differs from the thesis"),
+            std::string::npos);
+  EXPECT_NE(err("d5.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: yes}, why: 'the body turns a tick later'}}\n")
+                .find("expect.deviation.thesis.reaches = yes: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(err("d6.yaml", "  - {robot: r1, ends_in: [3, 0, 1, 1]}\n").find("expect.ends_in: expected x0 < x1 and y0 < y1"),
+            std::string::npos);
 }
 
 TEST(Scenario, SeveralTargetsCatchModesAndVanishingTargets) {
@@ -271,10 +346,10 @@ TEST(Scenario, BasePointResolutionAndPrimitiveChecks) {
   // start, dθ = 0.1: the world's Box2D step moves a body so).
   run.trajectories = {{{0, 3, 5, 0}, {1, 3.5, 5, 0}, {2, 4.0, 5, 0.1}}};
   Verdict v = judge(s, run);
-  EXPECT_TRUE(v.checks.back().passed) << v.checks.back().detail;
+  EXPECT_TRUE(v.checks.back().held()) << v.checks.back().detail;
   run.trajectories[0][1] = {1, 3.5, 5.2, 0};  // 0.2 m sideways
   v = judge(s, run);
-  EXPECT_FALSE(v.checks.back().passed);
+  EXPECT_FALSE(v.checks.back().held());
   EXPECT_NE(v.checks.back().detail.find("sideways at most 0.2"), std::string::npos) << v.checks.back().detail;
   auto err = [&](const std::string& name, const std::string& robots) { return error_of(write(name, head + robots)); };
   EXPECT_NE(err("bp2.yaml", "robots:\n  - {id: r, kind: car, footprint: [3, 1.2], base: [-2, 0], start: [3, 5, 0], target: g}\n")

@@ -16,3 +16,11 @@ success: {reach: none}
 expect:
   - {robot: r1, reaches: false}
   - {robot: r1, passes: [24, 5, 27, 7]}   # it follows the trail to the route's first corner (25, 5)
+  - robot: r1
+    ends_in: [24, 8, 27, 11]   # measured: it ends at (26, 10), near the route's second corner
+    deviation:
+      thesis: {ends_in: [12, 5, 14, 7]}   # it stops at (12, 5) (thesis coordinates; (13, 6) here)
+      why: >-
+        the target's route is rebuilt from the thesis' text (its figure gives no coordinates); on it the trail
+        the weak additive model follows lives longer, and the robot follows it to the route's first corner
+        before it stalls

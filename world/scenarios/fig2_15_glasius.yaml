@@ -16,3 +16,11 @@ success: {reach: none}
 expect:
   - {robot: r1, reaches: false}
   - {robot: r1, passes: [24, 5, 27, 7]}   # it follows the trail to the route's first corner (25, 5)
+  - robot: r1
+    ends_in: [23, 8, 26, 11]   # measured: it ends at (25, 10), near the route's second corner
+    deviation:
+      thesis: {ends_in: [20, 6, 22, 8]}   # it stops at (20, 6) (thesis coordinates; (21, 7) here)
+      why: >-
+        the target's route is rebuilt from the thesis' text (its figure gives no coordinates); on it Glasius'
+        model keeps the trail's activity long enough for the robot to follow it to the route's first corner
+        before it stalls

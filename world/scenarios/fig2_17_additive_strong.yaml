@@ -15,9 +15,15 @@ robots:
 # binn over DDS does NOT reproduce the catch (the engine's scene driver does, at (19, 9) at
 # t = 1.05: binn_claims_tests Ch2_5_3): the robot does go to meet the target head-on on its
 # third leg, unlike the weak models, but is 2.0 m from it when it passes (t = 1.05 s) and then
-# trails it out. Asserted here as measured; docs/reproduction.md.
+# trails it out. A deviation (the world reports it as one; docs/reproduction.md).
 success: {reach: none}
 expect:
   - {robot: r1, passes: [18, 7, 22, 11]}   # head-on, at the third leg (thesis coords (17..21, 6..10))
-  - {robot: r1, reaches: false}
+  - robot: r1
+    reaches: false
+    deviation:
+      thesis: {reaches: true}   # the robot catches the target, at (11, 15), by a shorter route
+      why: >-
+        a body that steers onto the target's line turns a tick later than the engine's robot, which jumps
+        cell to cell (and catches at (19, 9)); it passes 2.0 m from the target on its third leg and trails it out
   - {robot: r1, avoids: [24, 5, 27, 7]}   # it cuts the route's first corner instead of trailing round it

@@ -17,4 +17,11 @@ targets:
 robots:
   - {id: r1, radius: 0.2, start: [1, 1], target: t1, speed: 20, grid_speed: true}
 expect:  # against fig2_3_tracking_v20.yaml: 1.66 s without the obstacles
-  - {robot: r1, reaches_within: [1.7, 4]}   # more time: measured 1.89 s (path 40.9 m; the target's route is 32.5 m, from 7 m ahead)
+  - {robot: r1, reaches_within: [1.7, 4]}   # more time: measured 1.90 s
+  - robot: r1
+    path_longer_than: 32.5   # measured 42.6 m; the target's route is 32.5 m
+    deviation:
+      thesis: {path_shorter_than: 32.5}   # "the traveling path of the robot is generally shorter than that of the target"
+      why: >-
+        the robot starts 7 m behind the target's start ((1, 1) against (6, 6): the thesis' (0, 0) and (5, 5)) and
+        the target's rebuilt route is nearly straight, so no shorter way exists; the robot follows its bends

@@ -19,5 +19,12 @@ targets:
 robots:
   - {id: r1, radius: 0.2, start: [2, 2], target: goal, speed: 10, grid_speed: true, model: {name: safety, beta: 1, sigma: -0.5}}
 expect:
-  - {robot: r1, avoids: [6.5, 5.5, 9.5, 8.5]}   # keeps off the squeeze: measured clearance 1.14 m (sigma = -1: 0.55)
-  - {robot: r1, path_longer_than: 21}           # a longer way: measured 23.1 m (sigma = -1: 19.5)
+  - {robot: r1, avoids: [6.5, 5.5, 9.5, 8.5]}   # keeps off the squeeze: measured clearance 1.21 m (sigma = -1: 0.55)
+  - {robot: r1, path_longer_than: 21}           # a longer way than sigma = -1: measured 23.8 m
+  - robot: r1
+    path_shorter_than: 24.8   # measured 23.8 m: the path of sigma = -0.7 (fig3_1_safety_sigma_m07.yaml), to the tick
+    deviation:
+      thesis: {path_longer_than: 24.8}   # sigma = -0.5 takes a longer path than -0.7 (26 against 19 steps): a cell more at least
+      why: >-
+        with B = D = 1 both thresholds make every neighbour of an obstacle negative and neither reaches a cell
+        further (that needs an inhibitory input above A); docs/reproduction.md, "Why the safety model cannot squeeze"

@@ -26,3 +26,10 @@ robots:
 expect:
   - {robot: arm, catches_first: target1}
   - {robot: arm, clearance_above: 0.1}
+  - robot: arm
+    clearance_below: 0.14   # measured 0.131 m, as sigma = -0.8 (fig3_7_arm_three_obstacles_sigma_m08.yaml)
+    deviation:
+      thesis: {clearance_above: 0.14}   # sigma = -0.5 is the safest: more clearance than -0.8, avoiding the small gate
+      why: >-
+        as in fig. 3.1: both thresholds make the obstacles' neighbouring joint cells negative and neither reaches
+        a cell further, so the two plan the same path

@@ -23,6 +23,7 @@
 
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
+#include "binn/lattice/statistics.hpp"
 #include "binn/world/files.hpp"
 #include "binn/world/service.hpp"
 #include "binn/world/simulation.hpp"
@@ -428,10 +429,19 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     spdlog::warn("world: {}", failed);
   }
   for (const auto& c : verdict.checks) {
-    checks.push_back({{"check", c.what}, {"passed", c.passed}, {"measured", c.detail}});
-    if (c.passed) spdlog::info("world: check passed: {} ({})", c.what, c.detail);
-    else spdlog::warn("world: check FAILED: {} ({})", c.what, c.detail);
-    if (!c.passed) failed += (failed.empty() ? "" : "; ") + c.what + " (" + c.detail + ")";
+    nlohmann::json cj{{"check", c.what}, {"status", c.status_name()}, {"passed", c.status == binn::world::Check::Status::Passed}, {"measured", c.detail}};
+    if (!c.thesis.empty()) cj["thesis"] = c.thesis, cj["why"] = c.why;
+    checks.push_back(cj);
+    switch (c.status) {
+      case binn::world::Check::Status::Passed: spdlog::info("world: check passed: {} ({})", c.what, c.detail); break;
+      case binn::world::Check::Status::Deviation:
+        spdlog::warn("world: check DEVIATES from the thesis: {} ({}); why: {}", c.what, c.detail, c.why);
+        break;
+      case binn::world::Check::Status::Failed:
+        spdlog::warn("world: check FAILED: {} ({})", c.what, c.detail);
+        failed += (failed.empty() ? "" : "; ") + c.what + " (" + c.detail + ")";
+        break;
+    }
   }
   m::RunSummary s;
   s.scenario(sc.name);
@@ -443,20 +453,23 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   s.success(success);
   const std::string tally = std::to_string(done) + "/" + std::to_string(n) + " reached, " +
                             std::to_string(collisions.size()) + " collision(s)";
+  s.deviations(static_cast<std::uint32_t>(verdict.deviations));
+  const std::string deviating = verdict.deviations == 0 ? std::string()
+                                : "; " + std::to_string(verdict.deviations) + " check(s) deviate from the thesis, as the scenario states";
   s.detail(success ? (done == n && collisions.empty() ? std::string("every robot reached its target without collision")
-                                                      : tally + "; every check passed")
+                                                      : tally + "; every check held") + deviating
                    : tally + "; failed: " + failed);
   bool summary_lost = false;  // summary.json could not be written (exit 3)
   if (!out_dir.empty()) {
     std::error_code mkdir_ec;
     std::filesystem::create_directories(out_dir, mkdir_ec);  // gone meanwhile: the write below says why
-    nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success},
+    nlohmann::json j{{"scenario", sc.name},  {"ticks", k},           {"time", s.time()},     {"success", success}, {"deviations", verdict.deviations},
                      {"reached", s.reached()}, {"collisions", collisions}, {"late_ticks", late}, {"mode", real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", real_time},
                      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count()}, {"lost", lost}, {"rejoined", rejoined}, {"detail", s.detail()},
                      {"refused_commands", refused_by}, {"ended", ended}};
-    j["round_trip_ms"] = {{"median", binn::world::percentile(round_trip_ms, 50)},
-                          {"p99", binn::world::percentile(round_trip_ms, 99)},
-                          {"max", binn::world::percentile(round_trip_ms, 100)},
+    j["round_trip_ms"] = {{"median", binn::lattice::percentile(round_trip_ms, 0.5)},
+                          {"p99", binn::lattice::percentile(round_trip_ms, 0.99)},
+                          {"max", binn::lattice::percentile(round_trip_ms, 1.0)},
                           {"ticks", round_trip_ms.size()}};
     nlohmann::json robots;
     for (std::size_t i = 0; i < sc.robots.size(); ++i) robots[sc.robots[i].id] = traj[i];
@@ -490,7 +503,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   const eprosima::fastrtps::Duration_t patience(g_stop ? 1.0 : 3.0);
   coll_w.get()->wait_for_acknowledgments(patience);
   sum_w.get()->wait_for_acknowledgments(patience);
-  return summary_lost ? 3 : success ? 0 : 1;
+  return summary_lost ? 3 : !success ? 1 : verdict.deviations > 0 ? binn::world::kExitDeviation : 0;
 }
 
 }  // namespace
@@ -498,7 +511,8 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
 int main(int argc, char** argv) {
   spdlog::set_pattern("binn-world: %^%l%$: %v");
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
-  app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 2 bad input (the scenario, an option, an --out that cannot be a "
+  app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 4 every check held but some are deviations from the thesis "
+             "(the scenario's `deviation:` claims: binn measures something else than the thesis states), 2 bad input (the scenario, an option, an --out that cannot be a "
              "run folder), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
              "scenario copy or summary.json could not be written: the message names the file and why).");
   std::string scenario, profile, out;

@@ -78,6 +78,80 @@ std::string Region::str() const {
   return b;
 }
 
+namespace {
+
+std::string time_of(const RunRecord& run, std::size_t i) {
+  const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
+  char b[64];
+  if (t < 0) return std::string("never reached");
+  std::snprintf(b, sizeof b, "reached at %.2f s", t);
+  return std::string(b);
+}
+
+// One claim of `expect` against robot i's run: whether it held, and what was measured.
+std::pair<bool, std::string> evaluate(const Expectation& x, std::size_t i, const RunRecord& run) {
+  const auto& tr = i < run.trajectories.size() ? run.trajectories[i] : std::vector<std::array<double, 4>>{};
+  double length = 0.0;
+  bool inside = false;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    if (k) length += std::hypot(tr[k][1] - tr[k - 1][1], tr[k][2] - tr[k - 1][2]);
+    inside = inside || x.region.contains({tr[k][1], tr[k][2]});
+  }
+  char len[64];
+  std::snprintf(len, sizeof len, "path %.2f m", length);
+  const bool reached = i < run.reached_at.size() && run.reached_at[i] >= 0;
+  switch (x.kind) {
+    case Expectation::Kind::Passes: return {inside, inside ? "it did" : "it never did"};
+    case Expectation::Kind::Avoids: return {!inside, inside ? "it did enter" : "it never did"};
+    case Expectation::Kind::EndsIn: {
+      if (tr.empty()) return {false, "no trajectory"};
+      char b[96];
+      std::snprintf(b, sizeof b, "it ended at (%.2f, %.2f)", tr.back()[1], tr.back()[2]);
+      return {x.region.contains({tr.back()[1], tr.back()[2]}), b};
+    }
+    case Expectation::Kind::PathLongerThan: return {length > x.value, len};
+    case Expectation::Kind::PathShorterThan: return {length < x.value, len};
+    case Expectation::Kind::ClearanceAbove:
+    case Expectation::Kind::ClearanceBelow: {
+      const double cl = i < run.clearance.size() ? run.clearance[i] : std::numeric_limits<double>::infinity();
+      char b[64];
+      std::snprintf(b, sizeof b, "least clearance %.3f m", cl);
+      return {x.kind == Expectation::Kind::ClearanceAbove ? cl > x.value : cl < x.value, b};
+    }
+    case Expectation::Kind::Reaches: return {reached, time_of(run, i)};
+    case Expectation::Kind::DoesNotReach: return {!reached, time_of(run, i)};
+    case Expectation::Kind::Catches:
+    case Expectation::Kind::CatchesFirst: {
+      const auto& got = i < run.caught.size() ? run.caught[i] : std::vector<std::string>{};
+      std::string list;
+      for (const auto& g : got) list += (list.empty() ? "" : ", ") + g;
+      return {x.kind == Expectation::Kind::Catches ? std::find(got.begin(), got.end(), x.target) != got.end()
+                                                   : !got.empty() && got.front() == x.target,
+              got.empty() ? "caught nothing" : "caught " + list};
+    }
+    case Expectation::Kind::Primitives: {  // a car: no sideways motion, no turn tighter than its radius
+      double sideways = 0.0, tightest = 1e300;
+      for (std::size_t k = 1; k < tr.size(); ++k) {
+        const double dx = tr[k][1] - tr[k - 1][1], dy = tr[k][2] - tr[k - 1][2], th = tr[k - 1][3];
+        const double dth = std::abs(std::remainder(tr[k][3] - th, 2 * std::numbers::pi)), ds = std::hypot(dx, dy);
+        sideways = std::max(sideways, std::abs(-dx * std::sin(th) + dy * std::cos(th)));
+        if (dth > 1e-6) tightest = std::min(tightest, ds / dth);
+      }
+      char b[128];
+      if (tightest > 1e299) std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, never turned", sideways);
+      else std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest);
+      return {sideways < 1e-3 && tightest >= 0.99 * x.value, b};
+    }
+    case Expectation::Kind::ReachesWithin: {
+      const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
+      return {t >= x.value && t <= x.value2, time_of(run, i)};
+    }
+  }
+  return {false, "unknown claim"};
+}
+
+}  // namespace
+
 Verdict judge(const Scenario& s, const RunRecord& run) {
   Verdict v;
   auto idx = [&](const std::string& id) {
@@ -89,90 +163,50 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
     const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
     return t >= 0.0 && (!s.success.by || t <= *s.success.by);
   };
-  auto time_of = [&](std::size_t i) {
-    const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
-    char b[64];
-    if (t < 0) return std::string("never reached");
-    std::snprintf(b, sizeof b, "reached at %.2f s", t);
-    return std::string(b);
+  using Status = Check::Status;
+  auto check = [](std::string what, bool held, std::string detail) {
+    Check c;
+    c.what = std::move(what), c.status = held ? Status::Passed : Status::Failed, c.detail = std::move(detail);
+    return c;
   };
   const std::string by = s.success.by ? " by " + Ctx::fmt(*s.success.by) + " s" : "";
   switch (s.success.reach) {
     case SuccessCriteria::Reach::All:
       for (std::size_t i = 0; i < s.robots.size(); ++i)
-        v.checks.push_back({s.robots[i].id + " reaches its target" + by, reached(i), time_of(i)});
+        v.checks.push_back(check(s.robots[i].id + " reaches its target" + by, reached(i), time_of(run, i)));
       break;
     case SuccessCriteria::Reach::Listed:
       for (const auto& id : s.success.robots)
-        v.checks.push_back({id + " reaches its target" + by, reached(idx(id)), time_of(idx(id))});
+        v.checks.push_back(check(id + " reaches its target" + by, reached(idx(id)), time_of(run, idx(id))));
       break;
     case SuccessCriteria::Reach::None: break;
   }
-  v.checks.push_back({"at most " + std::to_string(s.success.max_collisions) + " collision(s)",
-                      run.collisions <= static_cast<std::size_t>(s.success.max_collisions),
-                      std::to_string(run.collisions) + " collision(s)"});
+  v.checks.push_back(check("at most " + std::to_string(s.success.max_collisions) + " collision(s)",
+                           run.collisions <= static_cast<std::size_t>(s.success.max_collisions),
+                           std::to_string(run.collisions) + " collision(s)"));
   for (const auto& x : s.expect) {
     const std::size_t i = idx(x.robot);
-    const auto& tr = i < run.trajectories.size() ? run.trajectories[i] : std::vector<std::array<double, 4>>{};
-    double length = 0.0;
-    bool inside = false;
-    for (std::size_t k = 0; k < tr.size(); ++k) {
-      if (k) length += std::hypot(tr[k][1] - tr[k - 1][1], tr[k][2] - tr[k - 1][2]);
-      inside = inside || x.region.contains({tr[k][1], tr[k][2]});
-    }
-    char len[64];
-    std::snprintf(len, sizeof len, "path %.2f m", length);
-    Check ch{x.text, false, ""};
-    switch (x.kind) {
-      case Expectation::Kind::Passes: ch.passed = inside, ch.detail = inside ? "it did" : "it never did"; break;
-      case Expectation::Kind::Avoids: ch.passed = !inside, ch.detail = inside ? "it did enter" : "it never did"; break;
-      case Expectation::Kind::PathLongerThan: ch.passed = length > x.value, ch.detail = len; break;
-      case Expectation::Kind::PathShorterThan: ch.passed = length < x.value, ch.detail = len; break;
-      case Expectation::Kind::ClearanceAbove:
-      case Expectation::Kind::ClearanceBelow: {
-        const double cl = i < run.clearance.size() ? run.clearance[i] : std::numeric_limits<double>::infinity();
-        ch.passed = x.kind == Expectation::Kind::ClearanceAbove ? cl > x.value : cl < x.value;
-        char b[64];
-        std::snprintf(b, sizeof b, "least clearance %.3f m", cl);
-        ch.detail = b;
-        break;
-      }
-      case Expectation::Kind::Reaches: ch.passed = i < run.reached_at.size() && run.reached_at[i] >= 0, ch.detail = time_of(i); break;
-      case Expectation::Kind::DoesNotReach: ch.passed = !(i < run.reached_at.size() && run.reached_at[i] >= 0), ch.detail = time_of(i); break;
-      case Expectation::Kind::Catches:
-      case Expectation::Kind::CatchesFirst: {
-        const auto& got = i < run.caught.size() ? run.caught[i] : std::vector<std::string>{};
-        ch.passed = x.kind == Expectation::Kind::Catches ? std::find(got.begin(), got.end(), x.target) != got.end()
-                                                         : !got.empty() && got.front() == x.target;
-        std::string list;
-        for (const auto& g : got) list += (list.empty() ? "" : ", ") + g;
-        ch.detail = got.empty() ? "caught nothing" : "caught " + list;
-        break;
-      }
-      case Expectation::Kind::Primitives: {  // a car: no sideways motion, no turn tighter than its radius
-        double sideways = 0.0, tightest = 1e300;
-        for (std::size_t k = 1; k < tr.size(); ++k) {
-          const double dx = tr[k][1] - tr[k - 1][1], dy = tr[k][2] - tr[k - 1][2], th = tr[k - 1][3];
-          const double dth = std::abs(std::remainder(tr[k][3] - th, 2 * std::numbers::pi)), ds = std::hypot(dx, dy);
-          sideways = std::max(sideways, std::abs(-dx * std::sin(th) + dy * std::cos(th)));
-          if (dth > 1e-6) tightest = std::min(tightest, ds / dth);
-        }
-        ch.passed = sideways < 1e-3 && tightest >= 0.99 * x.value;
-        char b[128];
-        if (tightest > 1e299) std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, never turned", sideways);
-        else std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest);
-        ch.detail = b;
-        break;
-      }
-      case Expectation::Kind::ReachesWithin: {
-        const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
-        ch.passed = t >= x.value && t <= x.value2, ch.detail = time_of(i);
-        break;
+    const auto [held, detail] = evaluate(x, i, run);
+    Check ch = check(x.text, held, detail);
+    if (x.thesis) {
+      // A deviation: binn's claim must hold, and the thesis' must not: if it does, binn now
+      // reproduces the thesis and the file (and docs/reproduction.md) say otherwise.
+      const auto [thesis_holds, thesis_detail] = evaluate(*x.thesis, i, run);
+      ch.thesis = x.thesis->text;
+      ch.why = x.why;
+      if (held && thesis_holds) {
+        ch.status = Status::Failed;
+        ch.detail += "; but the thesis' claim '" + x.thesis->text + "' holds now (" + thesis_detail +
+                     "): drop the deviation and update docs/reproduction.md";
+      } else if (held) {
+        ch.status = Status::Deviation;
+        ch.detail += "; the thesis: " + x.thesis->text + " (" + thesis_detail + ")";
+        ++v.deviations;
       }
     }
     v.checks.push_back(ch);
   }
-  v.success = std::all_of(v.checks.begin(), v.checks.end(), [](const Check& c) { return c.passed; });
+  v.success = std::all_of(v.checks.begin(), v.checks.end(), [](const Check& c) { return c.held(); });
   return v;
 }
 
@@ -219,11 +253,7 @@ double clearance(const ScenarioRobot& r, const lattice::Vec2& at, double q1, dou
           return lattice::arm_distance(arm_spec(r), q1, q2, x) - r.link_radius;
         } else {
           const lattice::Polygon h = lattice::convex_hull(x.v);
-          bool in = h.v.size() >= 3;
-          for (std::size_t k = 0; k < h.v.size() && in; ++k) {
-            const auto &u = h.v[k], &w = h.v[(k + 1) % h.v.size()];
-            in = (w.x - u.x) * (at.y - u.y) - (w.y - u.y) * (at.x - u.x) >= 0;
-          }
+          const bool in = lattice::contains(h, at);
           double d = in ? 0.0 : std::numeric_limits<double>::infinity();
           for (std::size_t k = 0; k < h.v.size() && !in; ++k) d = std::min(d, lattice::segment_distance(at, h.v[k], h.v[(k + 1) % h.v.size()]));
           return d - r.radius;
@@ -647,15 +677,8 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
 // Whether two convex shapes overlap (touching is not overlapping): separating axes for two
 // polygons; for a circle, the distance from its centre to the polygon.
 bool overlap(const lattice::Polygon& a, const lattice::Obstacle& o) {
-  auto inside = [](const lattice::Polygon& p, lattice::Vec2 q) {
-    for (std::size_t i = 0; i < p.v.size(); ++i) {
-      const auto u = p.v[i], w = p.v[(i + 1) % p.v.size()];
-      if ((w.x - u.x) * (q.y - u.y) - (w.y - u.y) * (q.x - u.x) < 0) return false;
-    }
-    return true;
-  };
   if (const auto* c = std::get_if<lattice::Circle>(&o)) {
-    if (inside(a, c->c)) return true;
+    if (lattice::contains(a, c->c)) return true;
     for (std::size_t i = 0; i < a.v.size(); ++i)
       if (lattice::segment_distance(c->c, a.v[i], a.v[(i + 1) % a.v.size()]) < c->r - 1e-9) return true;
     return false;
@@ -814,49 +837,53 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
   }
   if (root["expect"]) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
-    for (const auto& e : root["expect"]) {
-      c.keys(e, "expect", {"robot", "passes", "avoids", "path_longer_than", "path_shorter_than", "reaches", "reaches_within",
-                           "catches", "catches_first", "primitives_only", "clearance_above", "clearance_below"});
+    // One claim about robot `robot` in mapping e (`expect` entries and a deviation's `thesis`).
+    const std::set<std::string> claim_keys{"passes", "avoids", "ends_in", "path_longer_than", "path_shorter_than", "reaches",
+                                           "reaches_within", "catches", "catches_first", "primitives_only", "clearance_above",
+                                           "clearance_below"};
+    auto claim = [&](const YAML::Node& e, const std::string& robot, const std::string& w) {
       Expectation x;
-      x.robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
+      x.robot = robot;
       int claims = 0;
-      if (e["passes"]) ++claims, x.kind = Expectation::Kind::Passes, x.region = region(e["passes"], "expect.passes"),
+      if (e["passes"]) ++claims, x.kind = Expectation::Kind::Passes, x.region = region(e["passes"], w + ".passes"),
                        x.text = x.robot + " passes through " + x.region.str();
-      if (e["avoids"]) ++claims, x.kind = Expectation::Kind::Avoids, x.region = region(e["avoids"], "expect.avoids"),
+      if (e["avoids"]) ++claims, x.kind = Expectation::Kind::Avoids, x.region = region(e["avoids"], w + ".avoids"),
                        x.text = x.robot + " never enters " + x.region.str();
+      if (e["ends_in"]) ++claims, x.kind = Expectation::Kind::EndsIn, x.region = region(e["ends_in"], w + ".ends_in"),
+                        x.text = x.robot + " ends the run inside " + x.region.str();
       if (e["path_longer_than"]) ++claims, x.kind = Expectation::Kind::PathLongerThan,
-                                 x.value = c.number(e["path_longer_than"], "expect.path_longer_than (m)", 0, 1e9),
+                                 x.value = c.number(e["path_longer_than"], w + ".path_longer_than (m)", 0, 1e9),
                                  x.text = x.robot + "'s path is longer than " + Ctx::fmt(x.value) + " m";
       if (e["path_shorter_than"]) ++claims, x.kind = Expectation::Kind::PathShorterThan,
-                                  x.value = c.number(e["path_shorter_than"], "expect.path_shorter_than (m)", 0, 1e9),
+                                  x.value = c.number(e["path_shorter_than"], w + ".path_shorter_than (m)", 0, 1e9),
                                   x.text = x.robot + "'s path is shorter than " + Ctx::fmt(x.value) + " m";
       if (e["reaches"]) {
         ++claims;
-        x.kind = c.boolean(e["reaches"], "expect.reaches") ? Expectation::Kind::Reaches : Expectation::Kind::DoesNotReach;
+        x.kind = c.boolean(e["reaches"], w + ".reaches") ? Expectation::Kind::Reaches : Expectation::Kind::DoesNotReach;
         x.text = x.robot + (x.kind == Expectation::Kind::Reaches ? " reaches " : " does not reach ") + "its target";
       }
       if (e["reaches_within"]) {
         ++claims;
-        const auto w = c.numbers(e["reaches_within"], "expect.reaches_within [from, to] (s)", 2);
-        if (!(w[0] <= w[1])) c.fail(e["reaches_within"], "expect.reaches_within: expected from <= to");
-        x.kind = Expectation::Kind::ReachesWithin, x.value = w[0], x.value2 = w[1];
-        x.text = x.robot + " reaches its target between " + Ctx::fmt(w[0]) + " and " + Ctx::fmt(w[1]) + " s";
+        const auto r = c.numbers(e["reaches_within"], w + ".reaches_within [from, to] (s)", 2);
+        if (!(r[0] <= r[1])) c.fail(e["reaches_within"], w + ".reaches_within: expected from <= to");
+        x.kind = Expectation::Kind::ReachesWithin, x.value = r[0], x.value2 = r[1];
+        x.text = x.robot + " reaches its target between " + Ctx::fmt(r[0]) + " and " + Ctx::fmt(r[1]) + " s";
       }
       for (const char* k : {"catches", "catches_first"}) {
         if (!e[k]) continue;
         ++claims;
         x.kind = std::string(k) == "catches" ? Expectation::Kind::Catches : Expectation::Kind::CatchesFirst;
-        x.target = c.text(e[k], std::string("expect.") + k);
+        x.target = c.text(e[k], w + "." + k);
         const auto& rb = s.robot(x.robot);
         if (std::find(rb.targets.begin(), rb.targets.end(), x.target) == rb.targets.end())
-          c.fail(e[k], std::string("expect.") + k + ": '" + x.target + "' is not one of " + x.robot + "'s targets");
+          c.fail(e[k], w + "." + k + ": '" + x.target + "' is not one of " + x.robot + "'s targets");
         x.text = x.robot + (x.kind == Expectation::Kind::Catches ? " catches " : " catches first ") + x.target;
       }
       if (e["primitives_only"]) {
         ++claims;
         const auto& rb = s.robot(x.robot);
-        if (rb.kind != "car") c.fail(e["primitives_only"], "expect.primitives_only: " + x.robot + " is not a car");
-        if (!c.boolean(e["primitives_only"], "expect.primitives_only")) c.fail(e["primitives_only"], "expect.primitives_only: expected true");
+        if (rb.kind != "car") c.fail(e["primitives_only"], w + ".primitives_only: " + x.robot + " is not a car");
+        if (!c.boolean(e["primitives_only"], w + ".primitives_only")) c.fail(e["primitives_only"], w + ".primitives_only: expected true");
         x.kind = Expectation::Kind::Primitives;
         x.value = rb.turning_radius;
         x.text = x.robot + " moves only along its heading, turning no tighter than " + Ctx::fmt(rb.turning_radius) + " m";
@@ -865,15 +892,32 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         if (!e[k]) continue;
         ++claims;
         const auto& rb = s.robot(x.robot);
-        if (rb.kind != "arm" && rb.kind != "point") c.fail(e[k], std::string("expect.") + k + ": measured for arms and point robots; " + x.robot + " is a " + rb.kind);
+        if (rb.kind != "arm" && rb.kind != "point") c.fail(e[k], w + "." + k + ": measured for arms and point robots; " + x.robot + " is a " + rb.kind);
         const bool above = std::string(k) == "clearance_above";
         x.kind = above ? Expectation::Kind::ClearanceAbove : Expectation::Kind::ClearanceBelow;
-        x.value = c.number(e[k], std::string("expect.") + k + " (m)", 0, 1e6);
+        x.value = c.number(e[k], w + "." + k + " (m)", 0, 1e6);
         x.text = x.robot + "'s least clearance from the obstacles is " + (above ? "above " : "below ") + Ctx::fmt(x.value) + " m";
       }
       if (claims != 1)
-        c.fail(e, "expect: expected exactly one of passes, avoids, path_longer_than, path_shorter_than, reaches, reaches_within, "
-                  "catches, catches_first, primitives_only, clearance_above, clearance_below");
+        c.fail(e, w + ": expected exactly one of passes, avoids, ends_in, path_longer_than, path_shorter_than, reaches, "
+                  "reaches_within, catches, catches_first, primitives_only, clearance_above, clearance_below");
+      return x;
+    };
+    for (const auto& e : root["expect"]) {
+      auto keys = claim_keys;
+      keys.insert({"robot", "deviation"});
+      c.keys(e, "expect", keys);
+      const std::string robot = robot_id(c.required(e, "robot", "expect"), "expect.robot");
+      Expectation x = claim(e, robot, "expect");
+      if (const auto d = e["deviation"]) {
+        // The thesis states something else: its claim (about the same robot) and why binn differs.
+        c.keys(d, "expect.deviation", {"thesis", "why"});
+        const auto th = c.required(d, "thesis", "expect.deviation");
+        c.keys(th, "expect.deviation.thesis", claim_keys);
+        x.thesis = std::make_shared<const Expectation>(claim(th, robot, "expect.deviation.thesis"));
+        x.why = c.text(c.required(d, "why", "expect.deviation"), "expect.deviation.why");
+        if (x.why.size() < 10) c.fail(d["why"], "expect.deviation.why: expected a sentence saying why binn differs from the thesis");
+      }
       s.expect.push_back(x);
     }
   }

@@ -24,17 +24,11 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
 
-bool inside(const Polygon& p, const Vec2& q) {  // convex, counter-clockwise; on the boundary counts
-  for (std::size_t i = 0; i < p.v.size(); ++i)
-    if (cross(p.v[i], p.v[(i + 1) % p.v.size()], q) < 0) return false;
-  return true;
-}
-
 // Segment ab to a convex polygon: 0 if they meet, else the least distance between an end and
 // an edge or a vertex and the segment.
 double segment_polygon_distance(const Vec2& a, const Vec2& b, const Polygon& p) {
   if (p.v.empty()) return std::numeric_limits<double>::infinity();
-  if (p.v.size() >= 3 && (inside(p, a) || inside(p, b))) return 0.0;
+  if (contains(p, a) || contains(p, b)) return 0.0;
   double d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.v.size(); ++i) {
     const Vec2 &u = p.v[i], &w = p.v[(i + 1) % p.v.size()];

@@ -28,6 +28,13 @@ double segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) { return std::sqrt(segment_distance2(p, a, b)); }
 
+bool contains(const Polygon& p, const Vec2& q, double tolerance) {
+  if (p.v.size() < 3) return false;
+  for (std::size_t i = 0; i < p.v.size(); ++i)
+    if (cross(p.v[i], p.v[(i + 1) % p.v.size()], q) < -tolerance) return false;
+  return true;
+}
+
 namespace {
 
 // Squared distance from p to a convex counter-clockwise polygon (0 inside or on the boundary).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <array>
+#include <memory>
 #include <optional>
 
 #include "binn/lattice/arm.hpp"
@@ -123,13 +124,18 @@ struct SuccessCriteria {
 
 /// `expect`: claims about one robot's run, checked by the world at the end.
 struct Expectation {
-  enum class Kind { Passes, Avoids, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst, Primitives, ClearanceAbove, ClearanceBelow } kind{Kind::Passes};
+  enum class Kind { Passes, Avoids, EndsIn, PathLongerThan, PathShorterThan, Reaches, DoesNotReach, ReachesWithin, Catches, CatchesFirst, Primitives, ClearanceAbove, ClearanceBelow } kind{Kind::Passes};
   std::string robot;
-  Region region;      ///< passes, avoids
+  Region region;      ///< passes, avoids, ends_in
   double value{0.0};  ///< path_longer_than, path_shorter_than (m); reaches_within: from (s)
   double value2{0.0}; ///< reaches_within: to (s)
   std::string target; ///< catches, catches_first
   std::string text;   ///< as written, e.g. "r1 passes [0, 0, 4, 4]"
+  /// `deviation:` this claim is what binn measures where the thesis states something else:
+  /// `thesis` is the thesis' own claim about the same robot (expected not to hold), `why` the
+  /// reason binn differs. The world reports the check as a deviation, not as passed.
+  std::shared_ptr<const Expectation> thesis;
+  std::string why;
 };
 
 /// A scenario's `map:` (a MovingAI grid): map cell (x = column, y = row, row 0 at the top) has
@@ -209,15 +215,28 @@ struct RunRecord {
 };
 
 struct Check {
+  enum class Status { Passed, Failed, Deviation };
   std::string what;
-  bool passed{false};
+  /// Passed: it held. Failed: it did not, or (a deviation) the thesis' claim holds now, so the
+  /// file and docs/reproduction.md are out of date. Deviation: binn's measured claim held and
+  /// the thesis' did not, as the file says.
+  Status status{Status::Failed};
   std::string detail;  ///< what was measured
+  std::string thesis;  ///< a deviation: the thesis' claim, as text
+  std::string why;     ///< a deviation: why binn differs
+  bool held() const { return status != Status::Failed; }
+  const char* status_name() const { return status == Status::Passed ? "passed" : status == Status::Failed ? "failed" : "deviation"; }
 };
 
 struct Verdict {
-  bool success{false};
+  bool success{false};        ///< every check held (passed, or a deviation as the file states it)
+  std::size_t deviations{0};  ///< checks that held as deviations from the thesis
   std::vector<Check> checks;  ///< the success criteria first, then every expectation
 };
+
+/// The exit code of binn-world and binn launch for a run whose every check held but some of
+/// them as deviations from the thesis (0: every check passed, 1: a check failed).
+inline constexpr int kExitDeviation = 4;
 
 /// The scenario's success criteria and expectations against a run.
 Verdict judge(const Scenario& s, const RunRecord& run);

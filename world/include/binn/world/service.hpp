@@ -18,13 +18,6 @@
 
 namespace binn::world {
 
-/// The pct-th percentile (nearest rank below) of latency samples; 0 for none.
-inline double percentile(std::vector<double> v, int pct) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, v.size() * static_cast<std::size_t>(pct) / 100)];
-}
-
 /// True once SIGINT or SIGTERM arrived (after service_main installed the handlers).
 inline std::atomic<bool>& stop_requested() {
   static std::atomic<bool> flag{false};

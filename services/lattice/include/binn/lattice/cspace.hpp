@@ -44,6 +44,9 @@ Polygon cell_square(int i, int j, double cx = 1.0, double cy = 1.0);
 Polygon placed(const Polygon& p, double x, double y, double theta);
 /// Distance from p to the segment a–b.
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
+/// Whether q lies inside the convex counter-clockwise polygon p or on its boundary (a point
+/// up to `tolerance` outside an edge's line counts as on it); false for fewer than 3 vertices.
+bool contains(const Polygon& p, const Vec2& q, double tolerance = 0.0);
 /// Convex hull of points (counter-clockwise, no collinear points).
 Polygon convex_hull(std::vector<Vec2> pts);
 /// Minkowski sum of two convex counter-clockwise polygons with at least 3 vertices and none
