@@ -75,22 +75,32 @@ TEST(ArmClaims, Fig3_4_3_5_ObstaclesSendTheArmToTheOtherTarget) {
   }
 }
 
+// Figs. 3.6–3.8's three discs: β = 0, then the safety model with β = 1 and σ = −0.8, −0.5.
+struct ThreeDiscs {
+  SceneResult shortest, comfortable, safest;
+};
+ThreeDiscs three_discs(const std::vector<Circle>& three) {
+  Scene s = arm_scene(three);
+  ThreeDiscs r;
+  r.shortest = run_scene(s);
+  s.model.model = Model::Safety;
+  s.model.beta = 1;
+  s.model.sigma = -0.8;
+  r.comfortable = run_scene(s);
+  s.model.sigma = -0.5;
+  r.safest = run_scene(s);
+  return r;
+}
+
 // Figs. 3.6–3.8: three obstacles; β = 0 gives the shortest path, β = 1 with σ = −0.8 a longer
 // one with more clearance (joint-space cells). The thesis' σ = −0.5, safer still, is the
 // deviation below.
 TEST(ArmClaims, Fig3_6_3_7_ClearanceOrdering) {
   const std::vector<Circle> three{kRight, kBelow, kAbove};
-  Scene s = arm_scene(three);
-  const SceneResult shortest = run_scene(s);
-  s.model.model = Model::Safety;
-  s.model.beta = 1;
-  s.model.sigma = -0.8;
-  const SceneResult comfortable = run_scene(s);
-  s.model.sigma = -0.5;
-  const SceneResult safest = run_scene(s);
+  const auto [shortest, comfortable, safest] = three_discs(three);
   for (const auto* r : {&shortest, &comfortable, &safest}) {
     ASSERT_EQ(reached(*r), 1);
-    expect_no_contact(*r, s.shape, three);
+    expect_no_contact(*r, arm_scene(three).shape, three);
   }
   EXPECT_LE(shortest.min_clearance, 1.0) << "the shortest path runs along the obstacles' edges";
   EXPECT_GT(comfortable.min_clearance, shortest.min_clearance);
@@ -104,15 +114,7 @@ TEST(ArmClaims, Fig3_6_3_7_ClearanceOrdering) {
 // obstacle negative and neither reaches a cell further. Asserted as measured, and the thesis'
 // claim asserted false.
 TEST(ArmClaims, Fig3_8_MeasuredDeviation_SigmaMinusHalfPlansAsMinusPointEight) {
-  const std::vector<Circle> three{kRight, kBelow, kAbove};
-  Scene s = arm_scene(three);
-  const SceneResult shortest = run_scene(s);
-  s.model.model = Model::Safety;
-  s.model.beta = 1;
-  s.model.sigma = -0.8;
-  const SceneResult comfortable = run_scene(s);
-  s.model.sigma = -0.5;
-  const SceneResult safest = run_scene(s);
+  const auto [shortest, comfortable, safest] = three_discs({kRight, kBelow, kAbove});
   ASSERT_EQ(reached(comfortable), 1);
   ASSERT_EQ(reached(safest), 1);
   EXPECT_GT(safest.min_clearance, shortest.min_clearance) << "the safety model keeps clear (fails without its inhibition)";

@@ -155,23 +155,24 @@ TEST(Claims, Ch2_5_3_ModelComparisonOnALeavingTarget) {
   for (std::size_t i = 0; i < add_fast.robot.size(); ++i) EXPECT_EQ(add_fast.robot[i].cell, shunt_fast.robot[i].cell);
 }
 
+// Fig. 3.1's map with the pocket's side, (12,13), open: the ways to the target keep a clearance of 2.
+Scene open_pocket(Model m, double sigma) {
+  Scene s = clearance_case(m, sigma);
+  s.static_obstacles.erase(std::find(s.static_obstacles.begin(), s.static_obstacles.end(), Cell{12, 13, 0}));
+  return s;
+}
+
 // Fig. 3.1: σ ≤ −1 (B = D = 1) is the same as no clearance; σ = −0.7 and −0.5 keep a larger
 // clearance on longer paths.
 TEST(Claims, Fig3_1_ThresholdSetsTheClearance) {
-  auto scene = [](Model m, double sigma) {
-    Scene s = clearance_case(m, sigma);
-    // Open the pocket's side, (12,13): the ways to the target keep a clearance of 2.
-    s.static_obstacles.erase(std::find(s.static_obstacles.begin(), s.static_obstacles.end(), Cell{12, 13, 0}));
-    return s;
-  };
-  const SceneResult none = run_scene(scene(Model::Shunting, 0));
-  const SceneResult s15 = run_scene(scene(Model::Safety, -1.5));
+  const SceneResult none = run_scene(open_pocket(Model::Shunting, 0));
+  const SceneResult s15 = run_scene(open_pocket(Model::Safety, -1.5));
   ASSERT_TRUE(caught(none));
   ASSERT_EQ(none.robot.size(), s15.robot.size());
   for (std::size_t i = 0; i < none.robot.size(); ++i) EXPECT_EQ(none.robot[i].cell, s15.robot[i].cell);
   EXPECT_LE(none.min_clearance, 1.0) << "the shortest path clips the blocks' corners";
   for (double sigma : {-0.7, -0.5}) {
-    const SceneResult safe = run_scene(scene(Model::Safety, sigma));
+    const SceneResult safe = run_scene(open_pocket(Model::Safety, sigma));
     ASSERT_TRUE(caught(safe)) << sigma;
     EXPECT_GT(safe.min_clearance, none.min_clearance) << sigma;
     EXPECT_GT(safe.steps, none.steps) << sigma;
@@ -183,13 +184,8 @@ TEST(Claims, Fig3_1_ThresholdSetsTheClearance) {
 // neighbour of an obstacle negative and neither reaches a cell further (docs/reproduction.md,
 // "Why the safety model cannot squeeze"). Asserted as measured, the thesis' claim asserted false.
 TEST(Claims, Fig3_1_MeasuredDeviation_SigmaMinusHalfPlansAsMinusPointSeven) {
-  auto scene = [](Model m, double sigma) {
-    Scene s = clearance_case(m, sigma);
-    s.static_obstacles.erase(std::find(s.static_obstacles.begin(), s.static_obstacles.end(), Cell{12, 13, 0}));
-    return s;
-  };
-  const SceneResult none = run_scene(scene(Model::Shunting, 0));
-  const SceneResult s07 = run_scene(scene(Model::Safety, -0.7)), s05 = run_scene(scene(Model::Safety, -0.5));
+  const SceneResult none = run_scene(open_pocket(Model::Shunting, 0));
+  const SceneResult s07 = run_scene(open_pocket(Model::Safety, -0.7)), s05 = run_scene(open_pocket(Model::Safety, -0.5));
   ASSERT_TRUE(caught(s07) && caught(s05));
   EXPECT_GT(s05.min_clearance, none.min_clearance) << "the safety model keeps clear (fails without its inhibition)";
   EXPECT_EQ(s05.steps, s07.steps);
