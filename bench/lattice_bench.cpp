@@ -35,18 +35,25 @@ void BM_NeuronUpdates(benchmark::State& state) {
   ModelParams p;
   if (s.axes() == 3) p.A = 50;  // sub-critical with 26 neighbours
   Network<T> net(s, p);
-  net.set_threads(static_cast<int>(state.range(1)));
+  const bool fixed = state.range(2) != 0;
+  net.set_threads(static_cast<int>(state.range(1)), fixed ? Network<T>::ThreadPolicy::Fixed : Network<T>::ThreadPolicy::Adaptive);
   Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
   net.set_target(goal, true);
   for (int i = 0; i < 5; ++i) net.step(0.01);
   for (auto _ : state) net.step(0.01);  // the dynamic (finite-h) update
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
   state.SetLabel(s.describe() + ", " + std::to_string(net.neighbourhood().size()) + " neighbours");
+  if (net.threads() > 1 && !fixed)
+    state.counters["one_thread_share"] = static_cast<double>(net.thread_chooser().steps_with_one()) /
+        static_cast<double>(net.thread_chooser().steps_with_one() + net.thread_chooser().steps_with_all());
 }
+// fixed: 0 the default adaptive thread policy (one thread or all, whichever is faster lately),
+// 1 always the threads asked for (the policy before session 14).
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"lattice", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->Args({0, 2, 1})->Args({1, 2, 1})->Args({2, 2, 1})
+    ->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"lattice", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // Every model on 2-D 256x256, h = 0.01 (shunting: the box kernel; the others: the row kernel).
 void BM_ModelUpdates(benchmark::State& state) {
@@ -119,39 +126,69 @@ void BM_CSpaceUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_CSpaceUpdate)->Unit(benchmark::kMicrosecond);
 
-// One robot's planner cycle per tick (issue 5 target: <= 1 ms p99): 60x60x24 lattice, a
-// 2 x 0.8 footprint, 3 peers and 10 moving obstacles moved, the changed configurations
-// applied, the network integrated over one 0.05 s tick (range(0) equal steps) by range(1)
-// threads, the next move.
-void BM_PlannerCycle(benchmark::State& state) {
-  const Shape s({Axis{60, 1.0, false}, Axis{60, 1.0, false}, Axis{24, 0.2618, true}});
-  const Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
-  CSpace cs(s, body);
-  ModelParams p;
-  p.A = 50;
-  DynamicPlanner planner(s, p, NeighbourhoodSpec{}, static_cast<int>(state.range(1)));
-  planner.set_blocked(cs.blocked());
-  const Cell goal{50, 50, 0};
-  planner.set_targets(std::span<const Cell>(&goal, 1));
+// One robot's scene for the planner-cycle benchmarks: an n x n x 24 lattice, a 2 x 0.8
+// footprint, 3 peers and 10 moving obstacles moved each tick (0.05 s), the changed
+// configurations applied, the network integrated over the tick in `substeps` equal steps by
+// `threads` threads, the next move.
+struct CycleScene {
+  Shape s;
+  Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
+  CSpace cs;
+  DynamicPlanner planner;
+  Cell goal;
   std::vector<int> ids;
-  auto moving = [](int i, double t) {
-    const double x = 5 + 5 * i + 3 * std::sin(t + i), y = 30 + 20 * std::cos(0.5 * t + i);
-    return rectangle(x, y, x + 1.5, y + 1);
-  };
-  auto peer = [&](int i, double t) { return placed(body, 15 + 15 * i + 2 * std::cos(t), 10 + 2 * std::sin(t), t + i); };
-  for (int i = 0; i < 10; ++i) ids.push_back(cs.add(moving(i, 0)));
-  for (int i = 0; i < 3; ++i) ids.push_back(cs.add(peer(i, 0)));
   double t = 0;
+  int substeps;
+  static ModelParams params() {
+    ModelParams p;
+    p.A = 50;  // sub-critical with 26 neighbours
+    return p;
+  }
+  CycleScene(int n, int substeps_, int threads)
+      : s({Axis{n, 1.0, false}, Axis{n, 1.0, false}, Axis{24, 0.2618, true}}), cs(s, body),
+        planner(s, params(), NeighbourhoodSpec{}, threads), goal{n - 10, n - 10, 0}, substeps(substeps_) {
+    planner.set_blocked(cs.blocked());
+    planner.set_targets(std::span<const Cell>(&goal, 1));
+    for (int i = 0; i < 10; ++i) ids.push_back(cs.add(moving(i, 0)));
+    for (int i = 0; i < 3; ++i) ids.push_back(cs.add(peer(i, 0)));
+  }
+  Polygon moving(int i, double at) const {
+    const double k = s.size(0) / 60.0;  // the 60 x 60 layout, stretched
+    const double x = k * (5 + 5 * i + 3 * std::sin(at + i)), y = k * (30 + 20 * std::cos(0.5 * at + i));
+    return rectangle(x, y, x + 1.5, y + 1);
+  }
+  Polygon peer(int i, double at) const {
+    const double k = s.size(0) / 60.0;
+    return placed(body, k * (15 + 15 * i) + 2 * std::cos(at), k * 10 + 2 * std::sin(at), at + i);
+  }
+  // Moves the obstacles and peers one tick on (the scene's part, not the planner's).
+  void advance() {
+    t += 0.05;
+    for (int i = 0; i < 10; ++i) cs.move(ids[static_cast<std::size_t>(i)], moving(i, t));
+    for (int i = 0; i < 3; ++i) cs.move(ids[static_cast<std::size_t>(10 + i)], peer(i, t));
+  }
+  // The planner's cycle for the tick: changes applied, the tick integrated, the next move.
+  Move cycle() {
+    planner.apply_changes(cs.take_changes(), cs.blocked());
+    planner.integrate(0.05, 0.05 / substeps);
+    return planner.next_move({10, 10, 0});
+  }
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One robot's planner cycle per tick (issue 5 target: <= 1 ms p99) on 60 x 60 x 24, the
+// scene's moves included.
+void BM_PlannerCycle(benchmark::State& state) {
+  CycleScene sc(60, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::vector<double> ms;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    t += 0.05;
-    for (int i = 0; i < 10; ++i) cs.move(ids[i], moving(i, t));
-    for (int i = 0; i < 3; ++i) cs.move(ids[10 + i], peer(i, t));
-    planner.apply_changes(cs.take_changes(), cs.blocked());
-    planner.integrate(0.05, 0.05 / static_cast<double>(state.range(0)));  // the tick in range(0) steps
-    benchmark::DoNotOptimize(planner.next_move({10, 10, 0}));
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    sc.advance();
+    benchmark::DoNotOptimize(sc.cycle());
+    ms.push_back(ms_since(t0));
   }
   state.counters["p50_ms"] = binn::lattice::percentile(ms, 0.5);
   state.counters["p99_ms"] = binn::lattice::percentile(ms, 0.99);
@@ -160,6 +197,34 @@ void BM_PlannerCycle(benchmark::State& state) {
 // one thread), /1/1 with time.step 0.05 (one step per tick, as the engine's scene driver),
 // /5/2 with binn-robot --threads 2 (a robot's own two-core computer).
 BENCHMARK(BM_PlannerCycle)->Args({1, 1})->Args({5, 1})->Args({5, 2})->Unit(benchmark::kMicrosecond);
+
+// Issue 21 target 3: the per-tick cycle (5 sub-steps, one thread) against one full replan
+// from scratch (the repo's Dijkstra, bench/BM_BostonDijkstra's, over the same 26-neighbour move
+// graph and the same C-space occupancy) on 90 x 90 x 24 with the same changing obstacles, side
+// by side in each iteration. ratio = p50 cycle / p50 replan (target <= 1/20 = 0.05).
+void BM_CycleAgainstReplan(benchmark::State& state) {
+  CycleScene sc(90, 5, 1);
+  const Cell robot{10, 10, 0};
+  std::vector<double> cycle_ms, replan_ms;
+  double length = 0;
+  for (auto _ : state) {
+    sc.advance();
+    auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(sc.cycle());
+    cycle_ms.push_back(ms_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    const auto r = dijkstra(sc.s, sc.planner.blocked(), robot, sc.goal);
+    replan_ms.push_back(ms_since(t0));
+    length = r.length;
+  }
+  const double c = binn::lattice::percentile(cycle_ms, 0.5), r = binn::lattice::percentile(replan_ms, 0.5);
+  state.counters["cycle_p50_ms"] = c;
+  state.counters["cycle_p99_ms"] = binn::lattice::percentile(cycle_ms, 0.99);
+  state.counters["replan_p50_ms"] = r;
+  state.counters["ratio"] = c / r;
+  state.counters["replan_length"] = length;
+}
+BENCHMARK(BM_CycleAgainstReplan)->Iterations(30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

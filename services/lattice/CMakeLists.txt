@@ -11,6 +11,7 @@ add_library(binn_lattice
   src/cspace.cpp
   src/arm.cpp
   src/coordination.cpp
+  src/threads.cpp
 )
 add_library(binn::lattice ALIAS binn_lattice)
 target_include_directories(binn_lattice PUBLIC

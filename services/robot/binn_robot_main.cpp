@@ -24,6 +24,7 @@
 #include "binn/lattice/coordination.hpp"
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
+#include "binn/lattice/threads.hpp"
 #include "binn/lattice/statistics.hpp"
 #include "binn/lattice/scene.hpp"
 #include "binn/world/landscape.hpp"
@@ -579,10 +580,14 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   int threads = 1;
   app.add_option("--threads", threads,
-                 "threads of the lattice step (OpenMP): more on a robot's own multi-core computer; keep 1 when robots share a host's cores")
+                 "threads of the lattice step (OpenMP): more on a robot's own multi-core computer; keep 1 when robots share a host's cores; capped at the cores this process may run on, with a warning")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    if (const auto tc = binn::lattice::cap_threads(threads); !tc.warning.empty()) {
+      spdlog::warn("{}", tc.warning);
+      threads = tc.threads;
+    }
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
     binn::dds::set_participant_name("binn-robot " + id);  // what discovery shows (binn echo --list --live)

@@ -19,6 +19,7 @@
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
 #include "binn/lattice/statistics.hpp"
+#include "binn/lattice/threads.hpp"
 #include "movingai.hpp"
 #include "render.hpp"
 
@@ -417,7 +418,7 @@ void add_plan_command(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--max-iterations", o.max_iterations, "cap on settling iterations (0 = 20 x (width+height) + 100)")
       ->capture_default_str();
-  cmd->add_option("--threads", o.threads, "worker threads for the lattice update")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads for the lattice update (capped at this computer's cores, with a warning)")->capture_default_str();
   cmd->callback([args, exit_code, a_opt]() {
     auto& a = *args;
     if (a.robot == "holonomic" && a_opt->count() == 0) a.opt.model.A = 50;
@@ -430,6 +431,11 @@ void add_plan_command(CLI::App& app, int* exit_code) {
       throw CLI::ValidationError("plan", "a map file is required with --start/--goal");
     if (!single && a.robot != "point") throw CLI::ValidationError("plan", "--scen plans point robots only");
     if (!a.png.empty() && !single) throw CLI::ValidationError("plan", "--png needs a single query (--start/--goal)");
+    if (a.opt.threads >= 1 && a.opt.threads <= 1024) {  // outside: PlanOptions::validate() says why
+      const auto tc = lat::cap_threads(a.opt.threads);
+      if (!tc.warning.empty()) spdlog::warn("plan: {}", tc.warning);
+      a.opt.threads = tc.threads;
+    }
     try {
       a.opt.precision = lat::precision_from_string(a.precision);
       a.opt.model.model = lat::model_from_string(a.model);

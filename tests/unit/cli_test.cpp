@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <sched.h>
 #include <unistd.h>
 
 namespace {
@@ -176,6 +177,24 @@ TEST(Cli, ScenarioJsonSummary) {
   EXPECT_LE(s.at("p95_ratio").get<double>(), s.at("p99_ratio").get<double>());
   EXPECT_LE(s.at("p99_ratio").get<double>(), s.at("max_ratio").get<double>());
   EXPECT_TRUE(s.contains("total_ms"));
+}
+
+// --threads above the cores this process may run on is capped with a warning (issue 21): more
+// threads than cores only wait at every step's barrier. The cores counted here independently.
+TEST(Cli, ThreadsAboveTheCoresAreCappedWithAWarning) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int cores = CPU_COUNT(&set);
+  if (cores >= 1000) GTEST_SKIP() << cores << " cores";
+  const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json --threads 1000");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(nlohmann::json::parse(r.std_out).at("reached").get<bool>());
+  const std::string want = "--threads 1000 is more than the " + std::to_string(cores) + " core";
+  EXPECT_NE(r.out.find(want), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("using " + std::to_string(cores)), std::string::npos) << r.out;
+  const Result fits = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json --threads 1");
+  EXPECT_EQ(fits.out.find("is more than the"), std::string::npos) << fits.out;
 }
 
 TEST(Cli, UnknownFlagIsAUsageError) {

@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <numbers>
 
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/scene.hpp"
 #include "geometry_check.hpp"
 
 namespace binn::lattice {
@@ -113,6 +116,69 @@ TEST(Holonomic, Fig4_3_HouseDoorOpenShortRouteClosedLongRoute) {
   EXPECT_LE(amax, 18) << "through door C";
   EXPECT_GE(bmax, 22) << "round through the far door";
   EXPECT_GT(b.length, a.length + 10);
+}
+
+// Issue 21: an obstacle that appears across the robot's way changes its next move within one
+// tick (0.05 s in binn-robot's five sub-steps of 0.01 s) when it closes the next
+// configuration, and the move is the one the settled landscape gives (what a replan from
+// scratch would decide, bench/BM_CycleAgainstReplan) within three ticks when the wall stands
+// a few cells ahead: the change spreads one cell per sub-step (docs/performance.md). Without
+// the wall the settled move stays as it was over the same ticks, so each change is the wall's.
+TEST(Holonomic, ASuddenWallAcrossTheWayChangesTheNextMoveWithinTicks) {
+  const Shape s = xyt(40, 24);
+  const Polygon body = rectangle(-1.0, -0.4, 1.0, 0.4);
+  const Cell robot{8, 12, 0}, goal{34, 12, 0};
+  struct Run {
+    std::unique_ptr<CSpace> cs;
+    std::unique_ptr<DynamicPlanner> planner;
+  };
+  auto settled = [&] {
+    Run r{std::make_unique<CSpace>(s, body), std::make_unique<DynamicPlanner>(s, options3d().model)};
+    r.planner->set_blocked(r.cs->blocked());
+    r.planner->set_targets(std::span<const Cell>(&goal, 1));
+    for (int i = 0; i < 400; ++i) r.planner->network().step(kSteadyStep);
+    r.cs->take_changes();
+    return r;
+  };
+  const Cell ahead{9, 12, 0};
+  {
+    Run quiet = settled();
+    ASSERT_EQ(quiet.planner->next_move(robot).to, ahead) << "straight on towards the goal";
+    for (int tick = 1; tick <= 3; ++tick) {
+      quiet.planner->integrate(0.05, 0.01);
+      EXPECT_EQ(quiet.planner->next_move(robot).to, ahead) << "no wall, tick " << tick;
+    }
+  }
+  // (a) The wall closes the next configuration: the move changes in the first tick (the robot
+  // stops; it turns in the ticks after). (b) Within four ticks the move is the settled
+  // landscape's, a replan's decision (measured: tick 4 for the wall at x0 = 10, tick 3 at 13).
+  for (const double x0 : {10.0, 13.0}) {
+    Run fresh = settled();
+    fresh.cs->add(rectangle(x0, 9, x0 + 1, 15));  // a wall 6 cells long across the way, open at both ends
+    fresh.planner->apply_changes(fresh.cs->take_changes(), fresh.cs->blocked());
+    for (int i = 0; i < 400; ++i) fresh.planner->network().step(kSteadyStep);
+    const Move replan = fresh.planner->next_move(robot);
+    ASSERT_FALSE(replan.stay());
+    EXPECT_NE(replan.to, ahead) << "x0 " << x0 << ": the wall changes the settled decision";
+
+    Run run = settled();
+    run.cs->add(rectangle(x0, 9, x0 + 1, 15));
+    run.planner->apply_changes(run.cs->take_changes(), run.cs->blocked());
+    Move m;
+    int agreed = 0;  // the first tick whose move is the replan's
+    for (int tick = 1; tick <= 4; ++tick) {
+      run.planner->integrate(0.05, 0.01);
+      m = run.planner->next_move(robot);
+      if (tick == 1 && x0 == 10.0) {
+        ASSERT_TRUE(run.planner->network().blocked(ahead)) << "the wall closes the next configuration";
+        EXPECT_NE(m.to, ahead) << "the next move changed within one tick";
+      }
+      if (!agreed && m.to == replan.to) agreed = tick;
+    }
+    EXPECT_EQ(m.to, replan.to) << "x0 " << x0 << ": the settled decision after four ticks";
+    EXPECT_GE(agreed, 1) << "x0 " << x0;
+    std::printf("wall at x0 = %.0f: the replan's move from tick %d\n", x0, agreed);
+  }
 }
 
 }  // namespace

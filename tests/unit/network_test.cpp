@@ -242,18 +242,62 @@ TEST(Network, FloatAndDoubleAgreeNearTheTarget) {
   for (int x = 10; x < 20; ++x) EXPECT_NEAR(nf.activity({x, 25, 0}), nd.activity({x, 25, 0}), 1e-5 * nd.activity({x, 25, 0}));
 }
 
+// Any thread count and either thread policy give the same landscape bit for bit: the adaptive
+// policy, which switches between one thread and all (here at least twice each: it starts by
+// timing two steps of each), too.
 TEST(Network, ThreadsGiveBitIdenticalLandscapes) {
   const Shape s({Axis{40, 1.0, false}, Axis{30, 1.0, false}, Axis{12, 0.52, true}});
   std::vector<std::vector<double>> out;
-  for (int t : {1, 2}) {
+  using Policy = Network<double>::ThreadPolicy;
+  for (const auto& [t, policy] : {std::pair{1, Policy::Fixed}, std::pair{2, Policy::Fixed}, std::pair{2, Policy::Adaptive}}) {
     Network<double> net(s, cube_params());
-    net.set_threads(t);
+    net.set_threads(t, policy);
     net.set_obstacles(random_occupancy(s, 0.1, 23));
     net.set_target({20, 15, 6}, true);
     for (int i = 0; i < 50; ++i) net.step(0.05);
     out.push_back(net.activity());
+    if (policy == Policy::Adaptive) {
+      EXPECT_GE(net.thread_chooser().steps_with_one(), 2u);
+      EXPECT_GE(net.thread_chooser().steps_with_all(), 2u);
+    }
   }
   EXPECT_EQ(out[0], out[1]);
+  EXPECT_EQ(out[0], out[2]);
+}
+
+// The adaptive policy on made-up step times (issue 21, "threads never hurt"): it runs the
+// faster choice, retries the other rarely when that one is far slower, and switches within
+// its first retry interval when the running choice becomes slow.
+TEST(ThreadChooser, RunsTheFasterChoiceAndNoticesAChange) {
+  auto run = [](ThreadChooser& c, int steps, double one, double all) {
+    double total = 0;
+    for (int i = 0; i < steps; ++i) {
+      const double t = c.next() == 1 ? one : all;
+      c.took(t);
+      total += t;
+    }
+    return total;
+  };
+  {  // two threads stalled by another process: 4 ms a step against 0.05 ms
+    ThreadChooser c(2);
+    const double total = run(c, 20000, 0.05e-3, 4e-3);
+    EXPECT_LE(c.steps_with_all(), 2u + 10u) << "retries back off";
+    EXPECT_LE(total, 20000 * 0.05e-3 / 0.9) << "at least 0.9 x the speed of one thread";
+  }
+  {  // alone, two threads faster
+    ThreadChooser c(2);
+    run(c, 10000, 0.05e-3, 0.03e-3);
+    EXPECT_GE(c.steps_with_all(), 9900u);
+  }
+  {  // two threads faster, then another process starts
+    ThreadChooser c(2);
+    run(c, 5000, 0.05e-3, 0.03e-3);
+    const auto before = c.steps_with_all();
+    run(c, 5000, 0.05e-3, 4e-3);
+    EXPECT_LE(c.steps_with_all() - before, ThreadChooser::kFirstProbe + 12) << "switched to one thread soon";
+  }
+  ThreadChooser one(1);
+  EXPECT_EQ(one.next(), 1);
 }
 
 TEST(Network, RejectsBadArguments) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -141,9 +142,12 @@ std::int64_t Network<T>::padded(std::size_t dense) const {
 }
 
 template <class T>
-void Network<T>::set_threads(int n) {
+void Network<T>::set_threads(int n, ThreadPolicy policy) {
   if (n < 1 || n > 1024) throw ParameterError("threads = " + std::to_string(n) + ": must be in [1, 1024]");
   threads_ = n;
+  active_threads_ = n;
+  adaptive_ = policy == ThreadPolicy::Adaptive;
+  chooser_ = ThreadChooser(n);
 }
 
 template <class T>
@@ -754,7 +758,7 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
   const Coef<T> k{T(params_.A), T(params_.B), T(params_.D), T(params_.beta), T(params_.gamma)};
   const T sigma = neg_threshold_;
   std::size_t changed = 0;
-#pragma omp parallel num_threads(threads_) reduction(+ : changed)
+#pragma omp parallel num_threads(active_threads_) reduction(+ : changed)
   {
     const FlushSubnormals flush;
     std::vector<T> accp(has_pos_ ? static_cast<std::size_t>(n0) : 0), accn(has_neg_ ? static_cast<std::size_t>(n0) : 0);
@@ -821,7 +825,7 @@ std::size_t Network<T>::step_models(bool steady, bool count, T h, T tol) {
 template <class T>
 std::size_t Network<T>::step_box(bool steady, bool count, T h, T tol) {
   const int units = shape_.axes() == 3 ? shape_.size(2) : shape_.size(1);
-  const int threads = std::max(1, std::min(threads_, units));
+  const int threads = std::max(1, std::min(active_threads_, units));
   if (scratch_.size() < static_cast<std::size_t>(threads)) scratch_.resize(static_cast<std::size_t>(threads));
   // One thread runs the share directly, not in an OpenMP region: the region's outlined body
   // reloads captured values inside the loops (measured: float 1.0 -> 1.4 G neurons/s).
@@ -987,7 +991,14 @@ std::size_t Network<T>::step(double h, double rel_tol) {
   const T tol = T(std::max(rel_tol, 0.0));
   const bool count = rel_tol >= 0.0;
   if (inplace_ && irr_val_.size() < irr_cell_.size()) irr_val_.resize(irr_cell_.size());
+  const bool choose = adaptive_ && threads_ > 1;
+  std::chrono::steady_clock::time_point t0;
+  if (choose) {
+    active_threads_ = chooser_.next();
+    t0 = std::chrono::steady_clock::now();
+  }
   const std::size_t changed = box_ ? step_box(steady, count, hh, tol) : step_models(steady, count, hh, tol);
+  if (choose) chooser_.took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (inplace_) {
     refresh_ghosts(xi_);
     return changed;

@@ -10,6 +10,7 @@
 #include "binn/lattice/neighbourhood.hpp"
 #include "binn/lattice/shape.hpp"
 #include "binn/lattice/model.hpp"
+#include "binn/lattice/threads.hpp"
 
 namespace binn::lattice {
 
@@ -59,9 +60,14 @@ class Network {
   /// every h > 0. h = kSteadyStep jumps to the equilibrium (fixed-point iteration).
   /// @returns the number of neurons whose activity changed by more than rel_tol·|ξ| (0 if rel_tol < 0).
   std::size_t step(double h, double rel_tol = -1.0);
-  /// Number of OpenMP threads step() uses (>= 1).
-  void set_threads(int n);
+  /// Number of OpenMP threads step() may use (>= 1). Adaptive (the default): each step runs
+  /// with one thread or with n, whichever took less time lately (ThreadChooser; the result is
+  /// the same either way). Fixed: always n.
+  enum class ThreadPolicy { Adaptive, Fixed };
+  void set_threads(int n, ThreadPolicy policy = ThreadPolicy::Adaptive);
   int threads() const { return threads_; }
+  /// The adaptive policy's record (steps run with one thread, with all).
+  const ThreadChooser& thread_chooser() const { return chooser_; }
 
   /// Right-hand side of the model's equation for a dense activity vector, computed cell by cell with
   /// explicit coordinates (the naive reference for the fast kernel, and RKF45's f).
@@ -149,6 +155,9 @@ class Network {
   std::vector<std::uint32_t> irr_k_;  // flat indices into off_/w_
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
   int threads_{1};
+  int active_threads_{1};  // this step's threads: threads_, or 1 when the chooser says so
+  bool adaptive_{true};
+  ThreadChooser chooser_{1};
   struct Scratch {
     std::vector<T> v, l, acc, p;
   };
