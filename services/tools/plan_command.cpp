@@ -228,10 +228,13 @@ int run_kind(const PlanArgs& a) {
                                          : lat::dijkstra(shape, blocked, s, g, opt.neighbourhood);
   if (!a.png.empty()) {
     if (!map_ptr) throw lat::ParameterError("--png draws a map: not available for --robot arm");
+    const auto fp = extra["footprint"].get<std::vector<double>>();
+    const PlanBody body{fp[0], fp[1], fp[2], fp[3], a.headings};
     write_plan_png(a.png, *map_ptr, r.path, s, g, {},
                    fmt::format("{} robot {} -> {}: {}, length {:.3f}{}", a.robot, config_text(s, shape.axes()), config_text(g, shape.axes()),
                                r.reached ? "reached" : "NOT reached", r.length,
-                               best.found && best.length > 0 ? fmt::format(" (shortest {:.3f}, ratio {:.4f})", best.length, r.length / best.length) : ""));
+                               best.found && best.length > 0 ? fmt::format(" (shortest {:.3f}, ratio {:.4f})", best.length, r.length / best.length) : ""),
+                   &body);
   }
   json path = json::array();
   for (const auto& c : r.path) {

@@ -1,5 +1,7 @@
 #include "render.hpp"
 
+#include "binn/lattice/cspace.hpp"
+
 #include <cairo.h>
 
 #include <algorithm>
@@ -8,9 +10,10 @@
 
 namespace binn::tools {
 
-void write_plan_png(const std::string& file, const GridMap& map, const std::vector<lattice::Cell>& path,
-                    const lattice::Cell& start, const lattice::Cell& goal, const std::vector<double>& activity,
-                    const std::string& title) {
+PlanPicture write_plan_png(const std::string& file, const GridMap& map, const std::vector<lattice::Cell>& path,
+                           const lattice::Cell& start, const lattice::Cell& goal, const std::vector<double>& activity,
+                           const std::string& title, const PlanBody* body) {
+  PlanPicture out;
   const double px = std::clamp(1024.0 / std::max(map.width, map.height), 2.0, 24.0);
   const int W = std::max(360, static_cast<int>(std::ceil(map.width * px)));
   const int H = static_cast<int>(std::ceil(map.height * px)) + kPlanTitleStrip;
@@ -49,6 +52,7 @@ void write_plan_png(const std::string& file, const GridMap& map, const std::vect
   key(0.1, 0.65, 0.2, false, "start");
   key(0.1, 0.3, 0.9, false, "goal");
   key(0.85, 0.1, 0.1, true, "path");
+  if (body) key(0.55, 0.2, 0.75, true, "footprint, heading");
   key(0.15, 0.15, 0.18, false, activity.empty() ? "obstacles" : "obstacles (blue: activity, log scale)");
   cairo_translate(c, 0, kPlanTitleStrip);
   // Activity on a log scale between the smallest positive value and B: the landscape's shape.
@@ -81,6 +85,35 @@ void write_plan_png(const std::string& file, const GridMap& map, const std::vect
     for (const auto& p : path) cairo_line_to(c, (p[0] + 0.5) * px, (p[1] + 0.5) * px);
     cairo_stroke(c);
   }
+  // The body at a pose (x, y, heading bin k) in lattice coordinates (the map's x right, y down).
+  auto footprint = [&](const lattice::Cell& p, double alpha) {
+    const double th = 2 * M_PI * p[2] / body->headings;
+    const lattice::Polygon fp =
+        lattice::placed(lattice::rectangle(body->x0, body->y0, body->x1, body->y1), p[0], p[1], th);
+    auto X = [&](double x) { return (x + 0.5) * px; };
+    cairo_move_to(c, X(fp.v[0].x), X(fp.v[0].y));
+    for (const auto& v : fp.v) cairo_line_to(c, X(v.x), X(v.y));
+    cairo_close_path(c);
+    cairo_set_source_rgba(c, 0.55, 0.2, 0.75, alpha);
+    cairo_fill_preserve(c);
+    cairo_set_source_rgb(c, 0.55, 0.2, 0.75);
+    cairo_set_line_width(c, std::max(1.0, px * 0.08));
+    cairo_stroke(c);
+    const double len = std::max(0.6, 0.8 * (body->x1 - std::max(0.0, body->x0)));  // the arrow: base point forward
+    const double ex = p[0] + len * std::cos(th), ey = p[1] + len * std::sin(th);
+    cairo_set_line_width(c, std::max(1.5, px * 0.15));
+    cairo_move_to(c, X(p[0]), X(p[1]));
+    cairo_line_to(c, X(ex), X(ey));
+    cairo_stroke(c);
+    const double h = std::max(0.25, 0.3 * len);
+    for (const double side : {-1.0, 1.0}) {
+      cairo_move_to(c, X(ex), X(ey));
+      cairo_line_to(c, X(ex - h * std::cos(th + side * 0.5)), X(ey - h * std::sin(th + side * 0.5)));
+      cairo_stroke(c);
+    }
+    ++out.footprints;
+  };
+  out.px = px;
   auto dot = [&](const lattice::Cell& p, double r, double g, double b) {
     cairo_set_source_rgb(c, r, g, b);
     cairo_arc(c, (p[0] + 0.5) * px, (p[1] + 0.5) * px, std::max(3.0, px * 0.8), 0, 2 * M_PI);
@@ -88,8 +121,19 @@ void write_plan_png(const std::string& file, const GridMap& map, const std::vect
   };
   dot(start, 0.1, 0.65, 0.2);
   dot(goal, 0.1, 0.3, 0.9);
+  if (body && body->headings > 0) {  // above the start and goal dots: their headings show
+    std::vector<lattice::Cell> poses{start};
+    const std::size_t n = path.size();
+    if (n > 2) {
+      const std::size_t every = std::max<std::size_t>(1, (n - 1 + 12) / 13);  // at most 12 between start and goal
+      for (std::size_t i = every; i + 1 < n; i += every) poses.push_back(path[i]);
+    }
+    poses.push_back(goal);
+    for (const auto& p : poses) footprint(p, 0.18);
+  }
   if (cairo_surface_write_to_png(surface.get(), file.c_str()) != CAIRO_STATUS_SUCCESS)
     throw InputError(file + ": cannot write PNG");
+  return out;
 }
 
 }  // namespace binn::tools

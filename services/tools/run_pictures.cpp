@@ -437,7 +437,19 @@ world::Scenario joint_frame(const world::Scenario& sc, const world::ScenarioRobo
   return j;
 }
 
-void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::size_t robot) {
+std::string fmt_activity(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// The landscape's log colour scale: u = 0 at the smallest positive activity (dark blue), 1 at
+// the largest (bright).
+void set_activity_colour(cairo_t* c, double u) {
+  cairo_set_source_rgb(c, 0.15 + 0.85 * u, 0.25 + 0.65 * u * u, 0.55 * (1 - u) + 0.1);
+}
+
+ColourBar draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::size_t robot) {
   const auto& rb = run.sc.robots[robot];
   const world::Scenario jsc = rb.is_arm() ? joint_frame(run.sc, rb) : world::Scenario{};
   const auto& sc = rb.is_arm() ? jsc : run.sc;
@@ -463,8 +475,7 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
       if (v < 0) {
         cairo_set_source_rgb(c, 0.12, 0.12, 0.15);  // inhibited: obstacles (and peers) in its lattice
       } else if (v > 0 && hi > lo) {
-        const double u = std::clamp((std::log(v) - lo) / (hi - lo), 0.0, 1.0);  // 0 far .. 1 at the target
-        cairo_set_source_rgb(c, 0.15 + 0.85 * u, 0.25 + 0.65 * u * u, 0.55 * (1 - u) + 0.1);
+        set_activity_colour(c, std::clamp((std::log(v) - lo) / (hi - lo), 0.0, 1.0));  // 0 far .. 1 at the target
       } else {
         cairo_set_source_rgb(c, 0.93, 0.93, 0.93);  // zero: not reached (yet)
       }
@@ -496,12 +507,60 @@ void draw_landscape(cairo_t* c, const Run& run, const world::Landscape& l, std::
     triangle(c, f.X(tp.x), f.Y(tp.y), std::max(6.0, 0.5 * res * f.s));
     cairo_fill(c);
   }
+  // The colour bar: log10 of the activity, bottom (smallest positive) to top (largest), a label
+  // at each decade (thinned to at most eight); then the other colours and the marks.
+  ColourBar bar;
   const double lx = f.X(sc.width) + 20, ly = f.Y(sc.height) + 10;
+  bar.x0 = lx;
+  bar.x1 = lx + 18;
+  bar.y0 = ly + 18;
+  bar.y1 = bar.y0 + std::clamp(f.Y(0) - bar.y0 - 110, 80.0, 260.0);
   cairo_set_source_rgb(c, 0, 0, 0);
-  int k = 0;
-  for (const char* line : {"bright: high activity", "dark blue: low", "grey: zero", "black: inhibited", "○  the robot",
-                           "▲  its target"})
-    text(c, lx, ly + 16 * k++, 11, line);
+  text(c, lx, ly + 4, 11, "activity (log scale)");
+  if (mx > 0) {
+    bar.lo10 = lo / std::log(10.0);
+    bar.hi10 = hi / std::log(10.0);
+    const double rows = bar.y1 - bar.y0;
+    for (int r = 0; r < static_cast<int>(rows); ++r) {  // row r from the top: u from 1 down to 0
+      set_activity_colour(c, hi > lo ? 1.0 - (r + 0.5) / rows : 1.0);
+      cairo_rectangle(c, bar.x0, bar.y0 + r, bar.x1 - bar.x0, 1);
+      cairo_fill(c);
+    }
+    if (hi > lo) {
+      bar.decades = colour_bar_decades(bar.lo10, bar.hi10);
+      for (const int d : bar.decades) {
+        const double y = bar.y1 - (d - bar.lo10) / (bar.hi10 - bar.lo10) * rows;
+        cairo_set_source_rgb(c, 0, 0, 0);
+        cairo_set_line_width(c, 1);
+        cairo_move_to(c, bar.x1, y);
+        cairo_line_to(c, bar.x1 + 5, y);
+        cairo_stroke(c);
+        text(c, bar.x1 + 8, y + 4, 11, d == 0 ? std::string("1") : "1e" + std::to_string(d));
+      }
+    } else {
+      text(c, bar.x1 + 8, bar.y0 + 12, 11, fmt_activity(mx));
+    }
+  }
+  cairo_set_source_rgb(c, 0, 0, 0);
+  cairo_rectangle(c, bar.x0 - 0.5, bar.y0 - 0.5, bar.x1 - bar.x0 + 1, bar.y1 - bar.y0 + 1);
+  cairo_set_line_width(c, 1);
+  cairo_stroke(c);
+  double ky = bar.y1 + 22;
+  const std::array<std::array<double, 3>, 2> swatch{{{0.93, 0.93, 0.93}, {0.12, 0.12, 0.15}}};
+  const char* swatch_text[2] = {"zero: not reached (yet)", "inhibited: obstacles, peers"};
+  for (int k = 0; k < 2; ++k, ky += 16) {
+    cairo_set_source_rgb(c, swatch[k][0], swatch[k][1], swatch[k][2]);
+    cairo_rectangle(c, lx, ky - 9, 18, 10);
+    cairo_fill_preserve(c);
+    cairo_set_source_rgb(c, 0, 0, 0);
+    cairo_stroke(c);
+    text(c, lx + 24, ky, 11, swatch_text[k]);
+  }
+  for (const char* line : {"○  the robot", "▲  its target"}) {
+    text(c, lx, ky, 11, line);
+    ky += 16;
+  }
+  return bar;
 }
 
 double picture_width(const world::Scenario& sc) { return frame_for(sc).X(sc.width) + kLegend; }
@@ -557,6 +616,18 @@ std::vector<std::string> arm_plots(const std::string& dir, const std::string& id
 
 }  // namespace
 
+std::vector<int> colour_bar_decades(double lo10, double hi10, int max_labels) {
+  std::vector<int> out;
+  if (!(hi10 >= lo10) || max_labels < 1) return out;
+  const int first = static_cast<int>(std::ceil(lo10 - 1e-9)), last = static_cast<int>(std::floor(hi10 + 1e-9));
+  if (last < first) return out;
+  const int count = last - first + 1;
+  const int step = (count + max_labels - 1) / max_labels;
+  for (int d = first; d <= last; ++d)
+    if (((d % step) + step) % step == 0) out.push_back(d);
+  return out;
+}
+
 RunPictures render_run(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory (expected a run folder of binn launch --out)");
   const Run run = read_run(dir);
@@ -595,10 +666,12 @@ RunPictures render_run(const std::string& dir) {
         cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(picture_width(frame)), static_cast<int>(picture_height(frame))),
         &cairo_surface_destroy);
     std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
-    draw_landscape(cr.get(), run, l, robot);
+    ColourBar bar = draw_landscape(cr.get(), run, l, robot);
     if (cairo_surface_write_to_png(surface.get(), png.c_str()) != CAIRO_STATUS_SUCCESS)
       throw InputError(png + ": cannot write PNG");
     out.files.push_back(png);
+    bar.file = png;
+    out.bars.push_back(std::move(bar));
   }
   return out;
 }

@@ -8,6 +8,19 @@
 
 namespace binn::tools {
 
+/// A landscape picture's colour bar: the log colour scale from the smallest positive activity
+/// (bottom) to the largest (top), labelled at decades.
+struct ColourBar {
+  std::string file;                  ///< the landscape PNG
+  double x0{0}, y0{0}, x1{0}, y1{0};  ///< the bar's pixels: top-left, bottom-right
+  double lo10{0}, hi10{0};           ///< log10 of the smallest positive and the largest activity
+  std::vector<int> decades;          ///< labelled: 10^d for each d, bottom to top
+};
+
+/// The decades a colour bar from 10^lo10 to 10^hi10 labels: every integer d in the range, or,
+/// when more than max_labels, every step-th (multiples of the smallest step that fits).
+std::vector<int> colour_bar_decades(double lo10, double hi10, int max_labels = 8);
+
 /// What render_run() drew, for the user and the tests.
 struct RunPictures {
   std::vector<std::string> files;  ///< written, in order: trajectories.svg, trajectories.png, landscapes
@@ -20,6 +33,7 @@ struct RunPictures {
   int axis_ticks{0};               ///< ticks of the metre axes (x along the bottom, y up the left)
   double width{0};                 ///< trajectories picture width (px)
   double legend_right{0};          ///< rightmost pixel of the legend's text (inside: <= width)
+  std::vector<ColourBar> bars;     ///< one per landscape picture, in files' order
 };
 
 /// Reads DIR/scenario.yaml and DIR/summary.json (and DIR/landscape-*.csv) and writes the

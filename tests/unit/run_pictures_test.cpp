@@ -4,6 +4,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "binn/world/landscape.hpp"
 #include "binn/world/scenario.hpp"
 #include "movingai.hpp"
+#include "render.hpp"
 
 namespace binn::tools {
 namespace {
@@ -129,6 +131,84 @@ robots:
   EXPECT_EQ(r, 51) << "the target's grey, not b's blue start square";
   EXPECT_EQ(g, 51);
   EXPECT_EQ(b, 51);
+}
+
+// Issue 18: a landscape picture has a colour bar in decades. The activity runs from 1e-12 to
+// 1 over the lattice's cells, and one cell holds exactly 1e-6; the bar's colour at its "1e-6"
+// label is that cell's colour (read back from the PNG: 86 px per metre, 40 px from the left,
+// 50 px from the top, cell (i, j) centred on (i, j) m).
+TEST(RunPictures, LandscapesGetAColourBarInDecades) {
+  const auto d = fresh("binn-pictures-bar");
+  write_run(d, 50);
+  world::Landscape l;
+  l.robot = "b";
+  l.tick = 20;
+  l.width = 11;
+  l.height = 9;
+  l.activity.resize(99);
+  for (int k = 0; k < 99; ++k) l.activity[static_cast<std::size_t>(k)] = std::pow(10.0, -12.0 * k / 98.0);  // k = 49: 1e-6
+  world::write_landscape((d / world::landscape_file_name("b", 20)).string(), l);
+  const RunPictures p = render_run(d.string());
+  ASSERT_EQ(p.bars.size(), 1u);
+  const ColourBar& bar = p.bars[0];
+  EXPECT_EQ(bar.file, (d / "landscape-b-000020.png").string());
+  EXPECT_NEAR(bar.lo10, -12, 1e-9);
+  EXPECT_NEAR(bar.hi10, 0, 1e-9);
+  EXPECT_EQ(bar.decades, (std::vector<int>{-12, -10, -8, -6, -4, -2, 0})) << "13 decades: every second one";
+  auto* img = cairo_image_surface_create_from_png(bar.file.c_str());
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(img);
+  auto rgb = [&](int x, int y) {
+    const auto* px = reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(img) + y * cairo_image_surface_get_stride(img)) + x;
+    return std::array<int, 3>{static_cast<int>((*px >> 16) & 0xff), static_cast<int>((*px >> 8) & 0xff), static_cast<int>(*px & 0xff)};
+  };
+  const auto cell = rgb(40 + 86 * 5, 50 + 86 * (8 - 4));  // (5, 4): 1e-6
+  const double y6 = bar.y1 - (-6 - bar.lo10) / (bar.hi10 - bar.lo10) * (bar.y1 - bar.y0);
+  const auto at_label = rgb(static_cast<int>((bar.x0 + bar.x1) / 2), static_cast<int>(y6));
+  const auto top = rgb(static_cast<int>((bar.x0 + bar.x1) / 2), static_cast<int>(bar.y0) + 1);
+  cairo_surface_destroy(img);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(at_label[static_cast<std::size_t>(c)], cell[static_cast<std::size_t>(c)], 4) << "channel " << c;
+  EXPECT_GT(top[0], cell[0] + 40) << "brighter at the top (the largest activity)";
+  EXPECT_EQ(colour_bar_decades(-3.5, 2.2), (std::vector<int>{-3, -2, -1, 0, 1, 2}));
+  EXPECT_EQ(colour_bar_decades(-165.2, -0.1), (std::vector<int>{-147, -126, -105, -84, -63, -42, -21})) << "thinned to at most 8";
+  EXPECT_TRUE(colour_bar_decades(-0.6, -0.2).empty()) << "no decade inside the range";
+}
+
+// Issue 18: `binn plan --robot holonomic/car --png` draws the footprint and heading at the
+// start, the goal and poses along the path. Read back from the PNG (24 px per cell on a
+// 10 x 8 map, cell (x, y) centred at ((x + 0.5)·24, 44 + (y + 0.5)·24)): a point inside the
+// start's footprint (heading 0: along x) is tinted, one beside it is not; at the goal (heading
+// bin 6 of 24: 90°, along y) a point inside the turned footprint is tinted, and the point that
+// the unturned one would cover is not.
+TEST(PlanPicture, HolonomicAndCarPlansShowFootprintsAndHeadings) {
+  GridMap m;
+  m.width = 10;
+  m.height = 8;
+  m.blocked.assign(80, 0);
+  const std::vector<lattice::Cell> path{{2, 2, 0}, {3, 2, 0}, {4, 3, 6}, {5, 4, 6}};
+  const auto d = fresh("binn-plan-picture");
+  const PlanBody body{-1.0, -0.4, 1.0, 0.4, 24};
+  const std::string with = (d / "with.png").string(), without = (d / "without.png").string();
+  const PlanPicture p = write_plan_png(with, m, path, path.front(), path.back(), {}, "holonomic", &body);
+  EXPECT_EQ(p.footprints, 4) << "start, goal and the two poses between";
+  EXPECT_DOUBLE_EQ(p.px, 24.0);
+  EXPECT_EQ(write_plan_png(without, m, path, path.front(), path.back(), {}, "point").footprints, 0);
+  auto green = [&](const std::string& file, double x, double y) {
+    auto* img = cairo_image_surface_create_from_png(file.c_str());
+    EXPECT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+    cairo_surface_flush(img);
+    const int X = static_cast<int>((x + 0.5) * 24), Y = kPlanTitleStrip + static_cast<int>((y + 0.5) * 24);
+    const auto* px = reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(img) + Y * cairo_image_surface_get_stride(img)) + X;
+    const int g = static_cast<int>((*px >> 8) & 0xff);
+    cairo_surface_destroy(img);
+    return g;
+  };
+  const int free_g = green(without, 2.9, 2.3);
+  EXPECT_GT(free_g, 230) << "a free cell";
+  EXPECT_LT(green(with, 2.9, 2.3), free_g - 20) << "inside the start's footprint (heading 0)";
+  EXPECT_EQ(green(with, 2.9, 2.7), free_g) << "beside it";
+  EXPECT_LT(green(with, 5.3, 4.9), free_g - 20) << "inside the goal's footprint, turned 90 degrees";
+  EXPECT_EQ(green(with, 5.9, 4.3), free_g) << "where an unturned footprint would be";
 }
 
 TEST(RunPictures, LongRunsAreThinnedToEightyMarksPerRobot) {
