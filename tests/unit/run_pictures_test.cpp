@@ -69,17 +69,23 @@ robots:
   std::ofstream(d / "summary.json") << j.dump();
 }
 
-TEST(RunPictures, DrawsEveryElementOfTheRun) {
-  const auto d = fresh("binn-pictures-run");
-  write_run(d, 50);
+// Robot b's landscape at tick 20 over write_run()'s 10 m x 8 m world (11 x 9 cell centres),
+// activity(k) in cell k (x fastest).
+template <class F>
+void write_landscape_b20(const fs::path& d, F activity) {
   world::Landscape l;
   l.robot = "b";
   l.tick = 20;
   l.width = 11;
   l.height = 9;
-  l.activity.assign(99, 0.0);
-  for (int i = 0; i < 99; ++i) l.activity[i] = i % 7 == 0 ? -0.5 : std::exp(-0.3 * i);
+  for (int k = 0; k < 99; ++k) l.activity.push_back(activity(k));
   world::write_landscape((d / world::landscape_file_name("b", 20)).string(), l);
+}
+
+TEST(RunPictures, DrawsEveryElementOfTheRun) {
+  const auto d = fresh("binn-pictures-run");
+  write_run(d, 50);
+  write_landscape_b20(d, [](int i) { return i % 7 == 0 ? -0.5 : std::exp(-0.3 * i); });
   const RunPictures p = render_run(d.string());
   ASSERT_EQ(p.files.size(), 3u);
   EXPECT_TRUE(is_png(d / "trajectories.png"));
@@ -140,14 +146,7 @@ robots:
 TEST(RunPictures, LandscapesGetAColourBarInDecades) {
   const auto d = fresh("binn-pictures-bar");
   write_run(d, 50);
-  world::Landscape l;
-  l.robot = "b";
-  l.tick = 20;
-  l.width = 11;
-  l.height = 9;
-  l.activity.resize(99);
-  for (int k = 0; k < 99; ++k) l.activity[static_cast<std::size_t>(k)] = std::pow(10.0, -12.0 * k / 98.0);  // k = 49: 1e-6
-  world::write_landscape((d / world::landscape_file_name("b", 20)).string(), l);
+  write_landscape_b20(d, [](int k) { return std::pow(10.0, -12.0 * k / 98.0); });  // k = 49: 1e-6
   const RunPictures p = render_run(d.string());
   ASSERT_EQ(p.bars.size(), 1u);
   const ColourBar& bar = p.bars[0];
