@@ -13,6 +13,8 @@ packages=(
   libeigen3-dev libbox2d-dev libspdlog-dev libfmt-dev
   # configuration, command line, JSON, pictures
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
+  # binn view (HTTP server), its browser test (Chromium, driven by playwright-core from npm)
+  libcpp-httplib-dev chromium
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )
@@ -23,7 +25,24 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+# The browser test's driver, pinned by tests/browser/package-lock.json (no browser download:
+# it drives Debian's /usr/bin/chromium).
+browser_js() {
+  local dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/browser"
+  [ -d "$dir/node_modules/playwright-core" ] && return 0
+  if ! command -v npm >/dev/null; then  # Node.js and npm: from Debian where the machine has none
+    echo "binn: installing nodejs npm" >&2
+    local sudo_cmd=()
+    [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
+  fi
+  echo "binn: installing the browser test's playwright-core (npm ci in tests/browser)" >&2
+  (cd "$dir" && npm ci --no-audit --no-fund --silent >/dev/null)
+}
+if [ ${#missing[@]} -eq 0 ]; then
+  browser_js
+  exit 0
+fi
 
 echo "binn: installing missing packages: ${missing[*]}" >&2
 sudo_cmd=()
@@ -34,3 +53,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq >/dev/null
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+browser_js

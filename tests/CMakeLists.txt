@@ -107,6 +107,15 @@ add_test(NAME mapf.room-32-32-4.k8.reproducible
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mapf-runs/reproducible -P ${CMAKE_CURRENT_SOURCE_DIR}/mapf_reproducible.cmake)
 set_tests_properties(mapf.room-32-32-4.k8.reproducible PROPERTIES LABELS "dds;mapf" TIMEOUT 600 RUN_SERIAL TRUE)
 math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+# binn view in Debian's headless Chromium (docs/view.md): against a real-time run, and after a
+# lockstep run's end under binn launch --view.
+foreach(mode live launch)
+  add_test(NAME view.browser.${mode}
+           COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DROOT=${PROJECT_SOURCE_DIR} -DDOMAIN=${binn_scenario_domain}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view-runs/${mode} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/view_check.cmake)
+  set_tests_properties(view.browser.${mode} PROPERTIES LABELS "dds;browser" TIMEOUT 300)
+  math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
+endforeach()
 # Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow.
 if(binn_scenario_domain GREATER 116)
   message(FATAL_ERROR "tests/CMakeLists.txt: ${binn_scenario_domain} test domain numbers needed, 115 available (tests/test_domain.cmake)")

@@ -177,6 +177,38 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   sa.sa_handler = on_interrupt;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // --view: binn view (this executable) on the run's domain before anything else, so that the
+  // page sees the run from its first tick; its URL printed once it listens.
+  pid_t view = -1;
+  std::string view_url;
+  if (a.view_port >= 0) {
+    std::error_code ec;
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    const std::string view_log = !a.out.empty() ? (std::filesystem::path(a.out) / "view.log").string()
+                                                : (std::filesystem::temp_directory_path() / ("binn-view-" + std::to_string(getpid()) + ".log")).string();
+    std::vector<std::string> v{self, "view", "--port", std::to_string(a.view_port)};
+    v.insert(v.end(), common.begin(), common.end());
+    view = spawn(v, view_log);
+    for (int i = 0; i < 600 && view_url.empty(); ++i) {  // 60 s at most: it listens once its DDS readers exist
+      std::ifstream in(view_log);
+      std::string line;
+      while (std::getline(in, line))
+        if (const auto at = line.find("http://"); at != std::string::npos) view_url = line.substr(at, line.find(' ', at) - at);
+      int st = 0;
+      if (view_url.empty() && waitpid(view, &st, WNOHANG) == view) {
+        view = -1;
+        break;
+      }
+      if (view_url.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (view_url.empty()) {
+      std::vector<pid_t> v1{view};
+      stop_all(v1);
+      throw RunFolderError("--view: binn view did not start (its log: " + view_log + ")");
+    }
+    std::printf("binn launch: live view at %s (binn view on domain %d)\n", view_url.c_str(), a.domain);
+    std::fflush(stdout);
+  }
   std::vector<pid_t> robots;
   std::vector<std::string> robot_of;  // robot_of[i]: the id of robots[i]
   const auto started = std::filesystem::file_time_type::clock::now();
@@ -213,6 +245,11 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   auto reap = [&](int& st) {
     const pid_t done = waitpid(-1, &st, WNOHANG);
     if (done <= 0) return done;
+    if (done == view) {  // the page is gone; the run goes on
+      spdlog::warn("launch: binn view ended with {}; the run goes on without it", how_it_ended(st));
+      view = -1;
+      return done;
+    }
     if (WIFSIGNALED(st)) signalled = true;
     for (std::size_t i = 0; i < robots.size(); ++i) {
       if (robots[i] != done) continue;
@@ -275,7 +312,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
     }
   }
   std::vector<pid_t> all = robots;
-  all.push_back(world);
+  all.push_back(world);  // (the view, if any, stays for --view-linger)
   if (stop_all(all) || signalled) clean_shared_memory();
   // The world's summary says it was stopped by a signal; the launcher, which sent it, adds why.
   if ((g_interrupted || !failed_robot.empty()) && run_has_ended()) {
@@ -312,6 +349,17 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
                                    : code == world::kExitDeviation ? "success, with deviations from the thesis (the scenario's "
                                                                      "deviation: claims; summary.json: checks with status deviation)"
                                                                    : "FAILED");
+  if (view > 0) {  // the page keeps the run's last state a while
+    if (!g_interrupted && a.view_linger > 0) {
+      std::printf("binn launch: the run is over; the live view stays at %s for %.0f s (Ctrl-C ends it)\n", view_url.c_str(),
+                  a.view_linger);
+      std::fflush(stdout);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.view_linger);
+      while (!g_interrupted && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    std::vector<pid_t> v1{view};
+    stop_all(v1);
+  }
   result.code = code;
   return result;
 }
@@ -349,7 +397,17 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--real-time", args->real_time,
                   "run in real time at FACTOR x the wall clock instead of lockstep (1 = the clock itself)")
       ->check(CLI::PositiveNumber);
-  cmd->callback([args, exit_code]() {
+  cmd->add_option("--view", args->view_port,
+                  "start binn view on this port (0: any free one) before the run and print its URL: the run live in a browser "
+                  "(docs/view.md)")
+      ->check(CLI::Range(0, 65535))
+      ->expected(0, 1)
+      ->default_str("8765");
+  cmd->add_option("--view-linger", args->view_linger, "with --view: seconds the page stays after the run's end")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->callback([args, exit_code, cmd]() {
+    if (cmd->count("--view") && args->view_port < 0) args->view_port = 8765;
     try {
       *exit_code = launch_scenario(*args).code;
     } catch (const world::ScenarioError& e) {

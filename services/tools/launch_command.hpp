@@ -19,6 +19,8 @@ struct LaunchOptions {
   bool default_out{false};  ///< without `out`: a fresh run folder runs/NAME-YYYYmmdd-HHMMSS (binn launch)
   bool out_prepared{false}; ///< the caller made `out` (binn mapf: its generated scenario.yaml is in it)
   int respawn{0};           ///< > 0: a robot that dies before the run's end is restarted, at most this many times each
+  int view_port{-1};        ///< >= 0: start `binn view` on this port (0: any free one) before the run, print its URL
+  double view_linger{30};   ///< seconds the view stays after the run's end (Ctrl-C ends it sooner)
 };
 
 /// A run folder that cannot be used (a file, not creatable, not writable, not empty without

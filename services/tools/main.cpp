@@ -11,6 +11,7 @@
 #include "plan_command.hpp"
 #include "run_pictures.hpp"
 #include "track_command.hpp"
+#include "view_command.hpp"
 
 int main(int argc, char** argv) {
   // Messages on stderr: stdout carries the data (`binn echo` JSON lines, `--json` results).
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   binn::tools::add_mapf_command(app, &code);
   binn::tools::add_track_command(app, &code);
   binn::tools::add_render_command(app, &code);
+  binn::tools::add_view_command(app, &code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

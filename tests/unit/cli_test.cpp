@@ -11,7 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sched.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 namespace {
@@ -195,6 +198,28 @@ TEST(Cli, ThreadsAboveTheCoresAreCappedWithAWarning) {
   EXPECT_NE(r.out.find("using " + std::to_string(cores)), std::string::npos) << r.out;
   const Result fits = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json --threads 1");
   EXPECT_EQ(fits.out.find("is more than the"), std::string::npos) << fits.out;
+}
+
+// binn view: a bad port is a usage error; a taken one ends the command (exit 3) naming it,
+// before it joins any DDS domain (docs/view.md).
+TEST(Cli, ViewRefusesABadOrTakenPort) {
+  EXPECT_EQ(run("view --port 70000").code, 2);
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(listen(fd, 1), 0);
+  socklen_t len = sizeof addr;
+  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  const int port = ntohs(addr.sin_port);
+  const Result r = run("view --port " + std::to_string(port) + " --duration 1");
+  close(fd);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("cannot listen on 127.0.0.1:" + std::to_string(port)), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("binn view: http://"), std::string::npos) << "no URL for a view that does not listen";
 }
 
 TEST(Cli, UnknownFlagIsAUsageError) {
