@@ -108,8 +108,8 @@ add_test(NAME mapf.room-32-32-4.k8.reproducible
 set_tests_properties(mapf.room-32-32-4.k8.reproducible PROPERTIES LABELS "dds;mapf" TIMEOUT 600 RUN_SERIAL TRUE)
 math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 # binn view in Debian's headless Chromium (docs/view.md): against a real-time run, and after a
-# lockstep run's end under binn launch --view.
-foreach(mode live launch)
+# lockstep run's end under binn launch --view, and a recorded run replayed.
+foreach(mode live launch replay)
   add_test(NAME view.browser.${mode}
            COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DROOT=${PROJECT_SOURCE_DIR} -DDOMAIN=${binn_scenario_domain}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/view-runs/${mode} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/view_check.cmake)

@@ -21,6 +21,7 @@
 
 #include "binn/dds/participant.hpp"
 #include "msg_json.hpp"
+#include "view_command.hpp"
 
 namespace binn::tools {
 namespace {
@@ -87,7 +88,39 @@ struct EchoArgs {
   int domain{0};
   double timeout{0};
   std::string profile;
+  std::string from;  ///< a run folder or recording: print its recorded samples instead of joining a domain
 };
+
+// One sample as echo prints it: the JSON (6 significant digits unless --full-precision), or
+// its --field. False (after the message) when the sample has no such field.
+bool print_sample(const EchoArgs& a, const json& sample) {
+  const json v = a.full_precision ? sample : compact(sample);
+  if (a.field.empty()) {
+    std::cout << v.dump() << "\n" << std::flush;
+  } else if (const json* f = field_of(v, a.field)) {
+    std::cout << (f->is_string() ? f->get<std::string>() : f->dump()) << "\n" << std::flush;
+  } else {
+    spdlog::error("echo: --field {}: no such field in a {} sample; its fields: {}", a.field, a.topic, keys_of(v));
+    return false;
+  }
+  return true;
+}
+
+// binn echo --from RUN_DIR TOPIC: the topic's samples of a recording, in the order recorded.
+int echo_from(const EchoArgs& a) {
+  (void)dds::topic(a.topic);  // an unknown topic: the list of topics
+  int printed = 0;
+  for (const auto& s : read_recording(recording_file(a.from))) {
+    if (s.topic != a.topic) continue;
+    if (!print_sample(a, s.sample)) return 2;
+    if (a.count > 0 && ++printed >= a.count) return 0;
+  }
+  if (a.count > 0 && printed < a.count) {
+    spdlog::error("echo: {} sample(s) of {} in the recording, {} expected", printed, a.topic, a.count);
+    return 1;
+  }
+  return 0;
+}
 
 std::atomic<bool> g_echo_stop{false};
 
@@ -135,16 +168,8 @@ int echo(const EchoArgs& a) {
         if (last_sample) gaps.push_back(std::chrono::duration<double>(now - *last_sample).count());
         if (!first_sample) first_sample = now;
         last_sample = now;
-      } else {
-        const json v = a.full_precision ? j(s) : compact(j(s));
-        if (a.field.empty()) {
-          std::cout << v.dump() << "\n" << std::flush;
-        } else if (const json* f = field_of(v, a.field)) {
-          std::cout << (f->is_string() ? f->get<std::string>() : f->dump()) << "\n" << std::flush;
-        } else {
-          spdlog::error("echo: --field {}: no such field in a {} sample; its fields: {}", a.field, a.topic, keys_of(v));
-          return 2;
-        }
+      } else if (!print_sample(a, j(s))) {
+        return 2;
       }
       if (a.count > 0 && ++printed >= a.count) break;
     }
@@ -289,8 +314,27 @@ void add_echo_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--timeout", args->timeout, "give up after S seconds (0 = never)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--from", args->from,
+                  "print the topic's samples recorded in this run folder (binn launch --record) or recording, in order, "
+                  "instead of joining a domain");
   cmd->callback([args, exit_code]() {
     const auto& a = *args;
+    if (!a.from.empty()) {
+      if (a.topic.empty()) throw CLI::ValidationError("echo", "--from needs a topic");
+      if (a.list || a.rate) throw CLI::ValidationError("echo", "--from prints recorded samples; --list and --rate are for a live domain");
+      try {
+        EchoArgs b = a;
+        if (b.once) b.count = 1;
+        *exit_code = echo_from(b);
+      } catch (const RecordingError& e) {
+        spdlog::error("echo: {}", e.what());
+        *exit_code = 2;
+      } catch (const dds::DdsError& e) {
+        spdlog::error("echo: {}", e.what());
+        *exit_code = 2;
+      }
+      return;
+    }
     if (a.live && !a.list) throw CLI::ValidationError("echo", "--live goes with --list");
     if (a.list && a.live) {
       try {

@@ -170,6 +170,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
   if (a.real_time > 0) w.insert(w.end(), {"--real-time", std::to_string(a.real_time)});
+  if (a.record) w.insert(w.end(), {"--observers", "1"});  // the recorder gets every tick from tick 0
   std::printf("binn launch: %s: world + %zu robot(s) on domain %d%s%s\n", sc.name.c_str(), sc.robots.size(), a.domain,
               a.out.empty() ? "" : ", run folder ", a.out.c_str());
   std::fflush(stdout);
@@ -181,12 +182,14 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   // page sees the run from its first tick; its URL printed once it listens.
   pid_t view = -1;
   std::string view_url;
-  if (a.view_port >= 0) {
+  if (a.record && a.out.empty()) throw RunFolderError("--record writes the run folder's recording.jsonl: give --out (or leave the default)");
+  if (a.view_port >= 0 || a.record) {
     std::error_code ec;
     const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     const std::string view_log = !a.out.empty() ? (std::filesystem::path(a.out) / "view.log").string()
                                                 : (std::filesystem::temp_directory_path() / ("binn-view-" + std::to_string(getpid()) + ".log")).string();
-    std::vector<std::string> v{self, "view", "--port", std::to_string(a.view_port)};
+    std::vector<std::string> v{self, "view", "--port", std::to_string(std::max(0, a.view_port))};
+    if (a.record) v.insert(v.end(), {"--record", (std::filesystem::path(a.out) / "recording.jsonl").string()});
     v.insert(v.end(), common.begin(), common.end());
     view = spawn(v, view_log);
     for (int i = 0; i < 600 && view_url.empty(); ++i) {  // 60 s at most: it listens once its DDS readers exist
@@ -206,7 +209,8 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       stop_all(v1);
       throw RunFolderError("--view: binn view did not start (its log: " + view_log + ")");
     }
-    std::printf("binn launch: live view at %s (binn view on domain %d)\n", view_url.c_str(), a.domain);
+    if (a.view_port >= 0) std::printf("binn launch: live view at %s (binn view on domain %d)\n", view_url.c_str(), a.domain);
+    if (a.record) std::printf("binn launch: recording every topic to %s\n", (std::filesystem::path(a.out) / "recording.jsonl").c_str());
     std::fflush(stdout);
   }
   std::vector<pid_t> robots;
@@ -350,15 +354,32 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
                                                                      "deviation: claims; summary.json: checks with status deviation)"
                                                                    : "FAILED");
   if (view > 0) {  // the page keeps the run's last state a while
-    if (!g_interrupted && a.view_linger > 0) {
+    if (a.view_port >= 0 && !g_interrupted && a.view_linger > 0) {
       std::printf("binn launch: the run is over; the live view stays at %s for %.0f s (Ctrl-C ends it)\n", view_url.c_str(),
                   a.view_linger);
       std::fflush(stdout);
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.view_linger);
       while (!g_interrupted && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    std::vector<pid_t> v1{view};
-    stop_all(v1);
+    // The recorder writes what arrived until SIGTERM, then flushes; its exit status says whether
+    // every write held (exit 3 and the reason in view.log when not).
+    kill(view, SIGTERM);
+    int st = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (waitpid(view, &st, WNOHANG) != view) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(view, SIGKILL);
+        waitpid(view, &st, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (a.record && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+      spdlog::error("launch: the recording {} is incomplete: binn view ended with {} (its log: {})",
+                    (std::filesystem::path(a.out) / "recording.jsonl").string(), how_it_ended(st),
+                    (std::filesystem::path(a.out) / "view.log").string());
+      if (held(code)) code = 3;
+    }
   }
   result.code = code;
   return result;
@@ -403,6 +424,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0, 65535))
       ->expected(0, 1)
       ->default_str("8765");
+  cmd->add_flag("--record", args->record,
+                "record every sample of every topic, with its arrival time, into the run folder's recording.jsonl: replay it "
+                "with binn view RUN_DIR, print a topic with binn echo --from RUN_DIR TOPIC (docs/view.md)");
   cmd->add_option("--view-linger", args->view_linger, "with --view: seconds the page stays after the run's end")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

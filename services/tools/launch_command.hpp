@@ -21,6 +21,7 @@ struct LaunchOptions {
   int respawn{0};           ///< > 0: a robot that dies before the run's end is restarted, at most this many times each
   int view_port{-1};        ///< >= 0: start `binn view` on this port (0: any free one) before the run, print its URL
   double view_linger{30};   ///< seconds the view stays after the run's end (Ctrl-C ends it sooner)
+  bool record{false};       ///< record every topic into the run folder's recording.jsonl (binn view --record)
 };
 
 /// A run folder that cannot be used (a file, not creatable, not writable, not empty without

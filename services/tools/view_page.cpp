@@ -1,7 +1,8 @@
 // The page `binn view` serves: plain HTML, a canvas and JavaScript, nothing loaded from a
 // network (it works offline). It polls /state at 10 Hz and /landscape?robot=ID at 2 Hz.
 // window.binnView is its hook for tests and scripts: polls, tick, robots (id, colour, px: the
-// page pixel of its base point as last drawn), freeze (true: stop redrawing), barDecades.
+// page pixel of its base point as last drawn), freeze (true: stop redrawing), barDecades, and
+// replaying a recording: replay {t, duration, playing, speed} and seek(t).
 #include "view_command.hpp"
 
 namespace binn::tools {
@@ -26,6 +27,12 @@ td.n { text-align: right; font-variant-numeric: tabular-nums; }
 <div id="side">
   <h3 id="title">binn view</h3>
   <div id="clock">waiting for the world …</div>
+  <div id="replay" style="display:none; margin-bottom: 6px">
+    <button id="play">▶ play</button>
+    <select id="speed"><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option><option>4</option><option>8</option></select>×
+    <span id="rtime"></span><br>
+    <input id="slider" type="range" min="0" max="1" step="0.01" value="0" style="width: 100%">
+  </div>
   <div>landscape: <select id="land"><option value="">none</option></select></div>
   <canvas id="bar" width="350" height="46"></canvas>
   <table id="robots"><thead><tr><th></th><th>robot</th><th>kind</th><th>status</th><th>x</th><th>y</th><th>θ°</th></tr></thead><tbody></tbody></table>
@@ -121,7 +128,7 @@ function draw() {
   ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, cv.width, cv.height);
   if (!st.world) {
     ctx.fillStyle = '#000'; ctx.font = '14px sans-serif';
-    ctx.fillText('waiting for binn/world/map on domain ' + st.domain + ' …', 20, 30);
+    ctx.fillText(st.mode === 'replay' ? 'no map yet at this time of the recording' : 'waiting for binn/world/map on domain ' + st.domain + ' …', 20, 30);
     view.robots = [];
     return;
   }
@@ -165,7 +172,8 @@ function draw() {
   view.robots = robots;
 }
 function side(st) {
-  document.getElementById('title').textContent = 'binn view' + (st.world ? ' — ' + st.world.scenario : '') + ' (domain ' + st.domain + ')';
+  document.getElementById('title').textContent = 'binn view' + (st.world ? ' — ' + st.world.scenario : '') +
+      (st.mode === 'replay' ? ' (replay)' : ' (domain ' + st.domain + ')');
   document.getElementById('clock').textContent = st.clock ? `tick ${st.clock.tick} · t = ${st.clock.time.toFixed(2)} s` : 'waiting for binn/clock …';
   const body = document.querySelector('#robots tbody');
   body.innerHTML = '';
@@ -184,10 +192,57 @@ function side(st) {
   for (const id of st.landscapes) if (!have.has(id)) { const o = document.createElement('option'); o.value = o.textContent = id; landSelect.appendChild(o); }
 }
 landSelect.addEventListener('change', () => { land = null; pollLand(); });
+// Replaying a recording (binn view RUN_DIR): a clock of the run's simulated time (the
+// recording's clock ticks map it to the recording's time, t), moved by play at the chosen speed
+// or by the slider; each poll asks for the state at that t. seek(t) takes a recording time.
+const replay = view.replay = { on: false, t: 0, sim: 0, duration: 0, playing: false, speed: 1, wall: 0, clock: [] };
+const slider = document.getElementById('slider'), playButton = document.getElementById('play');
+const simEnd = () => replay.clock.length ? replay.clock[replay.clock.length - 1][0] : replay.duration;
+// Recording time of simulated time s: the last clock tick at or before s (the end: the recording's end).
+function tOf(s) {
+  const c = replay.clock;
+  if (!c.length) return s;
+  if (s >= c[c.length - 1][0]) return s > c[c.length - 1][0] ? replay.duration : c[c.length - 1][1];
+  let lo = 0, hi = c.length - 1;
+  while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (c[mid][0] <= s) lo = mid; else hi = mid - 1; }
+  return c[lo][0] <= s ? c[lo][1] : c[0][1];
+}
+function simOf(t) {  // simulated time of the last clock tick recorded at or before t
+  let s = replay.clock.length ? replay.clock[0][0] : t;
+  for (const [cs, ct] of replay.clock) if (ct <= t) s = cs;
+  return s;
+}
+function showReplayTime() {
+  document.getElementById('rtime').textContent = `t = ${replay.sim.toFixed(2)} of ${simEnd().toFixed(2)} s simulated`;
+  slider.value = replay.sim;
+}
+view.seek = t => { replay.t = Math.min(Math.max(0, t), replay.duration); replay.sim = simOf(replay.t); showReplayTime(); };
+playButton.addEventListener('click', () => {
+  if (!replay.playing && replay.sim >= simEnd()) { replay.sim = replay.clock.length ? replay.clock[0][0] : 0; replay.t = tOf(replay.sim); }
+  replay.playing = !replay.playing;
+  replay.wall = performance.now();
+  playButton.textContent = replay.playing ? '⏸ pause' : '▶ play';
+});
+document.getElementById('speed').addEventListener('change', e => { replay.speed = Number(e.target.value); });
+slider.addEventListener('input', () => { replay.sim = Number(slider.value); replay.t = tOf(replay.sim); showReplayTime(); });
+const query = () => replay.on ? '?t=' + replay.t : '';
 async function poll() {
   const t0 = performance.now();
+  if (replay.on && replay.playing) {
+    replay.sim += (t0 - replay.wall) / 1000 * replay.speed;
+    if (replay.sim >= simEnd()) {
+      replay.sim = simEnd();
+      replay.t = replay.duration;
+      replay.playing = false;
+      playButton.textContent = '▶ play';
+    } else {
+      replay.t = tOf(replay.sim);
+    }
+    showReplayTime();
+  }
+  replay.wall = t0;
   try {
-    const st = await (await fetch('/state', { cache: 'no-store' })).json();
+    const st = await (await fetch('/state' + query(), { cache: 'no-store' })).json();
     view.polls++;
     if (!view.freeze) { view.state = st; view.tick = st.clock ? st.clock.tick : null; side(st); draw(); view.ready = true; }
   } catch (e) {
@@ -201,14 +256,25 @@ async function pollLand() {
   const id = landSelect.value;
   if (id) {
     try {
-      const r = await fetch('/landscape?robot=' + encodeURIComponent(id), { cache: 'no-store' });
+      const r = await fetch('/landscape?robot=' + encodeURIComponent(id) + (replay.on ? '&t=' + replay.t : ''), { cache: 'no-store' });
       if (r.ok) land = await r.json();
     } catch (e) { /* the next poll retries */ }
   }
   landTimer = setTimeout(pollLand, 500);
 }
-poll();
-pollLand();
+fetch('/info').then(r => r.json()).then(info => {
+  if (info.mode === 'replay') {
+    replay.on = true;
+    replay.duration = info.duration;
+    replay.clock = info.clock || [];
+    replay.t = info.start || 0;  // the first tick
+    replay.sim = simOf(replay.t);
+    slider.min = replay.clock.length ? replay.clock[0][0] : 0;
+    slider.max = simEnd();
+    document.getElementById('replay').style.display = '';
+    showReplayTime();
+  }
+}).catch(() => {}).finally(() => { poll(); pollLand(); });
 </script>
 </body></html>
 )PAGE";

@@ -1,5 +1,5 @@
 // `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 23-29, 46,
-// 32, 34-39).
+// 32, 34-39, 49).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -43,6 +43,73 @@ TEST(Launch, TwoRobotsSwapEndsOfARoomWithoutCollision) {
   EXPECT_GT(a.back()[1].get<double>(), 4.0);
   EXPECT_LT(b.back()[1].get<double>(), 2.0);
   EXPECT_FALSE(services_left(test_domain(34))) << "the launcher left a service running";
+}
+
+// binn launch --record (issue 17): the run folder's recording.jsonl holds every sample the
+// world and the robots wrote, each topic in order: a clock tick for every tick of the run, one
+// after another (the world waits for the recorder before tick 0: binn-world --observers 1);
+// for each robot a pose for every tick, equal to summary.json's trajectory at that tick (the
+// world's own record of the bodies); the robots' states, commands and the summary; and
+// binn echo --from prints one topic of it.
+TEST(Launch, RecordingHoldsEverySampleInOrder) {
+  const auto out = fresh_dir("binn-launch-record");
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(49) + " --out " +
+                       out.string() + " --record");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("recording every topic to"), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  const auto ticks = summary.at("ticks").get<std::uint64_t>();
+  std::ifstream in(out / "recording.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(nlohmann::json::parse(line).at("binn_recording"), 1);
+  std::vector<std::uint64_t> clock;
+  std::map<std::string, std::vector<std::uint64_t>> pose_ticks, command_ticks;
+  std::map<std::string, int> states;
+  int summaries = 0;
+  double last_t = 0;
+  while (std::getline(in, line)) {
+    const auto rec = nlohmann::json::parse(line);
+    const double t = rec.at("t").get<double>();
+    EXPECT_GE(t, last_t) << "arrival times in order";
+    last_t = t;
+    const std::string topic = rec.at("topic").get<std::string>();
+    const auto& s = rec.at("sample");
+    if (topic == "binn/clock") {
+      clock.push_back(s.at("tick").get<std::uint64_t>());
+    } else if (topic == "binn/world/robot_pose") {
+      const std::string id = s.at("robot_id").get<std::string>();
+      const auto k = s.at("tick").get<std::uint64_t>();
+      pose_ticks[id].push_back(k);
+      const auto& traj = summary.at("trajectories").at(id);
+      ASSERT_LT(k, traj.size());
+      EXPECT_NEAR(s.at("pose").at("x").get<double>(), traj[k][1].get<double>(), 1e-9) << id << " tick " << k;
+      EXPECT_NEAR(s.at("pose").at("y").get<double>(), traj[k][2].get<double>(), 1e-9) << id << " tick " << k;
+    } else if (topic == "binn/robot/command") {
+      command_ticks[s.at("robot_id").get<std::string>()].push_back(s.at("tick").get<std::uint64_t>());
+    } else if (topic == "binn/robot/state") {
+      ++states[s.at("robot_id").get<std::string>()];
+    } else if (topic == "binn/world/summary") {
+      ++summaries;
+      EXPECT_TRUE(s.at("success").get<bool>());
+    }
+  }
+  ASSERT_EQ(clock.size(), ticks) << "a clock tick for every tick";
+  for (std::size_t i = 0; i < clock.size(); ++i) ASSERT_EQ(clock[i], i) << "ticks in order, none missing";
+  for (const char* id : {"r1", "r2"}) {
+    ASSERT_EQ(pose_ticks[id].size(), ticks + 1) << id << ": a pose for every tick, and the last one after it";
+    for (std::size_t i = 0; i <= ticks; ++i) ASSERT_EQ(pose_ticks[id][i], i) << id;
+    EXPECT_GE(states[id], 2) << id << ": its states (the first, on change, the last)";
+    ASSERT_FALSE(command_ticks[id].empty()) << id;
+    for (std::size_t i = 1; i < command_ticks[id].size(); ++i) EXPECT_LT(command_ticks[id][i - 1], command_ticks[id][i]) << id;
+  }
+  EXPECT_EQ(summaries, 1);
+  const auto [code, text] = run_shell(std::string(BINN_EXE) + " echo --from " + out.string() + " binn/clock --field tick 2>&1");
+  EXPECT_EQ(code, 0) << text;
+  std::string expected;
+  for (std::uint64_t k = 0; k < ticks; ++k) expected += std::to_string(k) + "\n";
+  EXPECT_EQ(text, expected);
+  EXPECT_FALSE(services_left(test_domain(49))) << "the launcher left a service running";
 }
 
 // A robot that fails after the run's end (Fast DDS 2.9.1 can abort in its own teardown when

@@ -222,6 +222,31 @@ TEST(Cli, ViewRefusesABadOrTakenPort) {
   EXPECT_EQ(r.out.find("binn view: http://"), std::string::npos) << "no URL for a view that does not listen";
 }
 
+// A recording binn view or binn echo --from cannot read is refused with the line at fault.
+TEST(Cli, BadRecordingsNameTheLine) {
+  const auto dir = std::filesystem::temp_directory_path() / ("binn-cli-recording-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "recording.jsonl").string();
+  std::ofstream(file) << "{\"binn_recording\": 1, \"domain\": 0}\n{\"t\": 0.5, \"topic\": \"binn/clock\", \"sample\": {\"tick\": 0}}\n"
+                         "{\"t\": 0.25, \"topic\": \"binn/clock\", \"sample\": {\"tick\": 1}}\n";
+  Result r = run("view " + dir.string() + " --port 0 --duration 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(file + ":3: t = 0.250000 is before the line above's"), std::string::npos) << r.out;
+  std::ofstream(file) << "{\"t\": 0.5}\n";
+  r = run("echo --from " + file + " binn/clock");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(file + ":1: expected the header"), std::string::npos) << r.out;
+  r = run("view " + (dir / "nothing-here").string() + " --port 0 --duration 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no such run folder or recording"), std::string::npos) << r.out;
+  std::filesystem::remove(file);
+  r = run("view " + dir.string() + " --port 0 --duration 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no recording.jsonl in this run folder (record a run with binn launch --record)"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, UnknownFlagIsAUsageError) {
   const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --speed 3");
   EXPECT_EQ(r.code, 2);

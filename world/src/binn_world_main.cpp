@@ -37,7 +37,7 @@ namespace m = binn::msg;
 
 // real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
-        double late_timeout, double real_time, double ready_wait) {
+        double late_timeout, double real_time, double ready_wait, int observers) {
   // The run folder holds its own copy of the scenario (binn render draws from it). One that
   // cannot be made (a file, under a file, no permission) is bad input: exit 2, before any DDS.
   if (!out_dir.empty()) {
@@ -192,7 +192,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           announce();
           last_announce = std::chrono::steady_clock::now();
         }
-        return ready() >= n && cmd_r.matched() >= n && clock_w.matched() >= n && pose_w.matched() >= n;
+        // --observers: readers beside the robots (a recorder) that must have every tick from tick 0.
+        return ready() >= n && cmd_r.matched() >= n && clock_w.matched() >= n + observers &&
+               pose_w.matched() >= n + observers && obst_w.matched() >= observers;
       }, std::chrono::milliseconds(static_cast<long>(ready_wait * 1000))) || g_stop) {
     std::string missing;
     int shown = 0;
@@ -201,8 +203,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + sc.robots[i].id;
       }
     if (shown > 20) missing += fmt::format(" and {} more", shown - 20);
-    spdlog::error("world: only {} of {} robots ready within {} s{}{}; matched: {} command writer(s), {} clock and {} pose reader(s)",
-                  ready(), n, ready_wait, missing.empty() ? "" : "; not ready: ", missing, cmd_r.matched(), clock_w.matched(), pose_w.matched());
+    spdlog::error("world: only {} of {} robots ready within {} s{}{}; matched: {} command writer(s), {} clock and {} pose reader(s){}",
+                  ready(), n, ready_wait, missing.empty() ? "" : "; not ready: ", missing, cmd_r.matched(), clock_w.matched(), pose_w.matched(),
+                  observers ? fmt::format(" ({} robots and {} observer(s) expected)", n, observers) : "");
     return 3;
   }
   auto last_progress = std::chrono::steady_clock::now();
@@ -536,8 +539,15 @@ int main(int argc, char** argv) {
                  "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock; a robot "
                  "that has not answered keeps its last command); default: lockstep")
       ->check(CLI::PositiveNumber);
+  int observers = 0;
+  app.add_option("--observers", observers,
+                 "readers beside the robots that must have matched the clock, pose and obstacle writers before tick 0 "
+                 "(binn launch --record's recorder: 1), so that they get every tick")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     const auto n = static_cast<double>(sc.robots.size());
-    return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n);
+    return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n,
+               observers);
   });
 }

@@ -201,17 +201,31 @@ struct Filter {
 /// expressed: then, and for more values than DDS-SQL's 100 parameters, every sample passes.
 Filter one_of(const std::string& field, const std::vector<std::string>& values);
 
+/// A reader's history: the topic's (docs/topics.md), or every sample until taken (a recorder:
+/// several samples of one key between two takes are all kept).
+enum class History { Topic, KeepAll };
+
 template <class T>
 class Reader {
  public:
   /// watch_liveliness: queue the writers' liveliness changes (liveliness_changes()).
-  Reader(Participant& p, std::string_view topic_name, bool watch_liveliness = false, const Filter& filter = {})
+  Reader(Participant& p, std::string_view topic_name, bool watch_liveliness = false, const Filter& filter = {},
+         History history = History::Topic)
       : p_(p), spec_(topic(topic_name)) {
     if (watch_liveliness) liveliness_ = std::make_unique<LivelinessQueue>();
     fdds::TopicDescription* description = typed_topic<T>(p, spec_);
     if (!filter.expression.empty())
       description = cft_ = p.filtered(static_cast<fdds::Topic*>(description), filter.expression, filter.parameters);
-    r_ = p.subscriber()->create_datareader(description, reader_qos(spec_), liveliness_.get(),
+    fdds::DataReaderQos qos = reader_qos(spec_);
+    if (history == History::KeepAll) {
+      qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      auto& limits = qos.resource_limits();
+      if (limits.max_instances > 0) {  // keyed: room for a few thousand samples of each key until taken
+        limits.max_samples_per_instance = 5000;
+        limits.max_samples = limits.max_instances * limits.max_samples_per_instance;
+      }
+    }
+    r_ = p.subscriber()->create_datareader(description, qos, liveliness_.get(),
                                            liveliness_ ? fdds::StatusMask::liveliness_changed() : fdds::StatusMask::none());
     if (!r_) throw creation_failed("DataReader", spec_, p);
   }
@@ -227,6 +241,15 @@ class Reader {
   std::vector<T> take() {
     std::vector<T> out;
     drain([&](const T& sample, const fdds::SampleInfo&) { out.push_back(sample); });
+    return out;
+  }
+  /// Every sample since the last call with its source timestamp: when its writer wrote it
+  /// (seconds since the epoch, by the writer's system clock).
+  std::vector<std::pair<T, double>> take_stamped() {
+    std::vector<std::pair<T, double>> out;
+    drain([&](const T& sample, const fdds::SampleInfo& info) {
+      out.emplace_back(sample, static_cast<double>(info.source_timestamp.to_ns()) * 1e-9);
+    });
     return out;
   }
   /// Every sample since the last call with the writer that sent it.
