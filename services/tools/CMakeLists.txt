@@ -9,6 +9,7 @@ add_library(binn_tools_core
   track_command.cpp
   plot.cpp
   run_pictures.cpp
+  gif.cpp
   view_command.cpp
   view_page.cpp
 )

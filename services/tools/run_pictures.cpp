@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "binn/world/landscape.hpp"
+#include "gif.hpp"
 #include "binn/world/scenario.hpp"
 #include "movingai.hpp"  // InputError
 #include "plot.hpp"
@@ -628,6 +629,143 @@ std::vector<int> colour_bar_decades(double lo10, double hi10, int max_labels) {
   return out;
 }
 
+namespace {
+
+// The run as it stood at time t: trajectories, arms' joints and collisions up to t.
+Run run_until(const Run& run, double t) {
+  Run cut = run;
+  for (auto& s : cut.traj) s.erase(std::remove_if(s.begin(), s.end(), [&](const Sample& x) { return x.t > t + 1e-9; }), s.end());
+  for (auto& q : cut.joints) q.erase(std::remove_if(q.begin(), q.end(), [&](const auto& x) { return x[0] > t + 1e-9; }), q.end());
+  cut.collisions.erase(std::remove_if(cut.collisions.begin(), cut.collisions.end(), [&](const Collision& c) { return c.time > t + 1e-9; }),
+                       cut.collisions.end());
+  return cut;
+}
+
+// The landscape snapshots of `robot` in a run folder, by tick.
+std::vector<std::pair<long long, fs::path>> snapshots_of(const std::string& dir, const std::string& robot) {
+  std::vector<std::pair<long long, fs::path>> out;
+  const std::string prefix = "landscape-" + robot + "-";
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".csv" || name.rfind(prefix, 0) != 0) continue;
+    const std::string tick = name.substr(prefix.size(), name.size() - prefix.size() - 4);
+    if (tick.empty() || !std::all_of(tick.begin(), tick.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+    out.emplace_back(std::stoll(tick), e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+Animation render_animation(const std::string& dir, const AnimateOptions& o) {
+  if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory (expected a run folder of binn launch --out)");
+  if (o.frames < 1 || o.frames > 5000) throw InputError("--frames " + std::to_string(o.frames) + ": must be in [1, 5000]");
+  if (!(o.fps > 0 && o.fps <= 100)) throw InputError("--fps " + std::to_string(o.fps) + ": must be in (0, 100]");
+  if (!(o.scale > 0.05 && o.scale <= 2)) throw InputError("--scale " + std::to_string(o.scale) + ": must be in (0.05, 2]");
+  const Run run = read_run(dir);
+  Animation a;
+  for (const auto& s : run.traj)
+    if (!s.empty()) a.t_end = std::max(a.t_end, s.back().t);
+  // The landscape beside the paths: the robot named, or the first with snapshots.
+  std::size_t lrobot = run.sc.robots.size();
+  std::vector<std::pair<long long, fs::path>> snaps;
+  for (std::size_t i = 0; i < run.sc.robots.size(); ++i) {
+    if (!o.landscape.empty() && run.sc.robots[i].id != o.landscape) continue;
+    snaps = snapshots_of(dir, run.sc.robots[i].id);
+    if (!snaps.empty()) {
+      lrobot = i;
+      break;
+    }
+    if (!o.landscape.empty()) throw InputError(dir + ": robot '" + o.landscape + "' has no landscape snapshots (landscape-" + o.landscape + "-TICK.csv)");
+  }
+  if (!o.landscape.empty() && lrobot == run.sc.robots.size() && snaps.empty())
+    throw InputError(dir + ": no robot '" + o.landscape + "' in the scenario");
+  world::Scenario lframe;
+  if (lrobot < run.sc.robots.size()) {
+    a.landscape_robot = run.sc.robots[lrobot].id;
+    lframe = run.sc.robots[lrobot].is_arm() ? joint_frame(run.sc, run.sc.robots[lrobot]) : run.sc;
+  }
+  const double W = picture_width(run.sc), H = picture_height(run.sc);
+  const double LW = snaps.empty() ? 0.0 : picture_width(lframe), LH = snaps.empty() ? 0.0 : picture_height(lframe);
+  a.width = static_cast<int>(std::ceil((W + LW) * o.scale));
+  a.height = static_cast<int>(std::ceil(std::max(H, LH) * o.scale));
+  a.file = (fs::path(dir) / "animation.gif").string();
+  GifWriter gif(a.file, a.width, a.height, std::max(1, static_cast<int>(std::lround(100.0 / o.fps))));
+  using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+  using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+  Surface frame(cairo_image_surface_create(CAIRO_FORMAT_RGB24, a.width, a.height), &cairo_surface_destroy);
+  const Frame f = frame_for(run.sc);
+  long long shown_tick = -1;  // the landscape snapshot drawn last (kept while it is the latest)
+  Surface land(nullptr, &cairo_surface_destroy);
+  const int n = a.t_end > 0 ? o.frames : 1;
+  for (int k = 0; k < n; ++k) {
+    const double t = n == 1 ? a.t_end : a.t_end * k / (n - 1);
+    const Run cut = run_until(run, t);
+    Context c(cairo_create(frame.get()), &cairo_destroy);
+    cairo_scale(c.get(), o.scale, o.scale);
+    cairo_set_source_rgb(c.get(), 1, 1, 1);
+    cairo_paint(c.get());
+    draw_trajectories(c.get(), cut);
+    // Now: every robot a solid disc where it is, moving obstacles filled where they are, the time.
+    a.colours.clear();
+    a.last_px.clear();
+    for (std::size_t i = 0; i < cut.sc.robots.size(); ++i) {
+      const auto& col = kPalette[i % kPalette.size()];
+      a.colours.push_back({col[0], col[1], col[2]});
+      a.last_px.push_back({-1, -1});
+      if (cut.traj[i].empty()) continue;
+      const Sample& p = cut.traj[i].back();
+      const double r = std::clamp(0.35 * run.sc.resolution * f.s, 5.0, 12.0);
+      cairo_set_source_rgb(c.get(), col[0], col[1], col[2]);
+      cairo_arc(c.get(), f.X(p.x), f.Y(p.y), r, 0, 2 * std::numbers::pi);
+      cairo_fill(c.get());
+      a.last_px.back() = {f.X(p.x) * o.scale, f.Y(p.y) * o.scale};
+    }
+    for (const auto& ob : run.sc.obstacles)
+      if (ob.moving()) {
+        cairo_set_source_rgba(c.get(), 0.75, 0.45, 0.1, 0.8);
+        shape_path(c.get(), f, ob.at(t));
+        cairo_fill(c.get());
+      }
+    char now[64];
+    std::snprintf(now, sizeof now, "t = %.2f s", t);
+    cairo_set_source_rgb(c.get(), 0, 0, 0);
+    text(c.get(), W - 150, 28, 16, now);
+    // Beside: the latest snapshot at t.
+    if (!snaps.empty()) {
+      long long tick = -1;
+      fs::path file;
+      for (const auto& [sk, path] : snaps)
+        if (static_cast<double>(sk) * run.sc.dt <= t + 1e-9) tick = sk, file = path;
+      if (tick >= 0 && tick != shown_tick) {
+        world::Landscape l;
+        try {
+          l = world::read_landscape(file.string());
+        } catch (const world::LandscapeError& e) {
+          throw InputError(e.what());
+        }
+        land = Surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(LW), static_cast<int>(LH)), &cairo_surface_destroy);
+        Context lc(cairo_create(land.get()), &cairo_destroy);
+        draw_landscape(lc.get(), run, l, lrobot);
+        shown_tick = tick;
+      }
+      if (land) {
+        cairo_set_source_surface(c.get(), land.get(), W, 0);
+        cairo_paint(c.get());
+      } else {
+        cairo_set_source_rgb(c.get(), 0, 0, 0);
+        text(c.get(), W + 20, 60, 13, "no landscape snapshot of " + a.landscape_robot + " yet");
+      }
+    }
+    cairo_surface_flush(frame.get());
+    gif.add(cairo_image_surface_get_data(frame.get()), cairo_image_surface_get_stride(frame.get()));
+  }
+  gif.close();
+  a.frames = gif.frames();
+  return a;
+}
+
 RunPictures render_run(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory (expected a run folder of binn launch --out)");
   const Run run = read_run(dir);
@@ -683,11 +821,26 @@ void add_render_command(CLI::App& app, int* exit_code) {
                                  "one PNG per landscape snapshot (landscape-ROBOT-TICK.csv).\n"
                                  "Exit codes: 0 drawn, 2 not a run folder or a bad file in it, 3 a system failure.");
   auto dir = std::make_shared<std::string>();
+  auto anim = std::make_shared<AnimateOptions>();
+  auto animate = std::make_shared<bool>(false);
   cmd->add_option("run_dir", *dir, "run folder written by binn launch --out (scenario.yaml, summary.json)")->required();
-  cmd->callback([dir, exit_code]() {
+  cmd->add_flag("--animate", *animate,
+                "also write animation.gif: the paths growing over the run, every robot where it is, and one robot's latest "
+                "landscape snapshot beside them");
+  cmd->add_option("--frames", anim->frames, "with --animate: frames, evenly over the run")->check(CLI::Range(1, 5000))->capture_default_str();
+  cmd->add_option("--fps", anim->fps, "with --animate: frames per second")->check(CLI::Range(0.1, 100.0))->capture_default_str();
+  cmd->add_option("--scale", anim->scale, "with --animate: of the pictures' size")->check(CLI::Range(0.06, 2.0))->capture_default_str();
+  cmd->add_option("--landscape", anim->landscape, "with --animate: the robot whose landscape goes beside (default: the first with snapshots)");
+  cmd->callback([dir, exit_code, anim, animate]() {
     try {
       const RunPictures p = render_run(*dir);
       for (const auto& f : p.files) std::printf("%s\n", f.c_str());
+      if (*animate) {
+        const Animation a = render_animation(*dir, *anim);
+        std::printf("%s\n", a.file.c_str());
+        spdlog::info("render: {}: {} frames of {}x{} over {:.2f} s{}", a.file, a.frames, a.width, a.height, a.t_end,
+                     a.landscape_robot.empty() ? "" : ", beside them robot " + a.landscape_robot + "'s landscape");
+      }
       *exit_code = 0;
     } catch (const InputError& e) {
       spdlog::error("{}", e.what());

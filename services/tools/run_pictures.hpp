@@ -3,6 +3,7 @@
 /// .png in the manner of the thesis' figures, and one PNG per landscape snapshot.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,32 @@ struct RunPictures {
 /// pictures into DIR. @throws InputError naming the file and what is wrong with it;
 /// world::ScenarioError for a bad scenario.yaml.
 RunPictures render_run(const std::string& dir);
+
+/// binn render --animate: what to draw.
+struct AnimateOptions {
+  int frames{100};           ///< frames, evenly over the run (at most one per recorded sample time)
+  double fps{10};            ///< frames per second of the GIF
+  double scale{0.5};         ///< of the still pictures' size
+  std::string landscape;     ///< the robot whose landscape snapshots go beside the paths (empty: the first that has some)
+};
+
+/// What render_animation() wrote.
+struct Animation {
+  std::string file;             ///< RUN_DIR/animation.gif
+  int frames{0};
+  int width{0}, height{0};      ///< pixels
+  double t_end{0};              ///< the run's last trajectory time (the last frame's)
+  std::string landscape_robot;  ///< whose snapshots are beside the paths (empty: none)
+  /// Per robot (scenario order): its colour and where the last frame draws it, in frame pixels.
+  std::vector<std::array<double, 3>> colours;
+  std::vector<std::array<double, 2>> last_px;
+};
+
+/// Writes RUN_DIR/animation.gif: the trajectories picture growing over the run (each frame the
+/// paths up to its time, every robot a solid disc where it is then, moving obstacles where they
+/// are), and beside it the chosen robot's latest landscape snapshot at that time.
+/// @throws InputError as render_run(), or for a robot without snapshots named in `landscape`.
+Animation render_animation(const std::string& dir, const AnimateOptions& options);
 
 /// `binn render RUN_DIR`.
 void add_render_command(CLI::App& app, int* exit_code);

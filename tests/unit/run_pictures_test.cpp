@@ -1,5 +1,6 @@
 // binn render: the pictures of a run folder, drawn from a synthetic run whose content is known.
 #include "run_pictures.hpp"
+#include "gif.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -208,6 +209,122 @@ TEST(PlanPicture, HolonomicAndCarPlansShowFootprintsAndHeadings) {
   EXPECT_EQ(green(with, 2.9, 2.7), free_g) << "beside it";
   EXPECT_LT(green(with, 5.3, 4.9), free_g - 20) << "inside the goal's footprint, turned 90 degrees";
   EXPECT_EQ(green(with, 5.9, 4.3), free_g) << "where an unturned footprint would be";
+}
+
+// A GIF read back independently of binn's writer (GIF89a: header, global palette, extensions,
+// image descriptors, LZW): each frame's palette indices, and the palette.
+struct Gif {
+  int width{0}, height{0};
+  std::vector<std::array<int, 3>> palette;
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::vector<int> delays;
+  bool loops{false};
+};
+Gif read_gif(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string b{std::istreambuf_iterator<char>(in), {}};
+  auto u8 = [&](std::size_t i) { return static_cast<int>(static_cast<unsigned char>(b.at(i))); };
+  auto u16 = [&](std::size_t i) { return u8(i) | (u8(i + 1) << 8); };
+  Gif g;
+  if (b.compare(0, 6, "GIF89a") != 0) return g;
+  g.width = u16(6);
+  g.height = u16(8);
+  const int entries = 2 << (u8(10) & 7);
+  std::size_t at = 13;
+  for (int i = 0; i < entries; ++i, at += 3) g.palette.push_back({u8(at), u8(at + 1), u8(at + 2)});
+  auto sub_blocks = [&](std::size_t& pos) {
+    std::string data;
+    for (int n = u8(pos++); n; n = u8(pos++)) data += b.substr(pos, static_cast<std::size_t>(n)), pos += static_cast<std::size_t>(n);
+    return data;
+  };
+  while (at < b.size() && u8(at) != 0x3B) {
+    if (u8(at) == 0x21) {
+      const int label = u8(at + 1);
+      at += 2;
+      const std::string data = sub_blocks(at);
+      if (label == 0xF9) g.delays.push_back(static_cast<unsigned char>(data[1]) | (static_cast<unsigned char>(data[2]) << 8));
+      if (label == 0xFF && data.rfind("NETSCAPE2.0", 0) == 0) g.loops = true;
+      continue;
+    }
+    if (u8(at) != 0x2C) break;
+    at += 10;  // the descriptor: whole screen, no local palette (binn's frames)
+    const int min = u8(at++);
+    const std::string data = sub_blocks(at);
+    // LZW decoding
+    std::vector<std::vector<std::uint8_t>> dict;
+    const int clear = 1 << min, end = clear + 1;
+    auto reset = [&] {
+      dict.assign(static_cast<std::size_t>(end + 1), {});
+      for (int i = 0; i < clear; ++i) dict[static_cast<std::size_t>(i)] = {static_cast<std::uint8_t>(i)};
+    };
+    reset();
+    int width = min + 1, prev = -1;
+    std::size_t bitpos = 0;
+    std::vector<std::uint8_t> out;
+    while (bitpos + static_cast<std::size_t>(width) <= data.size() * 8) {
+      int code = 0;
+      for (int k = 0; k < width; ++k, ++bitpos)
+        code |= ((static_cast<unsigned char>(data[bitpos / 8]) >> (bitpos % 8)) & 1) << k;
+      if (code == clear) { reset(); width = min + 1; prev = -1; continue; }
+      if (code == end) break;
+      std::vector<std::uint8_t> entry;
+      if (code < static_cast<int>(dict.size())) entry = dict[static_cast<std::size_t>(code)];
+      else if (prev >= 0) { entry = dict[static_cast<std::size_t>(prev)]; entry.push_back(entry[0]); }
+      else break;
+      out.insert(out.end(), entry.begin(), entry.end());
+      if (prev >= 0 && dict.size() < 4096) {
+        auto e = dict[static_cast<std::size_t>(prev)];
+        e.push_back(entry[0]);
+        dict.push_back(e);
+        if (static_cast<int>(dict.size()) == (1 << width) && width < 12) ++width;
+      }
+      prev = code;
+    }
+    g.frames.push_back(out);
+  }
+  return g;
+}
+
+// binn render --animate (issue 17): an animated GIF of the run, read back: its frames, delay and
+// loop; in the last frame each robot is drawn in its colour where it ends, and in the first it
+// is not there yet; robot b's landscape snapshot is beside the paths.
+TEST(RunPictures, AnimationShowsTheRobotsMoving) {
+  const auto d = fresh("binn-pictures-animate");
+  write_run(d, 50);
+  write_landscape_b20(d, [](int k) { return std::exp(-0.2 * k); });
+  AnimateOptions o;
+  o.frames = 12;
+  o.fps = 5;
+  const Animation a = render_animation(d.string(), o);
+  EXPECT_EQ(a.file, (d / "animation.gif").string());
+  EXPECT_EQ(a.frames, 12);
+  EXPECT_EQ(a.landscape_robot, "b");
+  EXPECT_NEAR(a.t_end, 4.9, 1e-9);
+  const Gif g = read_gif(a.file);
+  ASSERT_EQ(g.width, a.width);
+  ASSERT_EQ(g.height, a.height);
+  ASSERT_EQ(g.frames.size(), 12u);
+  EXPECT_TRUE(g.loops);
+  ASSERT_EQ(g.delays.size(), 12u);
+  EXPECT_EQ(g.delays[0], 20) << "5 frames per second: 20 centiseconds each";
+  for (const auto& fr : g.frames) ASSERT_EQ(fr.size(), static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height));
+  ASSERT_EQ(a.last_px.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const int x = static_cast<int>(std::lround(a.last_px[r][0])), y = static_cast<int>(std::lround(a.last_px[r][1]));
+    const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(x);
+    const auto& last = g.palette[g.frames.back()[at]];
+    const auto& first = g.palette[g.frames.front()[at]];
+    // The nearest palette entry to the robot's colour: within half a cube step (25.5) and a
+    // rounding of each channel.
+    auto near = [&](const std::array<int, 3>& p) {
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(p[static_cast<std::size_t>(c)] - a.colours[r][static_cast<std::size_t>(c)] * 255) > 27) return false;
+      return true;
+    };
+    EXPECT_TRUE(near(last)) << "robot " << r << " in the last frame, where it ends: " << last[0] << "," << last[1] << "," << last[2];
+    EXPECT_FALSE(near(first)) << "robot " << r << " is not there yet in the first frame";
+  }
+  EXPECT_NE(g.frames.front(), g.frames.back());
 }
 
 TEST(RunPictures, LongRunsAreThinnedToEightyMarksPerRobot) {
