@@ -32,6 +32,7 @@ struct MapfArgs {
   int first_row{1};
   int domain{0};
   double radius{0.2}, speed{1.0}, cell{1.0};
+  double real_time{0.0};  ///< > 0: binn launch --real-time FACTOR (default: lockstep)
 };
 
 // Bad input: exit 2 with this message.
@@ -139,6 +140,7 @@ int run(const MapfArgs& a) {
     lo.domain = a.domain;
     lo.profile = a.profile;
     lo.snapshot_every = 0;
+    lo.real_time = a.real_time;
     lo.log = (fs::path(dir) / "log.txt").string();
     lo.pictures = false;
     std::printf("binn mapf: %s: %d agents, world + %d robot processes (log: %s)\n", name.c_str(), k, k, lo.log.c_str());
@@ -183,11 +185,16 @@ int run(const MapfArgs& a) {
               {"longest_optimal_m", longest}, {"makespan_over_longest_optimal", longest > 0 ? makespan * a.speed / longest : 0.0},
               {"sum_length_m", sum_len}, {"sum_optimal_m", sum_opt}, {"length_over_optimal", sum_opt > 0 ? sum_len / sum_opt : 0.0},
               {"simulated_s", sim}, {"wall_s", wall}, {"simulated_over_wall", wall > 0 ? sim / wall : 0.0},
-              {"max_rss_mib_per_process", mib}, {"success", ok}, {"run_folder", dir}});
+              {"max_rss_mib_per_process", mib}, {"success", ok}, {"run_folder", dir},
+              {"late_ticks", s.value("late_ticks", json(nullptr))}, {"round_trip_ms", s.value("round_trip_ms", json(nullptr))},
+              {"real_time_factor", a.real_time}});
     results.push_back(r);
     std::printf("%-34s %6d %5d/%-3d %5d %6d %8.1fs %10s %10s %9s %8.0f%s\n", name.c_str(), k, reached, k, rr, rw, makespan,
                 fmt2(r["makespan_over_longest_optimal"].get<double>()).c_str(), fmt2(r["length_over_optimal"].get<double>()).c_str(),
                 fmt2(r["simulated_over_wall"].get<double>()).c_str(), mib, ok ? "" : "  FAILED");
+    if (a.real_time > 0 && s.contains("round_trip_ms") && s["round_trip_ms"].is_object())
+      std::printf("%-34s %6s   real time x%g: %s late tick(s), tick round trip median %.1f ms, p99 %.1f ms\n", "", "", a.real_time,
+                  s.value("late_ticks", json(0)).dump().c_str(), s["round_trip_ms"].value("median", 0.0), s["round_trip_ms"].value("p99", 0.0));
     if (!launched.failed_after_end.empty())
       std::printf("%-34s %6s   %zu robot process(es) failed after the run's end (log: %s)\n", "", "",
                   launched.failed_after_end.size(), lo.log.c_str());
@@ -227,6 +234,10 @@ void add_mapf_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--radius", args->radius, "robot radius, m")->check(CLI::Range(0.01, 10.0))->capture_default_str();
   cmd->add_option("--speed", args->speed, "robot speed, m/s")->check(CLI::Range(0.01, 100.0))->capture_default_str();
   cmd->add_option("--cell", args->cell, "metres per map cell")->check(CLI::Range(0.01, 10.0))->capture_default_str();
+  cmd->add_option("--real-time", args->real_time,
+                  "run each instance in real time at FACTOR x the wall clock instead of lockstep (binn launch --real-time); the "
+                  "JSON then has each instance's late ticks and tick round trip")
+      ->check(CLI::PositiveNumber);
   cmd->callback([args, exit_code]() {
     try {
       *exit_code = run(*args);
