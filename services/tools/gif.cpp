@@ -41,6 +41,7 @@ void lzw(std::ofstream& o, const std::vector<std::uint8_t>& data) {
     if (block.size() >= 255) flush_block(false);
   };
   std::vector<std::int16_t> table(4096 * 256, -1);  // (prefix code, next byte) -> code
+  std::vector<std::size_t> used;                    // its entries set since the last clear
   emit(kClear);
   int prefix = data.empty() ? -1 : data[0];
   for (std::size_t i = 1; i < data.size(); ++i) {
@@ -53,10 +54,12 @@ void lzw(std::ofstream& o, const std::vector<std::uint8_t>& data) {
     emit(prefix);
     if (next < 4096) {
       table[key] = static_cast<std::int16_t>(next++);
+      used.push_back(key);
       if (next > (1 << width) && width < 12) ++width;
     } else {  // the table is full: start again
       emit(kClear);
-      std::fill(table.begin(), table.end(), static_cast<std::int16_t>(-1));
+      for (const std::size_t k : used) table[k] = -1;  // (not the whole 2 MB table: a clear every ~3800 codes)
+      used.clear();
       next = kEnd + 1;
       width = kMin + 1;
     }

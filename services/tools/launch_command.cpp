@@ -71,17 +71,21 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
 }
 
 // Stops the processes still running (SIGTERM, then SIGKILL after 5 s). Returns whether one of
-// them ended by a signal, leaving shared-memory segments behind.
-bool stop_all(std::vector<pid_t>& pids) {
+// them ended by a signal, leaving shared-memory segments behind; `statuses` (if given) gets each
+// one's wait status, in order (0 for one that had ended before).
+bool stop_all(std::vector<pid_t>& pids, std::vector<int>* statuses = nullptr) {
   bool signalled = false;
+  if (statuses) statuses->assign(pids.size(), 0);
   for (const pid_t p : pids)
     if (p > 0) kill(p, SIGTERM);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  for (pid_t& p : pids) {
+  for (std::size_t i = 0; i < pids.size(); ++i) {
+    pid_t& p = pids[i];
     while (p > 0) {
       int st = 0;
       if (waitpid(p, &st, WNOHANG) == p) {
         signalled = signalled || WIFSIGNALED(st);
+        if (statuses) (*statuses)[i] = st;
         p = -1;
         break;
       }
@@ -89,6 +93,7 @@ bool stop_all(std::vector<pid_t>& pids) {
         signalled = true;
         kill(p, SIGKILL);
         waitpid(p, &st, 0);
+        if (statuses) (*statuses)[i] = st;
         p = -1;
         break;
       }
@@ -363,17 +368,10 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
     }
     // The recorder writes what arrived until SIGTERM, then flushes; its exit status says whether
     // every write held (exit 3 and the reason in view.log when not).
-    kill(view, SIGTERM);
-    int st = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (waitpid(view, &st, WNOHANG) != view) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        kill(view, SIGKILL);
-        waitpid(view, &st, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    std::vector<pid_t> v1{view};
+    std::vector<int> ended;
+    stop_all(v1, &ended);
+    const int st = ended[0];
     if (a.record && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
       spdlog::error("launch: the recording {} is incomplete: binn view ended with {} (its log: {})",
                     (std::filesystem::path(a.out) / "recording.jsonl").string(), how_it_ended(st),

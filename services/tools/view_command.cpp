@@ -96,7 +96,6 @@ class LiveState {
     for (const auto& c : collisions_) collisions.push_back(c);
     for (const auto& [id, s] : landscapes_) landscapes.push_back(id);
     json out = info;
-    out.erase("clock");  // the replay's tick times: in /info only
     out.update({{"updates", updates_},      {"world", world_},           {"clock", clock_},
                 {"obstacles", obstacles},   {"targets", targets},        {"robots", robots},
                 {"collisions", collisions}, {"collision_count", collision_count_}, {"summary", summary_},
@@ -293,13 +292,16 @@ int run_view(const ViewArgs& a) {
   if (!a.replay.empty()) {
     const std::string file = recording_file(a.replay);
     replay = std::make_unique<Replay>(read_recording(file));
-    info = {{"mode", "replay"}, {"recording", file}, {"duration", replay->duration()}, {"start", replay->start()},
-            {"clock", replay->clock()}};
+    info = {{"mode", "replay"}, {"recording", file}, {"duration", replay->duration()}, {"start", replay->start()}};
   }
   LiveState st;
   httplib::Server svr;
   svr.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_content(view_page(), "text/html; charset=utf-8"); });
-  svr.Get("/info", [&](const httplib::Request&, httplib::Response& res) { res.set_content(info.dump(), "application/json"); });
+  // /info once per page: with a replay's tick times (every /state carries the rest of it).
+  json page_info = info;
+  if (replay) page_info["clock"] = replay->clock();
+  const std::string info_text = page_info.dump();
+  svr.Get("/info", [&](const httplib::Request&, httplib::Response& res) { res.set_content(info_text, "application/json"); });
   svr.Get("/state", [&](const httplib::Request& req, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     if (replay) {

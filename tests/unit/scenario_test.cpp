@@ -264,24 +264,23 @@ TEST(Judge, ADeviationIsReportedAsOneAndFailsOnceTheThesisHolds) {
 }
 
 TEST(Scenario, BadDeviationsNameTheirPlace) {
-  auto err = [&](const std::string& name, const std::string& tail) { return error_of(write(name, kV1 + "expect:\n" + tail)); };
-  EXPECT_NE(err("d1.yaml", "  - {robot: r1, reaches: false, deviation: {why: 'the body turns a tick later'}}\n")
-                .find("d1.yaml:13:44: expect.deviation: missing 'thesis'"),
-            std::string::npos);
-  EXPECT_NE(err("d2.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {robot: r2, reaches: true}, why: 'the body turns'}}\n")
-                .find("d2.yaml:13:54: expect.deviation.thesis: unknown key 'robot'; allowed: avoids,"),
-            std::string::npos);
-  EXPECT_NE(err("d3.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {}, why: 'the body turns a tick later'}}\n")
-                .find("expect.deviation.thesis: expected exactly one of passes, avoids, ends_in"),
-            std::string::npos);
-  EXPECT_NE(err("d4.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: true}, why: later}}\n")
-                .find("expect.deviation.why: expected a sentence saying why binn differs from the thesis"),
-            std::string::npos);
-  EXPECT_NE(err("d5.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: yes}, why: 'the body turns a tick later'}}\n")
-                .find("expect.deviation.thesis.reaches = yes: expected true or false"),
-            std::string::npos);
-  EXPECT_NE(err("d6.yaml", "  - {robot: r1, ends_in: [3, 0, 1, 1]}\n").find("expect.ends_in: expected x0 < x1 and y0 < y1"),
-            std::string::npos);
+  // The entry `tail` under expect: in file NAME is refused with `want` in the message.
+  auto expect_error = [&](const std::string& name, const std::string& tail, const std::string& want) {
+    const std::string e = error_of(write(name, kV1 + "expect:\n" + tail));
+    EXPECT_NE(e.find(want), std::string::npos) << name << ": " << e;
+  };
+  expect_error("d1.yaml", "  - {robot: r1, reaches: false, deviation: {why: 'the body turns a tick later'}}\n",
+               "d1.yaml:13:44: expect.deviation: missing 'thesis'");
+  expect_error("d2.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {robot: r2, reaches: true}, why: 'the body turns'}}\n",
+               "d2.yaml:13:54: expect.deviation.thesis: unknown key 'robot'; allowed: avoids,");
+  expect_error("d3.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {}, why: 'the body turns a tick later'}}\n",
+               "expect.deviation.thesis: expected exactly one of passes, avoids, ends_in");
+  expect_error("d4.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: true}, why: later}}\n",
+               "expect.deviation.why: expected a sentence saying why binn differs from the thesis");
+  expect_error("d5.yaml", "  - {robot: r1, reaches: false, deviation: {thesis: {reaches: yes}, why: 'the body turns a tick later'}}\n",
+               "expect.deviation.thesis.reaches = yes: expected true or false");
+  expect_error("d6.yaml", "  - {robot: r1, ends_in: [3, 0, 1, 1]}\n",
+               "expect.ends_in: expected x0 < x1 and y0 < y1");
 }
 
 TEST(Scenario, SeveralTargetsCatchModesAndVanishingTargets) {
