@@ -10,6 +10,7 @@
 
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/dijkstra.hpp"
+#include "binn/lattice/isa.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
 #include "binn/lattice/statistics.hpp"
@@ -54,6 +55,31 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
     ->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
     ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The step kernel at each instruction-set level (docs/portability.md), same lattice, same run:
+// level 1 = x86-64 (what the portable build's other code runs at), 3 = x86-64-v3, 4 = x86-64-v4.
+template <class T>
+void BM_KernelLevels(benchmark::State& state) {
+  const auto level = static_cast<Isa>(state.range(1));
+  if (static_cast<int>(level) > static_cast<int>(isa_supported())) {
+    state.SkipWithError("this CPU does not run that level");
+    return;
+  }
+  const Isa saved = isa_in_use();
+  set_isa(level);
+  const Shape s = shape_of(static_cast<int>(state.range(0)));
+  ModelParams p;
+  if (s.axes() == 3) p.A = 50;
+  Network<T> net(s, p);
+  set_isa(saved);
+  net.set_target({s.size(0) / 2, s.size(1) / 2, 0}, true);
+  for (int i = 0; i < 5; ++i) net.step(0.01);
+  for (auto _ : state) net.step(0.01);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
+  state.SetLabel(std::string(to_string(net.isa())) + ", " + s.describe());
+}
+BENCHMARK_TEMPLATE(BM_KernelLevels, double)->ArgsProduct({{0, 1}, {1, 3, 4}})->ArgNames({"lattice", "isa"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_KernelLevels, float)->ArgsProduct({{0, 1}, {1, 3, 4}})->ArgNames({"lattice", "isa"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // Every model on 2-D 256x256, h = 0.01 (shunting: the box kernel; the others: the row kernel).
 void BM_ModelUpdates(benchmark::State& state) {

@@ -11,7 +11,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build=${1:-$root/build}
 out=${2:-$root/out/realtime}
-binn="$build/services/tools/binn"
+binn="$build/bin/binn"
 domain=${BINN_DOMAIN:-62}
 [[ -x "$binn" ]] || { echo "realtime_capacity: $binn not built (run deploy/build.sh)" >&2; exit 2; }
 mkdir -p "$out"

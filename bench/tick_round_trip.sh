@@ -6,7 +6,7 @@
 # Usage: bench/tick_round_trip.sh [BUILD_DIR]   (figures: docs/performance.md)
 set -euo pipefail
 build=${1:-build}
-binn="$build/services/tools/binn"
+binn="$build/bin/binn"
 [[ -x "$binn" ]] || { echo "tick_round_trip: $binn not built (run deploy/build.sh)" >&2; exit 2; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -15,8 +15,10 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
   # binn view (HTTP server), its browser test (Chromium, driven by playwright-core from npm)
   libcpp-httplib-dev chromium
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (qemu-user: the portable build on emulated older CPUs; binutils: objdump)
+  libgtest-dev libgmock-dev libbenchmark-dev qemu-user binutils
+  # the Debian package (cpack -G DEB: dpkg-shlibdeps finds its Depends; file tells it the ELF files)
+  dpkg-dev file
 )
 
 missing=()

@@ -10,8 +10,8 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/deploy/build.sh" >/dev/null
 mkdir -p "$root/out"
-"$root/build/services/tools/binn" launch "$root/world/scenarios/fig4_6_four_robots.yaml" \
+"$root/build/bin/binn" launch "$root/world/scenarios/fig4_6_four_robots.yaml" \
   --domain "${BINN_DOMAIN:-0}" --out "$root/out/fig4_6" --force --real-time 1 \
   --view "${BINN_VIEW_PORT:-8765}" --view-linger "${BINN_VIEW_LINGER:-30}"
-"$root/build/services/tools/binn" plan "$root/bench/data/movingai/Boston_2_256.map" \
+"$root/build/bin/binn" plan "$root/bench/data/movingai/Boston_2_256.map" \
   --start 254,4 --goal 74,247 --png "$root/out/plan.png"

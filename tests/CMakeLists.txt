@@ -21,6 +21,7 @@ add_executable(binn_unit_tests
   unit/files_test.cpp
   unit/reproduction_test.cpp
   unit/statistics_test.cpp
+  unit/isa_test.cpp
 )
 target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core PkgConfig::CAIRO GTest::gtest_main)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
@@ -35,6 +36,37 @@ target_compile_definitions(binn_cli_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
 add_dependencies(binn_cli_tests binn)
 binn_set_warnings(binn_cli_tests)
 gtest_discover_tests(binn_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Portable by default (issue 16, docs/portability.md): the kernel tests at every lower
+# instruction-set level this CPU runs (the default run above uses the highest), no instruction
+# above x86-64 outside the dispatched kernels, and the executables on emulated older CPUs.
+set(BINN_KERNEL_SUITES "Shunting.*:Models.*:Network.*:Planner.*:CSpace.*:Holonomic.*:Car.*:Coordination.*:Isa.*")
+foreach(level x86-64 x86-64-v3)
+  add_test(NAME portable.kernels_at_${level}
+           COMMAND ${CMAKE_COMMAND} -E env BINN_ISA=${level} $<TARGET_FILE:binn_unit_tests> --gtest_filter=${BINN_KERNEL_SUITES} --gtest_brief=1)
+  # "this CPU runs up to x86-64": a CPU without the level; the test is skipped there.
+  set_tests_properties(portable.kernels_at_${level} PROPERTIES LABELS "unit;portable"
+                       SKIP_REGULAR_EXPRESSION "BINN_ISA=${level}: this CPU")
+endforeach()
+if(NOT BINN_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME portable.baseline_outside_kernels
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa_audit.sh $<TARGET_FILE:binn> $<TARGET_FILE:binn-world> $<TARGET_FILE:binn-robot>)
+  add_test(NAME portable.older_cpus_emulated
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/portable_check.sh $<TARGET_FILE:binn> $<TARGET_FILE:binn_unit_tests> ${BINN_DATA_DIR})
+  set_tests_properties(portable.baseline_outside_kernels portable.older_cpus_emulated PROPERTIES LABELS "unit;portable")
+  set_tests_properties(portable.older_cpus_emulated PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
+# Installed (issue 16, docs/install.md): a fresh prefix, the trees hidden, swap launched from
+# elsewhere (test domain number 2), a downstream find_package(binn) project; the Debian package.
+add_test(NAME install.relocated_prefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 2)
+set_tests_properties(install.relocated_prefix PROPERTIES LABELS "install;dds" SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME install.debian_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_check.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.debian_package PROPERTIES LABELS install TIMEOUT 300)
+add_test(NAME install.engine_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_only_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.engine_only PROPERTIES LABELS install TIMEOUT 600)
 
 # Reach: every row of every shipped MovingAI scenario file is reached with the defaults.
 file(GLOB BINN_SCEN_FILES CONFIGURE_DEPENDS ${BINN_DATA_DIR}/*.scen)
@@ -121,17 +153,8 @@ if(binn_scenario_domain GREATER 116)
   message(FATAL_ERROR "tests/CMakeLists.txt: ${binn_scenario_domain} test domain numbers needed, 115 available (tests/test_domain.cmake)")
 endif()
 
-# The thesis' claims (ch. 2–3) on the engine's scene driver; part of the default run.
-add_executable(binn_claims_tests claims/claims_test.cpp claims/arm_claims_test.cpp claims/holonomic_claims_test.cpp)
-target_link_libraries(binn_claims_tests PRIVATE binn::lattice GTest::gtest_main)
-binn_set_warnings(binn_claims_tests)
-gtest_discover_tests(binn_claims_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;claims")
-
-# The thesis' ch. 6 claims on binn::control (the NN + PD controller on the two-link plant).
-add_executable(binn_control_tests claims/control_claims_test.cpp)
-target_link_libraries(binn_control_tests PRIVATE binn::control GTest::gtest_main)
-binn_set_warnings(binn_control_tests)
-gtest_discover_tests(binn_control_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;claims")
+# The thesis' claims on the engine alone (tests/claims; also built with -DBINN_SERVICE=OFF).
+add_subdirectory(claims)
 
 # binn::dds on this host (real Fast DDS participants; each test on its own domain id).
 add_executable(binn_dds_tests dds/dds_test.cpp)

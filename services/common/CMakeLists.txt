@@ -7,6 +7,4 @@ add_library(binn_dds
 add_library(binn::dds ALIAS binn_dds)
 target_include_directories(binn_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(binn_dds PUBLIC binn::idl binn::lattice fastrtps fastcdr)
-target_compile_definitions(binn_dds PRIVATE
-  BINN_DEFAULT_DDS_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/binn-local.xml")
 binn_set_warnings(binn_dds)

@@ -562,7 +562,7 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();
   app.add_option("--id", id, "robot id in the scenario")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  app.add_option("--profile", profile, binn::dds::kProfileOptionHelp);
   int landscape_every = 10;
   app.add_option("--landscape-every", landscape_every,
                  "publish a landscape slice (binn/robot/landscape, best effort) every N ticks; 0: never")

@@ -17,8 +17,6 @@ add_library(binn::tools_core ALIAS binn_tools_core)
 target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(binn_tools_core PUBLIC binn::lattice binn::control binn::dds binn::world CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::CAIRO PkgConfig::HTTPLIB spdlog::spdlog)
-target_compile_definitions(binn_tools_core PRIVATE BINN_WORLD_EXE="$<TARGET_FILE:binn-world>"
-                           BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>")
 binn_set_warnings(binn_tools_core)
 
 add_executable(binn main.cpp)

@@ -313,7 +313,7 @@ void add_echo_command(CLI::App& app, int* exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--timeout", args->timeout, "give up after S seconds (0 = never)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
   cmd->add_option("--from", args->from,
                   "print the topic's samples recorded in this run folder (binn launch --record) or recording, in order, "
                   "instead of joining a domain");

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "binn/dds/participant.hpp"
 #include "binn/world/files.hpp"
 #include "binn/world/scenario.hpp"
 #include "run_pictures.hpp"
@@ -35,9 +36,15 @@ volatile sig_atomic_t g_interrupted = 0;
 void on_interrupt(int) { g_interrupted = 1; }
 
 
-std::string exe(const char* env, const char* built) {
-  const char* e = std::getenv(env);
-  return e && *e ? e : built;
+// A service executable: $ENV where set, else NAME beside this executable (an installed
+// prefix's bin/, or the build tree's bin/: no build path is compiled in).
+std::string service_executable(const char* env, const char* name) {
+  if (const char* e = std::getenv(env); e && *e) return e;
+  const std::filesystem::path p = dds::executable_dir() / name;
+  if (!std::filesystem::exists(p))
+    throw MissingExecutableError(std::string(name) + " not found: looked for " + p.string() + " (beside this binn); set " +
+                                 env + " to its path");
+  return p.string();
 }
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
@@ -166,12 +173,14 @@ void prepare_run_folder(const std::string& dir, bool force) {
 
 LaunchResult launch_scenario(const LaunchOptions& opts) {
   const auto sc = world::load_scenario(opts.scenario);  // bad input: exit 2, nothing started
+  const std::string world_exe = service_executable("BINN_WORLD_EXE", "binn-world");  // missing: exit 3, nothing started
+  const std::string robot_exe = service_executable("BINN_ROBOT_EXE", "binn-robot");
   LaunchOptions a = opts;
   if (a.out.empty() && a.default_out) a.out = default_run_folder(sc.name);
   if (!a.out.empty() && !a.out_prepared) prepare_run_folder(a.out, a.force);  // a bad folder: exit 2, nothing started
   std::vector<std::string> common{"--domain", std::to_string(a.domain)};
   if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
-  std::vector<std::string> w{exe("BINN_WORLD_EXE", BINN_WORLD_EXE), a.scenario};
+  std::vector<std::string> w{world_exe, a.scenario};
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
   if (a.real_time > 0) w.insert(w.end(), {"--real-time", std::to_string(a.real_time)});
@@ -232,7 +241,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   LaunchResult result;
   std::vector<std::vector<std::string>> robot_argv;  // per robot: its command line (a respawn runs it again)
   for (const auto& r : sc.robots) {
-    std::vector<std::string> argv{exe("BINN_ROBOT_EXE", BINN_ROBOT_EXE), a.scenario, "--id", r.id};
+    std::vector<std::string> argv{robot_exe, a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
     if (a.robot_threads != 1) argv.insert(argv.end(), {"--threads", std::to_string(a.robot_threads)});
     if (!a.out.empty() && a.snapshot_every > 0)
@@ -395,7 +404,7 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       "2 bad input, 3 a DDS or system failure (the message says which), 130 interrupted.");
   cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
   cmd->add_option("--out", args->out,
                   "run folder: scenario.yaml, summary.json (trajectories, collisions, why the run ended), trajectories.svg/.png, "
                   "landscape snapshots (landscape-ROBOT-TICK.csv/.png); it must be empty or new (default: runs/NAME-YYYYmmdd-HHMMSS)");
@@ -438,6 +447,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
     } catch (const RunFolderError& e) {
       spdlog::error("launch: {}", e.what());
       *exit_code = 2;
+    } catch (const MissingExecutableError& e) {
+      spdlog::error("launch: {}", e.what());
+      *exit_code = 3;
     }
   });
 }

@@ -31,6 +31,13 @@ class RunFolderError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// binn-world or binn-robot not found beside binn (and not named by BINN_WORLD_EXE /
+/// BINN_ROBOT_EXE): exit 3 before anything starts.
+class MissingExecutableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Makes `dir` a run folder: created, writable, and empty (its entries removed with `force`).
 /// @throws RunFolderError naming the folder and the reason.
 void prepare_run_folder(const std::string& dir, bool force);

@@ -5,6 +5,9 @@
 
 #include <exception>
 
+#include "binn/lattice/error.hpp"
+#include "binn/lattice/isa.hpp"
+
 #include "echo_command.hpp"
 #include "launch_command.hpp"
 #include "mapf_command.hpp"
@@ -19,7 +22,13 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("binn: %^%l%$: %v");
   CLI::App app{"binn — distributed multi-robot motion planning with Yang–Meng neural lattices"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "binn 0.1.0");
+  app.set_version_flag("--version", [] { return binn::lattice::version_report("binn"); });
+  try {
+    binn::lattice::isa_in_use();  // a bad BINN_ISA is refused before anything starts
+  } catch (const binn::lattice::ParameterError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
   int code = 0;
   binn::tools::add_plan_command(app, &code);
   binn::tools::add_echo_command(app, &code);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "binn/dds/participant.hpp"
 #include "binn/world/files.hpp"
 #include "binn/world/scenario.hpp"
 #include "launch_command.hpp"
@@ -230,7 +231,7 @@ void add_mapf_command(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "folder of the instances' run folders and the JSON table")->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
   cmd->add_option("--radius", args->radius, "robot radius, m")->check(CLI::Range(0.01, 10.0))->capture_default_str();
   cmd->add_option("--speed", args->speed, "robot speed, m/s")->check(CLI::Range(0.01, 100.0))->capture_default_str();
   cmd->add_option("--cell", args->cell, "metres per map cell")->check(CLI::Range(0.01, 10.0))->capture_default_str();

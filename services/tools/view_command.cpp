@@ -444,7 +444,7 @@ void add_view_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ViewArgs>();
   cmd->add_option("run", args->replay, "a run folder with a recording.jsonl, or a recording: replay it instead of joining a domain");
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  cmd->add_option("--profile", args->profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
   cmd->add_option("--bind", args->bind, "address to listen on (127.0.0.1: this host only; 0.0.0.0: every interface)")
       ->capture_default_str();
   cmd->add_option("--port", args->port, "TCP port (0: any free one, printed)")->check(CLI::Range(0, 65535))->capture_default_str();

@@ -25,10 +25,11 @@ struct Result {
   std::string std_out;  // stdout alone: the JSON of --json (progress lines go to stderr on a slow host)
 };
 
-Result run(const std::string& args) {
+// `env`: VAR=VALUE words set for the command (through env(1)).
+Result run(const std::string& args, const std::string& env = "") {
   static int calls = 0;
   const auto err_file = std::filesystem::temp_directory_path() / ("binn-cli-test-" + std::to_string(getpid()) + "-" + std::to_string(++calls) + ".err");
-  const std::string cmd = std::string(BINN_EXE) + " " + args + " 2>" + err_file.string();
+  const std::string cmd = (env.empty() ? std::string() : "env " + env + " ") + BINN_EXE + " " + args + " 2>" + err_file.string();
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -251,6 +252,21 @@ TEST(Cli, UnknownFlagIsAUsageError) {
   const Result r = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40 --speed 3");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--speed"), std::string::npos) << r.out;
+}
+
+// The kernels' instruction-set level (docs/portability.md): --version names it, BINN_ISA
+// lowers it, and a name it does not know is a usage error before anything runs.
+TEST(Cli, VersionNamesTheKernelLevelAndBinnIsaChoosesIt) {
+  const Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("binn 0.1.0"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("kernels: x86-64"), std::string::npos) << v.out;
+  const Result base = run("--version", "BINN_ISA=x86-64");
+  EXPECT_NE(base.out.find("kernels: x86-64 (this CPU runs up to"), std::string::npos) << base.out;
+  const Result bad = run("plan " + kData + "/arena.map --start 1,3 --goal 40,40", "BINN_ISA=avx1024");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("BINN_ISA=avx1024: expected x86-64, x86-64-v3 or x86-64-v4"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.std_out, "");
 }
 
 TEST(Cli, BlockedStartIsAClearError) {

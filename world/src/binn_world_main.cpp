@@ -523,7 +523,7 @@ int main(int argc, char** argv) {
   double late = 0.0, real_time = 0.0;
   app.add_option("scenario", scenario, "scenario file (YAML)")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  app.add_option("--profile", profile, "Fast DDS XML profile file (default: deploy/dds/binn-local.xml)");
+  app.add_option("--profile", profile, binn::dds::kProfileOptionHelp);
   app.add_option("--out", out,
                  "run folder: scenario.yaml (a copy) and summary.json (trajectories, collisions, the checks of the "
                  "scenario's success criteria and expectations, events)");

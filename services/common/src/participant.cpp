@@ -19,9 +19,21 @@
 
 namespace binn::dds {
 
+std::filesystem::path executable_dir() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw DdsError(std::string("cannot find this executable's folder (/proc/self/exe): ") + ec.message());
+  return self.parent_path();
+}
+
 std::string default_profile_file() {
   if (const char* env = std::getenv("BINN_DDS_PROFILE"); env && *env) return env;
-  return BINN_DEFAULT_DDS_PROFILE;
+  const std::filesystem::path candidates[] = {executable_dir().parent_path() / "share/binn/dds/binn-local.xml",
+                                              "/etc/binn/dds/binn-local.xml"};
+  for (const auto& c : candidates)
+    if (std::filesystem::exists(c)) return c.lexically_normal().string();
+  throw DdsError("no DDS profile file: BINN_DDS_PROFILE is not set and neither " + candidates[0].lexically_normal().string() +
+                 " nor " + candidates[1].string() + " exists (name one with --profile FILE or BINN_DDS_PROFILE)");
 }
 
 namespace {

@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "binn/dds/error.hpp"
 #include "binn/lattice/error.hpp"
+#include "binn/lattice/isa.hpp"
 #include "binn/world/scenario.hpp"
 
 namespace binn::world {
@@ -33,6 +35,14 @@ inline std::atomic<int>& stop_signal() {
 /// Parses `app`, installs the stop handlers, loads `scenario` and returns run(scenario).
 template <class Run>
 int service_main(CLI::App& app, int argc, char** argv, const std::string& scenario, Run&& run) {
+  const std::string program = std::filesystem::path(argv[0]).filename().string();
+  app.set_version_flag("--version", [program] { return lattice::version_report(program); });
+  try {
+    lattice::isa_in_use();  // a bad BINN_ISA is refused before anything starts
+  } catch (const lattice::ParameterError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

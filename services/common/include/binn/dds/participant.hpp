@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -36,9 +37,22 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 using Duration = eprosima::fastrtps::Duration_t;
 inline const ReturnCode RETCODE_OK_ = ReturnCode::RETCODE_OK;
 
-/// The default profile file: $BINN_DDS_PROFILE if set, else deploy/dds/binn-local.xml
-/// (confined to this host: shared memory and UDP on 127.0.0.1).
+/// The folder of this process's executable (/proc/self/exe): installed binaries find their
+/// profiles and each other relative to it, never through a build- or source-tree path.
+std::filesystem::path executable_dir();
+
+/// The default profile file, the first of: $BINN_DDS_PROFILE; share/binn/dds/binn-local.xml
+/// beside the executable's folder (EXE_DIR/../share/binn/dds: an installed prefix, or the
+/// build tree, which has the same layout); /etc/binn/dds/binn-local.xml. binn-local.xml keeps
+/// every packet on this host (shared memory and UDP on 127.0.0.1). @throws DdsError naming
+/// the places looked at, when none exists.
 std::string default_profile_file();
+
+/// --profile's help text, the same for every executable.
+inline constexpr const char* kProfileOptionHelp =
+    "Fast DDS XML profile file (default: $BINN_DDS_PROFILE, else ../share/binn/dds/binn-local.xml beside this "
+    "executable's folder, else /etc/binn/dds/binn-local.xml); its participant profile is binn.local, or the "
+    "file's only (or is_default_profile) one";
 
 /// The name this process's participants announce (DDS discovery: `binn echo --list --live`,
 /// Fast DDS Monitor), e.g. "binn-robot r1"; empty (the default): none.

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "binn/lattice/isa.hpp"
 #include "binn/lattice/neighbourhood.hpp"
 #include "binn/lattice/shape.hpp"
 #include "binn/lattice/model.hpp"
@@ -66,6 +67,8 @@ class Network {
   enum class ThreadPolicy { Adaptive, Fixed };
   void set_threads(int n, ThreadPolicy policy = ThreadPolicy::Adaptive);
   int threads() const { return threads_; }
+  /// The instruction-set level of this network's kernels (isa_in_use() when it was made).
+  Isa isa() const { return isa_; }
   /// The adaptive policy's record (steps run with one thread, with all).
   const ThreadChooser& thread_chooser() const { return chooser_; }
 
@@ -99,17 +102,26 @@ class Network {
 
  private:
   void rebuild_irregular();
+  // The step kernels, one instantiation per instruction-set level Level (kernel_x86_64::Tag,
+  // kernel_v3::Tag, kernel_v4::Tag; src/network_kernels.inc, docs/portability.md).
+  template <class Level>
   std::size_t step_models(bool steady, bool count, T h, T tol);
+  template <class Level>
   T masked_max(std::uint32_t e) const;
+  template <class Level>
   T masked_neg(std::uint32_t e) const;
   void init_neg();
+  template <class Level>
   std::size_t step_box(bool steady, bool count, T h, T tol);
+  template <class Level>
   std::size_t step_box_share(bool steady, bool count, T h, T tol, int t, int nt);
+  template <class Level>
   T masked_lateral(std::uint32_t e) const;
+  void prepare_scratch();  // the kernels' per-thread buffers, sized before a step
   std::uint32_t box_illegal(const Cell& c) const;
   std::uint32_t box_ghost(const Cell& c) const;
   void update_box_masks();
-  template <class Lateral>
+  template <class Level, class Lateral>
   std::size_t update(bool steady, bool count, std::int64_t base, std::int64_t n, Lateral&& lateral, T h, T tol);
   template <class V>
   void refresh_ghosts(std::vector<V>& buf) const;
@@ -154,6 +166,7 @@ class Network {
   std::vector<std::uint32_t> irr_begin_;
   std::vector<std::uint32_t> irr_k_;  // flat indices into off_/w_
   std::vector<std::uint32_t> row_irr_;  // first irregular entry of each row
+  Isa isa_{Isa::X86_64};  // the kernels' level, isa_in_use() when made
   int threads_{1};
   int active_threads_{1};  // this step's threads: threads_, or 1 when the chooser says so
   bool adaptive_{true};
@@ -161,7 +174,7 @@ class Network {
   struct Scratch {
     std::vector<T> v, l, acc, p;
   };
-  std::vector<Scratch> scratch_;  // per-thread planes of step_box
+  std::vector<Scratch> scratch_;  // per thread: step_box's planes and chunk, step_models' rows
   // Box neighbourhood (all 3^F − 1 offsets, |d_a| <= 1): the separable kernel applies.
   bool box_{false};
   // 3-D box kernel: ξ updated in place, [ξ]^+ taken where the stencils read it (no pos_

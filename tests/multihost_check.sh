@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# binn across real separate "hosts" (issue 16, deploy/README.md "Across hosts"): three network
+# namespaces joined by veth pairs to a bridge in a fourth, addresses only inside them, each
+# host with its own /dev/shm (so no shared-memory shortcut). The world runs on host 1, both
+# robots of swap.yaml on host 2, `binn echo binn/world/summary` on host 3.
+#   multicast: every process with the shipped binn-multihost.xml (multicast discovery)
+#   server:    a real `fastdds discovery` server on host 1, every process with a copy of
+#              binn-discovery-server.xml pointing at it and whitelisting its host's address
+#   netem:     multicast again with 100 ms delay and 10 % loss on every host's link, where the
+#              kernel has netem (else skipped, exit 77)
+# Usage: multihost_check.sh BIN_DIR SCENARIO MODE TEST_NUMBER   (domain: $BINN_TEST_DOMAIN_BASE + N)
+set -euo pipefail
+bin=$(cd "$1" && pwd) scenario=$2 mode=$3
+domain=$(( ${BINN_TEST_DOMAIN_BASE:-0} + $4 ))
+share=$bin/../share/binn/dds
+fail() { echo "FAIL: $*"; exit 1; }
+skip() { echo "skipped: $*"; exit 77; }
+[[ $(id -u) == 0 ]] || skip "needs root for network namespaces"
+command -v ip >/dev/null || skip "ip (iproute2) not found"
+tag=bn$$ work=$(mktemp -d /tmp/binn-multihost.XXXXXX)
+sw=$tag-sw hosts=("$tag-h1" "$tag-h2" "$tag-h3")
+net=10.$((200 + RANDOM % 50)).$((RANDOM % 250))  # exists only inside the namespaces
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  for n in "${hosts[@]}" "$sw"; do ip netns del "$n" 2>/dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+ip netns add "$sw" 2>/dev/null || skip "network namespaces not permitted here"
+ip -n "$sw" link add name br0 type bridge || skip "no bridge device in this kernel"
+ip -n "$sw" link set br0 type bridge mcast_snooping 0 2>/dev/null || true  # multicast to every port
+ip -n "$sw" link set br0 up
+for i in 1 2 3; do
+  h=${hosts[i - 1]}
+  ip netns add "$h"
+  ip link add name "$tag-v$i" netns "$h" type veth peer name "$tag-p$i" netns "$sw" || skip "no veth pairs in this kernel"
+  ip -n "$sw" link set "$tag-p$i" master br0 up
+  ip -n "$h" link set lo up
+  ip -n "$h" addr add "$net.$i/24" dev "$tag-v$i"
+  ip -n "$h" link set "$tag-v$i" up
+  ip -n "$h" route add 224.0.0.0/4 dev "$tag-v$i"
+  if [[ $mode == netem ]]; then
+    tc -n "$h" qdisc add dev "$tag-v$i" root netem delay 100ms loss 10% 2>/dev/null ||
+      skip "this kernel has no netem (tc qdisc netem: unknown qdisc kind); the lossy multi-host run was not tried"
+  fi
+done
+# The profile file each host uses.
+profile() {  # host number
+  case $mode in
+    multicast|netem) echo "$share/binn-multihost.xml" ;;
+    server)  # the server's address in its RemoteServer entry, the host's own everywhere else
+      awk -v s="$net.1" -v h="$net.$1" '/<RemoteServer/{r=1} {gsub("127\\.0\\.0\\.1", r ? s : h); print} /<\/RemoteServer>/{r=0}' \
+        "$share/binn-discovery-server.xml" >"$work/ds-$1.xml"
+      echo "$work/ds-$1.xml" ;;
+    *) fail "mode '$mode': expected multicast, server or netem" ;;
+  esac
+}
+# Runs a command on host N with its own /dev/shm (`ip netns exec` gives it a mount namespace).
+on_host() {  # N command...
+  local n=$1; shift
+  ip netns exec "${hosts[n - 1]}" sh -c 'mount -t tmpfs binn-shm /dev/shm && exec "$@"' _ "$@"
+}
+p1=$(profile 1) p2=$(profile 2) p3=$(profile 3)
+if [[ $mode == server ]]; then
+  on_host 1 fastdds discovery -i 0 -l "$net.1" -p 11811 >"$work/server.log" 2>&1 &
+  pids+=($!)
+fi
+on_host 3 "$bin/binn" echo binn/world/summary --domain "$domain" --profile "$p3" --count 1 --timeout 240 >"$work/echo.json" 2>"$work/echo.log" &
+echo_pid=$!
+pids+=($echo_pid)
+on_host 2 sh -c '"$1" "$2" --id r1 --domain "$3" --profile "$4" & "$1" "$2" --id r2 --domain "$3" --profile "$4" & wait' _ \
+  "$bin/binn-robot" "$scenario" "$domain" "$p2" >"$work/robots.log" 2>&1 &
+pids+=($!)
+rc=0
+on_host 1 timeout 240 "$bin/binn-world" "$scenario" --domain "$domain" --profile "$p1" --out "$work/run" >"$work/world.log" 2>&1 || rc=$?
+show() { for f in world robots echo server; do [[ -s $work/$f.log ]] && { echo "--- $f.log"; tail -20 "$work/$f.log"; }; done; }
+[[ $rc == 0 ]] || { show; fail "binn-world on host 1 exited $rc ($mode)"; }
+grep -q '"success": true' "$work/run/summary.json" || { show; fail "the run's summary is not a success"; }
+wait "$echo_pid" || { show; fail "binn echo on host 3 exited $?"; }
+grep -q '"success":true' "$work/echo.json" || { show; cat "$work/echo.json"; fail "host 3 did not see the successful summary"; }
+echo "$mode: world on $net.1, robots r1 r2 on $net.2, binn echo on $net.3: success, and host 3 printed the summary"
