@@ -17,6 +17,8 @@ packages=(
   libcpp-httplib-dev chromium
   # tests and benchmarks (qemu-user: the portable build on emulated older CPUs; binutils: objdump)
   libgtest-dev libgmock-dev libbenchmark-dev qemu-user binutils
+  # the multi-host tests' network namespaces, veth pairs, bridge and netem (ip, tc)
+  iproute2
   # the Debian package (cpack -G DEB: dpkg-shlibdeps finds its Depends; file tells it the ELF files)
   dpkg-dev file
 )

@@ -68,6 +68,19 @@ set_tests_properties(install.debian_package PROPERTIES LABELS install TIMEOUT 30
 add_test(NAME install.engine_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_only_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.engine_only PROPERTIES LABELS install TIMEOUT 600)
 
+# Across hosts (issue 16): three network namespaces joined by veth pairs to a bridge, the world
+# on one, the robots on another, binn echo on a third (tests/multihost_check.sh): multicast
+# discovery (test domain number 3), a discovery server (4), multicast with netem delay and loss
+# where the kernel has netem (5; skipped without). Root only (skipped otherwise).
+foreach(mode_number multicast:3 server:4 netem:5)
+  string(REPLACE ":" ";" mn ${mode_number})
+  list(GET mn 0 mode)
+  list(GET mn 1 number)
+  add_test(NAME multihost.${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_check.sh $<TARGET_FILE_DIR:binn> ${PROJECT_SOURCE_DIR}/world/scenarios/swap.yaml ${mode} ${number})
+  set_tests_properties(multihost.${mode} PROPERTIES LABELS "dds;multihost" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+
 # Reach: every row of every shipped MovingAI scenario file is reached with the defaults.
 file(GLOB BINN_SCEN_FILES CONFIGURE_DEPENDS ${BINN_DATA_DIR}/*.scen)
 foreach(scen ${BINN_SCEN_FILES})

@@ -22,10 +22,12 @@ sw=$tag-sw hosts=("$tag-h1" "$tag-h2" "$tag-h3")
 net=10.$((200 + RANDOM % 50)).$((RANDOM % 250))  # exists only inside the namespaces
 pids=()
 cleanup() {
+  # Every process of every namespace (`fastdds discovery` is a wrapper: its server is a child).
+  for n in "${hosts[@]}"; do ip netns pids "$n" 2>/dev/null | xargs -r kill 2>/dev/null || true; done
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   for n in "${hosts[@]}" "$sw"; do ip netns del "$n" 2>/dev/null || true; done
-  rm -rf "$work"
+  if [[ -n ${BINN_KEEP:-} ]]; then echo "kept: $work"; else rm -rf "$work"; fi
 }
 trap cleanup EXIT
 ip netns add "$sw" 2>/dev/null || skip "network namespaces not permitted here"
@@ -51,8 +53,15 @@ profile() {  # host number
   case $mode in
     multicast|netem) echo "$share/binn-multihost.xml" ;;
     server)  # the server's address in its RemoteServer entry, the host's own everywhere else
-      awk -v s="$net.1" -v h="$net.$1" '/<RemoteServer/{r=1} {gsub("127\\.0\\.0\\.1", r ? s : h); print} /<\/RemoteServer>/{r=0}' \
-        "$share/binn-discovery-server.xml" >"$work/ds-$1.xml"
+      # as deploy/README.md says: the server's address, the host's own added to the whitelist
+      # (127.0.0.1 kept) and in the unicast locators
+      awk -v s="$net.1" -v h="$net.$1" '
+        /<interfaceWhiteList>/ {w = 1}
+        /<RemoteServer/ {r = 1}
+        { if (w) { print; if ($0 ~ /<address>127\.0\.0\.1<\/address>/) { l = $0; sub(/127\.0\.0\.1/, h, l); print l } }
+          else { gsub(/127\.0\.0\.1/, r ? s : h); print } }
+        /<\/interfaceWhiteList>/ {w = 0}
+        /<\/RemoteServer>/ {r = 0}' "$share/binn-discovery-server.xml" >"$work/ds-$1.xml"
       echo "$work/ds-$1.xml" ;;
     *) fail "mode '$mode': expected multicast, server or netem" ;;
   esac

@@ -4,7 +4,8 @@
        BINN_DDS_PROFILE=deploy/dds/binn-discovery-server.xml binn-robot ...   (its one participant
        profile, binn.discovery_client, is taken)
      As shipped, the server and its clients are on this host (127.0.0.1); for a fleet, change
-     the server address below and the interface whitelist to the fleet network (deploy/README.md). -->
+     the server address below, add this host's fleet address to the interface whitelist (keep
+     127.0.0.1) and set it in the unicast locators (deploy/README.md). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -12,6 +13,9 @@
         <transport_id>binn_ds_udp</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList>
+          <!-- Keep 127.0.0.1 and add the fleet interface's address: Fast DDS reaches the
+               participants on its own host (the server, another robot) over loopback, and with
+               only the fleet address here they never match (tests/multihost_check.sh). -->
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
