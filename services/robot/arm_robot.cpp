@@ -66,7 +66,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   const auto& me = sc.robot(id);
   const lat::ArmSpec spec = binn::world::arm_spec(me);
   RobotTopics io(domain, profile, {}, std::chrono::milliseconds(50), binn::dds::lease_for(sc.robots.size()));
-  const auto map = io.wait_for_map(stop);
+  const auto map = io.wait_for_map(stop, id);
   if (!map) return 0;
   const std::vector<lat::Obstacle> statics = static_obstacles(*map, id);
   const lat::Shape js = lat::arm_lattice(me.joint_cells);

@@ -1,6 +1,6 @@
 #pragma once
 /// binn-robot's service for an arm robot (kind: arm): joint-lattice planning and NN + PD
-/// tracking over DDS (docs/arm.md).
+/// tracking over DDS (docs/control.md, "The arm in the world").
 
 #include <string>
 

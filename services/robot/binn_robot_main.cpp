@@ -75,7 +75,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   auto reads_pose_of = [&](const std::string& rid) {
     return pose_ids.empty() || std::find(pose_ids.begin(), pose_ids.end(), rid) != pose_ids.end();
   };
-  const auto map = io.wait_for_map(g_stop);
+  const auto map = io.wait_for_map(g_stop, id);
   if (!map) return 0;
   const m::WorldMap& wm = *map;
   const double res = me.cell_size(wm.resolution());  // its own lattice resolution, or the world's
@@ -561,6 +561,11 @@ int main(int argc, char** argv) {
   int domain = 0;
   app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();
   app.add_option("--id", id, "robot id in the scenario")->required();
+  std::string run_id;
+  app.add_option("--run-id", run_id,
+                 "take only the world of this run (binn/world/map's run id, 1 to 16 hex digits; binn launch gives one); "
+                 "default: the first world whose map arrives")
+      ->check(binn::world::check_run_id);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", profile, binn::dds::kProfileOptionHelp);
   int landscape_every = 10;
@@ -584,6 +589,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    if (!run_id.empty()) binn::robot::expect_run(std::stoull(run_id, nullptr, 16));
     if (const auto tc = binn::lattice::cap_threads(threads); !tc.warning.empty()) {
       spdlog::warn("{}", tc.warning);
       threads = tc.threads;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 #include <variant>
 
 #include "binn/dds/convert.hpp"
@@ -32,17 +33,60 @@ std::chrono::milliseconds intent_heartbeat_for(std::size_t team) {
   return std::chrono::milliseconds(std::clamp<long>(15 * static_cast<long>(team), 50, 1000));
 }
 
-std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<bool>& stop) {
+namespace {
+std::optional<std::uint64_t> g_run;  // binn-robot --run-id
+}  // namespace
+
+void expect_run(std::uint64_t run_id) { g_run = run_id; }
+
+std::optional<binn::msg::WorldMap> RobotTopics::wait_for_map(const std::atomic<bool>& stop, const std::string& id) {
+  std::set<binn::dds::WriterKey> other_runs;  // each logged once
   while (!stop) {
     map.wait(200ms);
-    const auto got = map.take();
-    if (!got.empty()) return got.back();
+    for (const auto& [m, w] : map.take_with_writer()) {
+      if (g_run && m.run_id() != *g_run) {  // another run's world on this domain (issue 16)
+        if (other_runs.insert(w).second)
+          spdlog::warn("robot {}: ignoring the map of run {:016x} from writer {}: this robot belongs to run {:016x}", id,
+                       m.run_id(), binn::dds::to_string(w), *g_run);
+        continue;
+      }
+      bind_world(binn::dds::participant_of(w));
+      return m;
+    }
   }
   return std::nullopt;
 }
 
+// The world topics are taken only from the participant whose map came (issue 16): a
+// stranger's clock, summary, obstacles or targets, or a second world's, change nothing.
+void RobotTopics::bind_world(const binn::dds::ParticipantKey& world) {
+  world_ = world;
+  map.accept_only(world);
+  targets.accept_only(world);
+  obstacles.accept_only(world);
+  clock.accept_only(world);
+  poses.accept_only(world);
+  summary.accept_only(world);
+}
+
+void RobotTopics::log_strangers(const std::string& id) {
+  if (!world_) return;
+  auto note = [&](auto& reader) {
+    for (const auto& w : reader.take_rejected())
+      spdlog::warn("robot {}: ignoring {} from writer {}: not this run's world (participant {})", id, reader.spec().name,
+                   binn::dds::to_string(w), binn::dds::to_string(*world_));
+  };
+  note(map);
+  note(targets);
+  note(obstacles);
+  note(clock);
+  note(poses);
+  note(summary);
+}
+
 bool RobotTopics::wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop,
                                 const std::string& id, std::uint64_t tick, std::chrono::milliseconds patience) {
+  log_strangers(id);
   // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
   const auto deadline = std::chrono::steady_clock::now() + patience;
   bool done = complete();

@@ -38,17 +38,27 @@ struct RobotTopics {
   binn::dds::Writer<binn::msg::Intent> intent;
 
   /// The map (transient-local: there even if the world started first); nullopt if a stop
-  /// was requested first.
-  std::optional<binn::msg::WorldMap> wait_for_map(const std::atomic<bool>& stop);
+  /// was requested first. Binds the world topics to the map's participant (bind_world).
+  /// With expect_run(), only the map of that run is taken (others logged once per writer, for `id`).
+  std::optional<binn::msg::WorldMap> wait_for_map(const std::atomic<bool>& stop, const std::string& id);
   /// Lockstep: polls `complete` (which takes what has arrived and says whether every input of
   /// the tick is in), woken by each pose, for up to `patience`; logs one line for robot `id` if
   /// the tick stayed incomplete. @returns whether it completed.
   bool wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop, const std::string& id,
                      std::uint64_t tick, std::chrono::milliseconds patience = std::chrono::milliseconds(2000));
+  /// From now on the world topics (map, targets, obstacles, clock, poses, summary) are taken
+  /// from participant `world` only.
+  void bind_world(const binn::dds::ParticipantKey& world);
+  /// One warning per writer whose world-topic samples were ignored (called each tick).
+  void log_strangers(const std::string& id);
+  std::optional<binn::dds::ParticipantKey> world_;
   /// Peers' footprints from their states (not robot `id`'s own); a malformed one is dropped
   /// with one log line.
   void take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints);
 };
+
+/// binn-robot --run-id: the robot takes only the world whose map carries this run id.
+void expect_run(std::uint64_t run_id);
 
 /// The intent writer's heartbeat period for a team of `team` coordinating robots: 15 ms per
 /// robot, in [50 ms, 1 s]. Every intent waits for its acks until a heartbeat asks for them, and

@@ -77,6 +77,13 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   return pid;
 }
 
+// A run id for the world and its robots: 64 random bits, 16 hex digits.
+std::string random_run_id() {
+  char s[17];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(dds::random_run_id()));
+  return s;
+}
+
 // Stops the processes still running (SIGTERM, then SIGKILL after 5 s). Returns whether one of
 // them ended by a signal, leaving shared-memory segments behind; `statuses` (if given) gets each
 // one's wait status, in order (0 for one that had ended before).
@@ -185,6 +192,11 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
   if (a.real_time > 0) w.insert(w.end(), {"--real-time", std::to_string(a.real_time)});
   if (a.record) w.insert(w.end(), {"--observers", "1"});  // the recorder gets every tick from tick 0
+  // One run per domain (issue 16): the world looks for another world before its run and
+  // refuses (exit 2) if one is there; the robots take only this run's world (its map carries
+  // the run id), so a second run's robots never act in the first run.
+  const std::string run_id = random_run_id();
+  w.insert(w.end(), {"--exclusive-wait", std::to_string(a.exclusive_wait), "--run-id", run_id});
   std::printf("binn launch: %s: world + %zu robot(s) on domain %d%s%s\n", sc.name.c_str(), sc.robots.size(), a.domain,
               a.out.empty() ? "" : ", run folder ", a.out.c_str());
   std::fflush(stdout);
@@ -241,7 +253,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   LaunchResult result;
   std::vector<std::vector<std::string>> robot_argv;  // per robot: its command line (a respawn runs it again)
   for (const auto& r : sc.robots) {
-    std::vector<std::string> argv{robot_exe, a.scenario, "--id", r.id};
+    std::vector<std::string> argv{robot_exe, a.scenario, "--id", r.id, "--run-id", run_id};
     argv.insert(argv.end(), common.begin(), common.end());
     if (a.robot_threads != 1) argv.insert(argv.end(), {"--threads", std::to_string(a.robot_threads)});
     if (!a.out.empty() && a.snapshot_every > 0)
@@ -404,6 +416,11 @@ void add_launch_command(CLI::App& app, int* exit_code) {
       "2 bad input, 3 a DDS or system failure (the message says which), 130 interrupted.");
   cmd->add_option("scenario", args->scenario, "scenario file (YAML), e.g. world/scenarios/swap.yaml")->required();
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  cmd->add_option("--exclusive-wait", args->exclusive_wait,
+                  "binn-world --exclusive-wait: seconds the world looks for another world on the domain before its run (one "
+                  "still there a lease later: it refuses, exit 2, and the launch stops); 0: do not look")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
   cmd->add_option("--out", args->out,
                   "run folder: scenario.yaml, summary.json (trajectories, collisions, why the run ended), trajectories.svg/.png, "

@@ -22,6 +22,7 @@ struct LaunchOptions {
   int view_port{-1};        ///< >= 0: start `binn view` on this port (0: any free one) before the run, print its URL
   double view_linger{30};   ///< seconds the view stays after the run's end (Ctrl-C ends it sooner)
   bool record{false};       ///< record every topic into the run folder's recording.jsonl (binn view --record)
+  double exclusive_wait{1.0};  ///< binn-world --exclusive-wait: seconds it looks for another world before the run; 0: none
 };
 
 /// A run folder that cannot be used (a file, not creatable, not writable, not empty without

@@ -1,5 +1,7 @@
 #include "msg_json.hpp"
 
+#include <cstdio>
+
 namespace binn::tools {
 
 using nlohmann::json;
@@ -32,7 +34,9 @@ const char* status(m::RobotStatus s) {
 json j(const m::WorldMap& x) {
   json obs = json::array();
   for (const auto& s : x.static_obstacles()) obs.push_back(j(s));
-  return {{"scenario", x.scenario()}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
+  char run[17];
+  std::snprintf(run, sizeof run, "%016llx", static_cast<unsigned long long>(x.run_id()));
+  return {{"scenario", x.scenario()}, {"run_id", std::string(run)}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
           {"static_obstacles", obs}};
 }
 json j(const m::Obstacle& x) {

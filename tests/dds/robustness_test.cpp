@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 30, 31, 33, 36, 40-43, 47; test_domain.hpp):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 6, 7, 30, 31, 33, 36, 40-43, 47; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 #include "processes.hpp"
 
@@ -31,6 +32,12 @@ int ticks_pass(int domain, int n) {
   const std::string cmd = std::string(BINN_EXE) + " echo binn/clock --domain " + std::to_string(domain) +
                           " --count " + std::to_string(n) + " --timeout 60 > /dev/null 2>&1";
   return std::system(cmd.c_str());
+}
+
+// Runs a process to its end (at most 120 s), its output in `log`; its exit status.
+int run_command(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t p = spawn_logged(args, log);
+  return p > 0 ? wait_exit(p, std::chrono::seconds(120)) : -1;
 }
 
 TEST(Robustness, KilledRobotIsLostWithinTwoLeasesPeersAvoidItAndItRejoins) {
@@ -288,21 +295,20 @@ TEST(Robustness, RobotsEndWhenTheirWorldDies) {
   std::system("fastdds shm clean > /dev/null 2>&1");
 }
 
-// Bad samples from a rogue participant during a run (domain 90): a command for an unknown
-// robot, a state of an unknown robot (with no footprint), a moving obstacle with a malformed
-// shape. Each is dropped with one log line naming it; nothing crashes and the run succeeds.
-TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
+// A stranger on the run's domain (test number 30; issue 16): it writes bad samples (a command
+// for an unknown robot, a state of an unknown robot with no footprint) and tries to steer
+// the run: commands for r1, a hello as r1, a wall across the room, a successful summary,
+// a clock tick. The world takes r1's commands and hellos only from r1's participant; the robots
+// take the world topics only from the world's. Each ignored writer is logged once; nothing
+// crashes, nothing changes: the run succeeds without a collision.
+TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
   namespace m = binn::msg;
   const int domain = test_domain(30);
   const std::string d = std::to_string(domain);
   const fs::path out = fresh_dir("binn-rogue");
-  std::string text = slurp(fs::path(BINN_SCENARIOS) / "swap.yaml");
-  for (auto sp = text.find("speed: 1.0"); sp != std::string::npos; sp = text.find("speed: 1.0"))
-    text.replace(sp, 10, "speed: 0.25");
-  text.replace(text.find("max: 40"), 7, "max: 60");
-  const std::string scenario = (out / "slow-swap.yaml").string();
-  std::ofstream(scenario) << text;
-  const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--out", (out / "run").string()},
+  const std::string scenario = slow_swap(out, "slow-swap.yaml", 60);
+  // Paced on the wall clock (about 9 s), so that every stranger's sample lands mid-run.
+  const pid_t launch = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--real-time", "2", "--out", (out / "run").string()},
                                     out / "launch.log");
   ASSERT_GT(launch, 0);
   {
@@ -311,23 +317,51 @@ TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
     binn::dds::Writer<m::Command> cmd(p, "binn/robot/command");
     binn::dds::Writer<m::RobotState> state(p, "binn/robot/state");
     binn::dds::Writer<m::Obstacle> obstacle(p, "binn/world/obstacles");
+    binn::dds::Writer<m::RunSummary> summary(p, "binn/world/summary");
     ASSERT_TRUE(clock.wait(std::chrono::seconds(60))) << "the run did not start\n" << slurp(out / "launch.log");
+    // (A clock writer from the start would have kept the run from starting: another world.)
+    binn::dds::Writer<m::ClockTick> fake_clock(p, "binn/clock");
     ASSERT_TRUE(cmd.wait_for_readers(1, std::chrono::seconds(10)));
     ASSERT_TRUE(obstacle.wait_for_readers(2, std::chrono::seconds(10)));
+    ASSERT_TRUE(summary.wait_for_readers(2, std::chrono::seconds(10)));
+    ASSERT_TRUE(fake_clock.wait_for_readers(2, std::chrono::seconds(10)));
     m::Command ghost;
     ghost.robot_id("ghost");
     cmd.write(ghost);
     m::RobotState intruder;
     intruder.robot_id("intruder");
     state.write(intruder);
-    m::Obstacle rogue;
-    rogue.id("rogue");
-    rogue.shape().kind(m::SHAPE_POLYGON);  // no vertices: not a shape
-    rogue.present(true);
-    for (int i = 0; i < 3; ++i) obstacle.write(rogue);
-    cmd.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
-    obstacle.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
-    state.get()->wait_for_acknowledgments(binn::dds::Duration(5.0));
+    // Steering: r1 commanded towards r2's start, and hellos as r1, for 1.5 s. (Commands and
+    // states are keep-last-1 per robot: r1's own next sample replaces one sent once.)
+    m::RobotState hello;
+    hello.robot_id("r1");
+    hello.footprint(binn::dds::to_wire(binn::lattice::rectangle(-0.1, -0.1, 0.1, 0.1)));
+    std::uint64_t latest = 0;
+    for (int i = 0; i < 750; ++i) {
+      for (const auto& t : clock.take()) latest = t.tick();
+      m::Command steer;
+      steer.robot_id("r1");
+      steer.tick(latest + 1);
+      steer.next().x(1.5);
+      steer.next().y(2.0);
+      cmd.write(steer);
+      if (i % 5 == 0) state.write(hello);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    m::Obstacle wall;  // across the whole room: heeded, neither robot could pass
+    wall.id("stranger-wall");
+    wall.shape(binn::dds::to_wire(binn::lattice::rectangle(2.8, -1.0, 3.2, 5.0)));
+    wall.present(true);
+    obstacle.write(wall);
+    m::RunSummary fake;
+    fake.scenario("swap");
+    fake.success(true);
+    summary.write(fake);
+    m::ClockTick tick;
+    tick.tick(latest + 1000);
+    fake_clock.write(tick);
+    for (auto* w : {cmd.get(), state.get(), obstacle.get(), summary.get(), fake_clock.get()})
+      w->wait_for_acknowledgments(binn::dds::Duration(5.0));
   }
   EXPECT_EQ(wait_exit(launch, std::chrono::seconds(120)), 0) << slurp(out / "launch.log");
   const std::string log = slurp(out / "launch.log");
@@ -341,12 +375,52 @@ TEST(Robustness, BadSamplesAreDroppedWithOneLineAndTheRunGoesOn) {
   // keep-last-1 per robot, so the robot's own next command replaces it before the world reads
   // it. Wire samples with NaN/inf are rejected by the conversions: DdsConvert.*.)
   EXPECT_EQ(count("dropped a state of unknown robot 'intruder'"), 1u) << log;
-  EXPECT_EQ(count("robot r1: dropped a malformed shape of obstacle 'rogue'"), 1u) << "once, not per tick\n" << log;
-  EXPECT_EQ(count("robot r2: dropped a malformed shape of obstacle 'rogue'"), 1u) << log;
   EXPECT_EQ(count("robot r1: dropped a malformed footprint of intruder"), 1u) << log;
+  EXPECT_EQ(count("world: rejected commands for robot r1 from writer "), 1u) << "once per writer, not per sample\n" << log;
+  EXPECT_EQ(count("world: ignored a hello as robot r1 from writer "), 1u) << log;
+  EXPECT_EQ(count("world: another binn/clock writer "), 1u) << log;
+  for (const std::string r : {"r1", "r2"})
+    for (const std::string t : {"binn/world/obstacles", "binn/world/summary", "binn/clock"})
+      EXPECT_EQ(count("robot " + r + ": ignoring " + t + " from writer "), 1u) << r << ", " << t << "\n" << log;
+  const auto j = read_json(out / "run" / "summary.json");
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  EXPECT_EQ(j.at("lost").size(), 0u) << "r1 kept its participant";
 }
 
-}  // namespace
+// Two runs on one domain (test numbers 6 and 7; issue 16). A world waits on domain 6 for its
+// robots (its binn/clock writer is there); a second `binn launch` there fails with exit 2:
+// its world refuses to start, naming the domain, and its robots, which take only their own
+// run's world (the run id in the map), ignore the first world's map. A second binn-world
+// started by hand refuses too. Then
+// the first world's robots start: its run equals the same scenario run alone on domain 7
+// (lockstep: the same catches, to the tick).
+TEST(Robustness, ASecondRunOnTheDomainRefusesAndTheFirstIsUnchanged) {
+  const fs::path out = fresh_dir("binn-two-runs");
+  const std::string scenario = slow_swap(out, "slow-swap.yaml", 60);
+  const std::string alone = domain_arg(7), d = domain_arg(6);
+  ASSERT_EQ(run_command({BINN_EXE, "launch", scenario, "--domain", alone, "--out", (out / "alone").string()}, out / "alone.log"), 0)
+      << slurp(out / "alone.log");
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--out", (out / "first").string()}, out / "first.log");
+  ASSERT_GT(world, 0);
+  ASSERT_GE(wait_for_log(out / "first.log", "waiting for 2 robot(s)", std::chrono::seconds(30)), 0.0) << slurp(out / "first.log");
+  EXPECT_EQ(run_command({BINN_EXE, "launch", scenario, "--domain", d, "--out", (out / "second").string()}, out / "second.log"), 2);
+  const std::string second = slurp(out / "second.log");
+  EXPECT_NE(second.find("another binn-world is running on domain " + d + " (its binn/clock writer "), std::string::npos) << second;
+  EXPECT_NE(second.find("ignoring the map of run "), std::string::npos) << "its robots saw the first run's map\n" << second;
+  EXPECT_EQ(second.find("waiting for ticks"), std::string::npos) << "and took no world: they never planned\n" << second;
+  EXPECT_EQ(run_command({BINN_WORLD_EXE, scenario, "--domain", d}, out / "world2.log"), 2);
+  EXPECT_NE(slurp(out / "world2.log").find("another binn-world is running on domain " + d), std::string::npos) << slurp(out / "world2.log");
+  const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
+  const pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
+  EXPECT_EQ(wait_exit(world, std::chrono::seconds(120)), 0) << slurp(out / "first.log");
+  EXPECT_EQ(wait_exit(r1, std::chrono::seconds(20)), 0);
+  EXPECT_EQ(wait_exit(r2, std::chrono::seconds(20)), 0);
+  const auto a = read_json(out / "alone" / "summary.json"), b = read_json(out / "first" / "summary.json");
+  EXPECT_TRUE(b.at("success").get<bool>());
+  EXPECT_EQ(b.at("catches"), a.at("catches")) << "the first run was not disturbed";
+  EXPECT_EQ(b.at("ticks"), a.at("ticks"));
+}
 
 // The coordination rule under loss: every robot decides from every teammate's intent of the
 // tick (binn/robot/intent: reliable without positive acks, a lost sample asked for again), so
@@ -376,3 +450,5 @@ TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
   const std::string log = slurp(out / "lossy.log");
   EXPECT_EQ(log.find("no intent from peer"), std::string::npos) << "no intent was given up on";
 }
+
+}  // namespace

@@ -6,6 +6,7 @@
 // (they see its pose); a robot with the same id that says hello again rejoins from there.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <numeric>
@@ -37,7 +38,7 @@ namespace m = binn::msg;
 
 // real_time > 0: real-time mode, simulated time runs at real_time x the wall clock; 0: lockstep.
 int run(const binn::world::Scenario& sc, int domain, const std::string& profile, const std::string& out_dir,
-        double late_timeout, double real_time, double ready_wait, int observers) {
+        double late_timeout, double real_time, double ready_wait, int observers, double exclusive_wait, std::uint64_t run_id) {
   // The run folder holds its own copy of the scenario (binn render draws from it). One that
   // cannot be made (a file, under a file, no permission) is bad input: exit 2, before any DDS.
   if (!out_dir.empty()) {
@@ -86,6 +87,20 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
     spdlog::warn("world: map {}: {} pixel(s) of map_saver's unknown grey (205) read as free, as Nav2 reads them with its "
                  "free_thresh above 0.196; set free_thresh: 0.196 in the map's YAML to keep unexplored space blocked",
                  sc.map->written, sc.map->unknown_grey_read_as_free);
+  // One world per domain (issue 16): a second one would take the first's robots' hellos and
+  // commands, and its robots the first's ticks. Before this world writes anything, it looks
+  // for another participant's binn/clock writer; one still there a lease later (this run's
+  // lease + 1 s: a world killed lately vanishes when its lease runs out) makes it refuse to
+  // start (exit 2).
+  binn::dds::WriterPresence<m::ClockTick> clocks(p, "binn/clock");
+  const binn::dds::ParticipantKey own = p.key();
+  if (const auto other = binn::dds::lingering_writer(clocks, own, exclusive_wait, binn::dds::lease_for(sc.robots.size()) + 1.0)) {
+    spdlog::error("world: another binn-world is running on domain {} (its binn/clock writer {}): refusing to start; give this "
+                  "run its own --domain (a world killed lately counts until its lease runs out)",
+                  domain, binn::dds::to_string(*other));
+    return 2;
+  }
+  std::set<binn::dds::WriterKey> other_worlds_seen;
   binn::dds::Writer<m::WorldMap> map_w(p, "binn/world/map");
   binn::dds::Writer<m::Target> target_w(p, "binn/world/targets");
   binn::dds::Writer<m::Obstacle> obst_w(p, "binn/world/obstacles");
@@ -97,6 +112,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   binn::dds::Reader<m::RobotState> state_r(p, "binn/robot/state", /*watch_liveliness=*/true);
 
   m::WorldMap wm;
+  wm.run_id(run_id);
   wm.scenario(sc.name);
   wm.width(sc.width);
   wm.height(sc.height);
@@ -120,11 +136,13 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   const int n = static_cast<int>(sc.robots.size());
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < sc.robots.size(); ++i) index[sc.robots[i].id] = i;
-  // Which state writer speaks for which robot (the latest hello wins: a restarted robot).
+  // Which state writer speaks for which robot: the first hello's participant's, while it lives; then a
+  // restarted robot's (follow_robots).
   std::vector<std::optional<binn::dds::WriterKey>> writer_of(sc.robots.size());
+  std::set<binn::dds::WriterKey> ignored_hellos, rejected_commands;  // each logged once
   std::vector<bool> alive(sc.robots.size(), true);
   std::vector<int> refused(sc.robots.size(), 0);  // commands that were not one lattice step
-  spdlog::info("world '{}': waiting for {} robot(s) on domain {}", sc.name, n, domain);
+  spdlog::info("world '{}': run {:016x}, waiting for {} robot(s) on domain {}", sc.name, run_id, n, domain);
   binn::world::Simulation sim(sc);
   std::vector<bool> reached(sc.robots.size(), false);
   std::vector<double> reached_at(sc.robots.size(), -1.0);
@@ -156,6 +174,15 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         continue;
       }
       const std::size_t i = it->second;
+      // A robot id belongs to the participant that said hello as it first, as long as that
+      // one lives: another participant's hello (a stranger, a second robot with the same id,
+      // a restart before its predecessor's lease ran out) is ignored until then (issue 16).
+      if (writer_of[i] && alive[i] && binn::dds::participant_of(*writer_of[i]) != binn::dds::participant_of(w)) {
+        if (ignored_hellos.insert(w).second)
+          spdlog::warn("world: ignored a hello as robot {} from writer {}: {} is participant {}'s while it lives",
+                       st.robot_id(), binn::dds::to_string(w), st.robot_id(), binn::dds::to_string(binn::dds::participant_of(*writer_of[i])));
+        continue;
+      }
       writer_of[i] = w;
       if (alive[i]) continue;
       alive[i] = true;
@@ -338,10 +365,14 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
                                         : std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                                  std::chrono::duration<double>(patience));
     follow_robots(k, t);
+    for (const auto& w : clocks.others(own))  // another world came up beside this run (it should refuse to start)
+      if (other_worlds_seen.insert(w).second)
+        spdlog::warn("world: another binn/clock writer {} (participant {}) on domain {}: this run ignores it", binn::dds::to_string(w),
+                     binn::dds::to_string(binn::dds::participant_of(w)), domain);
     while (answers < live_count() && std::chrono::steady_clock::now() < deadline && !g_stop) {
       cmd_r.wait(5ms);
       follow_robots(k, t);
-      for (const auto& c : cmd_r.take()) {
+      for (const auto& [c, cw] : cmd_r.take_with_writer()) {
         const auto it = index.find(c.robot_id());
         if (it == index.end() || !std::isfinite(c.next().x()) || !std::isfinite(c.next().y())) {
           spdlog::warn("world: dropped a command from '{}' (unknown robot or non-finite)", c.robot_id());
@@ -350,6 +381,14 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         const auto& tq = c.joint_torques();
         if (sim.is_arm(it->second) && (tq.size() != 2 || !std::isfinite(tq[0]) || !std::isfinite(tq[1]))) {
           spdlog::warn("world: dropped a command from arm '{}': expected two finite joint torques, got {}", c.robot_id(), tq.size());
+          continue;
+        }
+        // Only the participant that said hello as the robot commands it (issue 16).
+        if (const auto& owner = writer_of[it->second]; !owner || binn::dds::participant_of(*owner) != binn::dds::participant_of(cw)) {
+          if (rejected_commands.insert(cw).second)
+            spdlog::warn("world: rejected commands for robot {} from writer {}: not from participant {}, which said hello as {}",
+                         c.robot_id(), binn::dds::to_string(cw), owner ? binn::dds::to_string(binn::dds::participant_of(*owner)) : "(none yet)",
+                         c.robot_id());
           continue;
         }
         if (c.tick() != k || answered[it->second] || !alive[it->second]) continue;
@@ -516,7 +555,7 @@ int main(int argc, char** argv) {
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
   app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 4 every check held but some are deviations from the thesis "
              "(the scenario's `deviation:` claims: binn measures something else than the thesis states), 2 bad input (the scenario, an option, an --out that cannot be a "
-             "run folder), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
+             "run folder, a --domain where another world runs), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
              "scenario copy or summary.json could not be written: the message names the file and why).");
   std::string scenario, profile, out;
   int domain = 0;
@@ -545,9 +584,20 @@ int main(int argc, char** argv) {
                  "(binn launch --record's recorder: 1), so that they get every tick")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
+  double exclusive_wait = 1.0;
+  app.add_option("--exclusive-wait", exclusive_wait,
+                 "seconds to look for another world's binn/clock writer on the domain before starting (found and still there "
+                 "after a lease: refuse to start, exit 2); 0: do not look")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  std::string run_id_text;
+  app.add_option("--run-id", run_id_text,
+                 "this run's id, 1 to 16 hex digits (binn launch gives the world and its robots one; default: random), "
+                 "carried in binn/world/map: a robot started with --run-id takes only the world of its run")
+      ->check(binn::world::check_run_id);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     const auto n = static_cast<double>(sc.robots.size());
     return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n,
-               observers);
+               observers, exclusive_wait, run_id_text.empty() ? binn::dds::random_run_id() : std::stoull(run_id_text, nullptr, 16));
   });
 }

@@ -5,10 +5,12 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -18,6 +20,35 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace binn::dds {
+
+namespace {
+template <std::size_t N>
+std::string hex_dotted(const std::array<std::uint8_t, N>& b, std::size_t from, std::size_t to) {
+  std::string s;
+  char buf[4];
+  for (std::size_t i = from; i < to; ++i) {
+    std::snprintf(buf, sizeof buf, "%02x", b[i]);
+    if (i > from) s += '.';
+    s += buf;
+  }
+  return s;
+}
+}  // namespace
+
+ParticipantKey Participant::key() const {
+  ParticipantKey k{};
+  const auto& prefix = p_->guid().guidPrefix;
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = prefix.value[i];
+  return k;
+}
+
+std::string to_string(const ParticipantKey& p) { return hex_dotted(p, 0, 12); }
+std::string to_string(const WriterKey& w) { return hex_dotted(w, 0, 12) + "|" + hex_dotted(w, 12, 16); }
+
+std::uint64_t random_run_id() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
 
 std::filesystem::path executable_dir() {
   std::error_code ec;

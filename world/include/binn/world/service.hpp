@@ -32,6 +32,13 @@ inline std::atomic<int>& stop_signal() {
   return sig;
 }
 
+/// --run-id's check (binn-world, binn-robot): 1 to 16 hex digits; empty: fine, else the message.
+inline std::string check_run_id(const std::string& s) {
+  return !s.empty() && s.size() <= 16 && s.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos
+             ? std::string()
+             : "--run-id " + s + ": expected 1 to 16 hex digits";
+}
+
 /// Parses `app`, installs the stop handlers, loads `scenario` and returns run(scenario).
 template <class Run>
 int service_main(CLI::App& app, int argc, char** argv, const std::string& scenario, Run&& run) {

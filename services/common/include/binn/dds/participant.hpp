@@ -6,10 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <filesystem>
+#include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -48,11 +50,17 @@ std::filesystem::path executable_dir();
 /// the places looked at, when none exists.
 std::string default_profile_file();
 
+/// 64 random bits: a run's id when none is given (binn/world/map's run_id).
+std::uint64_t random_run_id();
+
 /// --profile's help text, the same for every executable.
 inline constexpr const char* kProfileOptionHelp =
     "Fast DDS XML profile file (default: $BINN_DDS_PROFILE, else ../share/binn/dds/binn-local.xml beside this "
     "executable's folder, else /etc/binn/dds/binn-local.xml); its participant profile is binn.local, or the "
     "file's only (or is_default_profile) one";
+
+/// A participant, by its GUID prefix (the first 12 bytes of its writers' handles).
+using ParticipantKey = std::array<std::uint8_t, 12>;
 
 /// The name this process's participants announce (DDS discovery: `binn echo --list --live`,
 /// Fast DDS Monitor), e.g. "binn-robot r1"; empty (the default): none.
@@ -76,6 +84,8 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   fdds::DomainParticipant* get() const { return p_; }
+  /// This participant's GUID prefix (what its writers' handles start with).
+  ParticipantKey key() const;
   int domain() const { return domain_; }
   fdds::Publisher* publisher();
   fdds::Subscriber* subscriber();
@@ -176,6 +186,16 @@ inline WriterKey writer_key(const fdds::InstanceHandle_t& h) {
   return k;
 }
 
+inline ParticipantKey participant_of(const WriterKey& w) {
+  ParticipantKey p{};
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = w[i];
+  return p;
+}
+/// "01.0f.2c.…" (12 bytes), as Fast DDS prints GUID prefixes.
+std::string to_string(const ParticipantKey& p);
+/// "01.0f.….|0.0.1.3": prefix and entity id.
+std::string to_string(const WriterKey& w);
+
 /// One writer's liveliness changed: lost (lease expired, or the writer is gone) or regained.
 struct LivelinessChange {
   WriterKey writer;
@@ -251,6 +271,16 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  /// From now on, take only the samples written by participant `p` (the world's, for a robot's
+  /// world topics: issue 16); the others are dropped, their writers kept for take_rejected().
+  void accept_only(const ParticipantKey& p) { only_ = p; }
+  /// The writers whose samples accept_only() dropped, each once (the first call after its first
+  /// dropped sample).
+  std::vector<WriterKey> take_rejected() {
+    std::vector<WriterKey> out;
+    out.swap(new_rejected_);
+    return out;
+  }
   /// Every sample received since the last call (valid data only).
   std::vector<T> take() {
     std::vector<T> out;
@@ -295,8 +325,17 @@ class Reader {
   void drain(F&& f) {
     T sample;
     fdds::SampleInfo info;
-    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_)
-      if (info.valid_data) f(sample, info);
+    while (r_->take_next_sample(&sample, &info) == RETCODE_OK_) {
+      if (!info.valid_data) continue;
+      if (only_) {
+        const WriterKey w = writer_key(info.publication_handle);
+        if (participant_of(w) != *only_) {
+          if (rejected_.insert(w).second) new_rejected_.push_back(w);
+          continue;
+        }
+      }
+      f(sample, info);
+    }
   }
 
   Participant& p_;
@@ -304,6 +343,60 @@ class Reader {
   std::unique_ptr<LivelinessQueue> liveliness_;
   fdds::ContentFilteredTopic* cft_{nullptr};
   fdds::DataReader* r_{nullptr};
+  std::optional<ParticipantKey> only_;
+  std::set<WriterKey> rejected_;
+  std::vector<WriterKey> new_rejected_;
 };
+
+/// The writers of topic T that a reader of this participant currently matches, tracked from
+/// Fast DDS's subscription-matched callbacks (binn-world: another world's binn/clock writer).
+template <class T>
+class WriterPresence : public fdds::DataReaderListener {
+ public:
+  WriterPresence(Participant& p, std::string_view topic_name) : p_(p), spec_(topic(topic_name)) {
+    r_ = p.subscriber()->create_datareader(typed_topic<T>(p, spec_), reader_qos(spec_), this,
+                                           fdds::StatusMask::subscription_matched());
+    if (!r_) throw creation_failed("DataReader", spec_, p);
+  }
+  ~WriterPresence() override {
+    r_->set_listener(nullptr);
+    p_.subscriber()->delete_datareader(r_);
+  }
+  WriterPresence(const WriterPresence&) = delete;
+  WriterPresence& operator=(const WriterPresence&) = delete;
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    const std::lock_guard<std::mutex> g(m_);
+    if (s.current_count_change > 0) writers_.insert(writer_key(s.last_publication_handle));
+    if (s.current_count_change < 0) writers_.erase(writer_key(s.last_publication_handle));
+  }
+  /// The matched writers not of participant `own`.
+  std::vector<WriterKey> others(const ParticipantKey& own) const {
+    const std::lock_guard<std::mutex> g(m_);
+    std::vector<WriterKey> out;
+    for (const auto& w : writers_)
+      if (participant_of(w) != own) out.push_back(w);
+    return out;
+  }
+
+ private:
+  Participant& p_;
+  const TopicSpec& spec_;
+  fdds::DataReader* r_{nullptr};
+  mutable std::mutex m_;
+  std::set<WriterKey> writers_;
+};
+
+/// One world per domain (issue 16): another participant's writer of `presence`'s topic (binn/clock:
+/// a world) that appears within `look` seconds and is still there `linger` seconds later (a
+/// world killed lately is gone by then: its lease ran out); nullopt when there is none.
+template <class T>
+std::optional<WriterKey> lingering_writer(const WriterPresence<T>& presence, const ParticipantKey& own, double look,
+                                          double linger) {
+  std::vector<WriterKey> other;
+  auto ms = [](double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000)); };
+  if (look <= 0 || !wait_until([&] { return !(other = presence.others(own)).empty(); }, ms(look))) return std::nullopt;
+  if (wait_until([&] { return (other = presence.others(own)).empty(); }, ms(linger))) return std::nullopt;
+  return other.front();
+}
 
 }  // namespace binn::dds
