@@ -253,8 +253,9 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   LaunchResult result;
   std::vector<std::vector<std::string>> robot_argv;  // per robot: its command line (a respawn runs it again)
   for (const auto& r : sc.robots) {
-    std::vector<std::string> argv{robot_exe, a.scenario, "--id", r.id, "--run-id", run_id};
+    std::vector<std::string> argv{robot_exe, a.scenario, "--id", r.id};
     argv.insert(argv.end(), common.begin(), common.end());
+    argv.insert(argv.end(), {"--run-id", run_id});
     if (a.robot_threads != 1) argv.insert(argv.end(), {"--threads", std::to_string(a.robot_threads)});
     if (!a.out.empty() && a.snapshot_every > 0)
       argv.insert(argv.end(), {"--snapshot-dir", a.out, "--snapshot-every", std::to_string(a.snapshot_every)});
