@@ -36,7 +36,7 @@ inline std::atomic<int>& stop_signal() {
 inline std::string check_run_id(const std::string& s) {
   return !s.empty() && s.size() <= 16 && s.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos
              ? std::string()
-             : "--run-id " + s + ": expected 1 to 16 hex digits";
+             : "'" + s + "': expected 1 to 16 hex digits";
 }
 
 /// Parses `app`, installs the stop handlers, loads `scenario` and returns run(scenario).
