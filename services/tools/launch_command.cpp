@@ -77,13 +77,6 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   return pid;
 }
 
-// A run id for the world and its robots: 64 random bits, 16 hex digits.
-std::string random_run_id() {
-  char s[17];
-  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(dds::random_run_id()));
-  return s;
-}
-
 // Stops the processes still running (SIGTERM, then SIGKILL after 5 s). Returns whether one of
 // them ended by a signal, leaving shared-memory segments behind; `statuses` (if given) gets each
 // one's wait status, in order (0 for one that had ended before).
@@ -195,7 +188,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   // One run per domain (issue 16): the world looks for another world before its run and
   // refuses (exit 2) if one is there; the robots take only this run's world (its map carries
   // the run id), so a second run's robots never act in the first run.
-  const std::string run_id = random_run_id();
+  const std::string run_id = dds::run_id_text(dds::random_run_id());
   w.insert(w.end(), {"--exclusive-wait", std::to_string(a.exclusive_wait), "--run-id", run_id});
   std::printf("binn launch: %s: world + %zu robot(s) on domain %d%s%s\n", sc.name.c_str(), sc.robots.size(), a.domain,
               a.out.empty() ? "" : ", run folder ", a.out.c_str());

@@ -1,6 +1,6 @@
 #include "msg_json.hpp"
 
-#include <cstdio>
+#include "binn/dds/participant.hpp"
 
 namespace binn::tools {
 
@@ -34,9 +34,7 @@ const char* status(m::RobotStatus s) {
 json j(const m::WorldMap& x) {
   json obs = json::array();
   for (const auto& s : x.static_obstacles()) obs.push_back(j(s));
-  char run[17];
-  std::snprintf(run, sizeof run, "%016llx", static_cast<unsigned long long>(x.run_id()));
-  return {{"scenario", x.scenario()}, {"run_id", std::string(run)}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
+  return {{"scenario", x.scenario()}, {"run_id", binn::dds::run_id_text(x.run_id())}, {"width", x.width()}, {"height", x.height()}, {"resolution", x.resolution()},
           {"static_obstacles", obs}};
 }
 json j(const m::Obstacle& x) {

@@ -6,7 +6,6 @@
 // (they see its pose); a robot with the same id that says hello again rejoins from there.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <numeric>

@@ -50,6 +50,12 @@ std::uint64_t random_run_id() {
   return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
 }
 
+std::string run_id_text(std::uint64_t run_id) {
+  char s[17];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(run_id));
+  return s;
+}
+
 std::filesystem::path executable_dir() {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);

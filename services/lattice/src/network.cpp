@@ -13,12 +13,6 @@
 #if (defined(__AVX512F__) && defined(__AVX512VL__)) || defined(__BMI2__)
 #include <immintrin.h>
 #endif
-#if defined(__SSE__) || defined(__x86_64__)
-#include <xmmintrin.h>
-#define BINN_HW_FLUSH 1
-#else
-#define BINN_HW_FLUSH 0
-#endif
 
 #include "binn/lattice/error.hpp"
 #include "kernels.hpp"

@@ -52,6 +52,8 @@ std::string default_profile_file();
 
 /// 64 random bits: a run's id when none is given (binn/world/map's run_id).
 std::uint64_t random_run_id();
+/// A run id as written everywhere (binn launch's --run-id, binn echo's JSON): 16 hex digits.
+std::string run_id_text(std::uint64_t run_id);
 
 /// --profile's help text, the same for every executable.
 inline constexpr const char* kProfileOptionHelp =
