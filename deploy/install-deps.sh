@@ -21,6 +21,8 @@ packages=(
   iproute2
   # the Debian package (cpack -G DEB: dpkg-shlibdeps finds its Depends; file tells it the ELF files)
   dpkg-dev file
+  # DDS Security: binn security init and its checks (OpenSSL)
+  openssl libssl-dev
 )
 
 missing=()

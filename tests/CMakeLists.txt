@@ -199,3 +199,14 @@ target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE
 add_dependencies(binn_robustness_tests binn binn-world binn-robot)
 binn_set_warnings(binn_robustness_tests)
 gtest_discover_tests(binn_robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE)
+
+# DDS Security (issue 16, item 4; test numbers 8, 9): credentials checked and every bad one named;
+# a secure run closed to a plain participant, no robot writing as another, the observer's echo.
+add_executable(binn_security_tests dds/security_test.cpp)
+target_link_libraries(binn_security_tests PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(binn_security_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
+                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
+                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+add_dependencies(binn_security_tests binn binn-world binn-robot)
+binn_set_warnings(binn_security_tests)
+gtest_discover_tests(binn_security_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;security" TIMEOUT 240)

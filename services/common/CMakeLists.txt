@@ -3,8 +3,11 @@ add_library(binn_dds
   src/topics.cpp
   src/participant.cpp
   src/convert.cpp
+  src/security.cpp
 )
 add_library(binn::dds ALIAS binn_dds)
 target_include_directories(binn_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(binn_dds PUBLIC binn::idl binn::lattice fastrtps fastcdr)
+# OpenSSL: DDS Security's credentials (binn security init) and their checks before Fast DDS sees them.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(binn_dds PUBLIC binn::idl binn::lattice fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 binn_set_warnings(binn_dds)

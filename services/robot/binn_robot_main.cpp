@@ -588,7 +588,11 @@ int main(int argc, char** argv) {
                  "threads of the lattice step (OpenMP): more on a robot's own multi-core computer; keep 1 when robots share a host's cores; capped at the cores this process may run on, with a warning")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  std::string security;
+  app.add_option("--security", security, binn::dds::kSecurityOptionHelp);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    const bool arm = sc.robot(id).is_arm();  // an unknown --id: exit 2 first
+    if (const auto dir = binn::dds::security_dir(security); !dir.empty()) binn::dds::use_security(dir, binn::dds::Identity::robot_id(id));
     if (!run_id.empty()) binn::robot::expect_run(std::stoull(run_id, nullptr, 16));
     if (const auto tc = binn::lattice::cap_threads(threads); !tc.warning.empty()) {
       spdlog::warn("{}", tc.warning);
@@ -597,7 +601,7 @@ int main(int argc, char** argv) {
     if (!snap.dir.empty() && snap.every == 0) snap.every = 100;
     if (!snap.dir.empty()) std::filesystem::create_directories(snap.dir);
     binn::dds::set_participant_name("binn-robot " + id);  // what discovery shows (binn echo --list --live)
-    if (sc.robot(id).is_arm())
+    if (arm)
       return binn::robot::run_arm(sc, id, domain, profile, snap.dir, snap.every, landscape_every, threads);
     return run(sc, id, domain, profile, landscape_every, state_every, snap, threads);
   });

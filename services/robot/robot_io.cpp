@@ -27,7 +27,12 @@ RobotTopics::RobotTopics(int domain, const std::string& profile, const binn::dds
       state(participant, "binn/robot/state"),
       landscape(participant, "binn/robot/landscape"),
       intents(participant, "binn/robot/intent"),
-      intent(participant, "binn/robot/intent", intent_heartbeat) {}
+      intent(participant, "binn/robot/intent", intent_heartbeat) {
+  // With DDS Security, a peer's state or intent only from that peer's own partition: an
+  // authenticated robot cannot pose as another (binn/dds/security.hpp).
+  peers.require_robot_writer([](const binn::msg::RobotState& s) { return s.robot_id(); });
+  intents.require_robot_writer([](const binn::msg::Intent& x) { return x.robot_id(); });
+}
 
 std::chrono::milliseconds intent_heartbeat_for(std::size_t team) {
   return std::chrono::milliseconds(std::clamp<long>(15 * static_cast<long>(team), 50, 1000));
@@ -82,6 +87,13 @@ void RobotTopics::log_strangers(const std::string& id) {
   note(clock);
   note(poses);
   note(summary);
+  auto impostor = [&](auto& reader) {
+    for (const auto& w : reader.take_rejected())
+      spdlog::warn("robot {}: ignoring {} from writer {}: it wrote as a robot whose partition it is not in (DDS Security)", id,
+                   reader.spec().name, binn::dds::to_string(w));
+  };
+  impostor(peers);
+  impostor(intents);
 }
 
 bool RobotTopics::wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop,

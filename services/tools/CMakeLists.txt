@@ -12,6 +12,7 @@ add_library(binn_tools_core
   gif.cpp
   view_command.cpp
   view_page.cpp
+  security_command.cpp
 )
 add_library(binn::tools_core ALIAS binn_tools_core)
 target_include_directories(binn_tools_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -89,6 +89,8 @@ struct EchoArgs {
   double timeout{0};
   std::string profile;
   std::string from;  ///< a run folder or recording: print its recorded samples instead of joining a domain
+  std::string security;        ///< DDS Security folder
+  std::string identity{"observer"};  ///< its identity to join as
 };
 
 // One sample as echo prints it: the JSON (6 significant digits unless --full-precision), or
@@ -314,6 +316,10 @@ void add_echo_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--domain", args->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--timeout", args->timeout, "give up after S seconds (0 = never)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--profile", args->profile, binn::dds::kProfileOptionHelp);
+  cmd->add_option("--security", args->security, binn::dds::kSecurityOptionHelp);
+  cmd->add_option("--identity", args->identity,
+                  "with --security: the identity to join as (observer: reads everything, writes nothing; world; a robot id)")
+      ->capture_default_str();
   cmd->add_option("--from", args->from,
                   "print the topic's samples recorded in this run folder (binn launch --record) or recording, in order, "
                   "instead of joining a domain");
@@ -336,6 +342,15 @@ void add_echo_command(CLI::App& app, int* exit_code) {
       return;
     }
     if (a.live && !a.list) throw CLI::ValidationError("echo", "--live goes with --list");
+    if (const auto dir = dds::security_dir(a.security); !dir.empty() && !(a.list && !a.live) && a.from.empty()) {
+      try {
+        dds::use_security(dir, dds::Identity::parse(a.identity));
+      } catch (const dds::SecurityError& e) {
+        spdlog::error("echo: {}", e.what());
+        *exit_code = 2;
+        return;
+      }
+    }
     if (a.list && a.live) {
       try {
         *exit_code = list_live(a);

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -28,6 +29,23 @@
 
 namespace binn::tools {
 namespace {
+
+// A folder of its own under the temporary directory, removed with everything in it at the end.
+class TempFolder {
+ public:
+  explicit TempFolder(const std::string& prefix) {
+    std::string t = (std::filesystem::temp_directory_path() / (prefix + "XXXXXX")).string();
+    if (!mkdtemp(t.data())) throw RunFolderError("a temporary folder " + t + ": " + std::strerror(errno));
+    path = t;
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  std::string path;
+};
 
 // The run went as its scenario states: every check passed, or held as a stated deviation.
 bool held(int code) { return code == 0 || code == world::kExitDeviation; }
@@ -180,6 +198,25 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   if (!a.out.empty() && !a.out_prepared) prepare_run_folder(a.out, a.force);  // a bad folder: exit 2, nothing started
   std::vector<std::string> common{"--domain", std::to_string(a.domain)};
   if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
+  // DDS Security: --secure makes this run's credentials (its CA signs only this run's world,
+  // robots and observer); --security DIR takes a fleet's. Every identity the run needs is checked
+  // here, so that a bad folder stops the run before anything starts (exit 2).
+  std::optional<TempFolder> temp_security;
+  if (!a.secure) a.security = dds::security_dir(a.security);
+  if (a.secure && !a.security.empty()) throw RunFolderError("--secure makes this run's credentials; --security DIR names a folder of them: give one");
+  if (a.secure) {
+    std::vector<std::string> ids;
+    for (const auto& r : sc.robots) ids.push_back(r.id);
+    if (a.out.empty()) a.security = (temp_security.emplace("binn-security-")).path;
+    else a.security = (std::filesystem::path(a.out) / "security").string();
+    dds::init_security(a.security, ids, 1, true);
+  }
+  if (!a.security.empty()) {
+    dds::use_security(a.security, dds::Identity::world());
+    for (const auto& r : sc.robots) dds::use_security(a.security, dds::Identity::robot_id(r.id));
+    if (a.view_port >= 0 || a.record) dds::use_security(a.security, dds::Identity::observer());
+    common.insert(common.end(), {"--security", std::filesystem::absolute(a.security).string()});
+  }
   std::vector<std::string> w{world_exe, a.scenario};
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
@@ -445,6 +482,13 @@ void add_launch_command(CLI::App& app, int* exit_code) {
   cmd->add_flag("--record", args->record,
                 "record every sample of every topic, with its arrival time, into the run folder's recording.jsonl: replay it "
                 "with binn view RUN_DIR, print a topic with binn echo --from RUN_DIR TOPIC (docs/view.md)");
+  cmd->add_flag("--secure", args->secure,
+                "DDS Security with credentials made for this run (binn security init into RUN_DIR/security): only this run's "
+                "world, robots and observer (the view, the recorder) join, every sample is encrypted, and each robot writes "
+                "only its own topics (deploy/README.md, \"Secure runs\")");
+  cmd->add_option("--security", args->security,
+                  "DDS Security with the credentials in this folder (binn security init DIR --scenario FILE): the world, every "
+                  "robot of the scenario and, with --view or --record, the observer must be in it");
   cmd->add_option("--view-linger", args->view_linger, "with --view: seconds the page stays after the run's end")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -461,6 +505,9 @@ void add_launch_command(CLI::App& app, int* exit_code) {
     } catch (const MissingExecutableError& e) {
       spdlog::error("launch: {}", e.what());
       *exit_code = 3;
+    } catch (const dds::SecurityError& e) {
+      spdlog::error("launch: {}", e.what());
+      *exit_code = 2;
     }
   });
 }

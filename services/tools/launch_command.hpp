@@ -23,6 +23,8 @@ struct LaunchOptions {
   double view_linger{30};   ///< seconds the view stays after the run's end (Ctrl-C ends it sooner)
   bool record{false};       ///< record every topic into the run folder's recording.jsonl (binn view --record)
   double exclusive_wait{1.0};  ///< binn-world --exclusive-wait: seconds it looks for another world before the run; 0: none
+  std::string security;     ///< DDS Security: every process joins with this folder's credentials (binn security init)
+  bool secure{false};       ///< DDS Security with credentials made for this run (RUN_DIR/security, or a temporary folder)
 };
 
 /// A run folder that cannot be used (a file, not creatable, not writable, not empty without

@@ -13,6 +13,7 @@
 #include "mapf_command.hpp"
 #include "plan_command.hpp"
 #include "run_pictures.hpp"
+#include "security_command.hpp"
 #include "track_command.hpp"
 #include "view_command.hpp"
 
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   binn::tools::add_track_command(app, &code);
   binn::tools::add_render_command(app, &code);
   binn::tools::add_view_command(app, &code);
+  binn::tools::add_security_command(app, &code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -163,6 +163,7 @@ struct ViewArgs {
   double duration{0};
   std::string record;  ///< live: also write every sample to this recording
   std::string replay;  ///< a run folder or a recording: replay it (no DDS)
+  std::string security;  ///< DDS Security folder: join as its observer
 };
 
 using Clock = std::chrono::steady_clock;
@@ -452,11 +453,14 @@ void add_view_command(CLI::App& app, int* exit_code) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--record", args->record, "live: also write every sample of every topic to this file (docs/view.md \"Recording\")");
+  cmd->add_option("--security", args->security, std::string(binn::dds::kSecurityOptionHelp) + "; binn view joins as its observer");
   cmd->callback([args, exit_code]() {
     if (!args->replay.empty() && !args->record.empty())
       throw CLI::ValidationError("view", "--record records a live domain; a replay has its recording already");
     try {
       if (args->replay.empty()) dds::set_participant_name("binn view");
+      if (const auto dir = dds::security_dir(args->security); args->replay.empty() && !dir.empty())
+        dds::use_security(dir, dds::Identity::observer());
       *exit_code = run_view(*args);
     } catch (const dds::DdsError& e) {
       spdlog::error("view: {}", e.what());

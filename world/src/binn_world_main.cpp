@@ -173,6 +173,14 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         continue;
       }
       const std::size_t i = it->second;
+      // With DDS Security, a state as robot ID only from a writer in the partition robot.ID,
+      // where only robot ID's identity may write (binn/dds/security.hpp).
+      if (!p.writer_speaks_for(w, st.robot_id())) {
+        if (ignored_hellos.insert(w).second)
+          spdlog::warn("world: ignored states as robot {} from writer {}: not written in partition {} (only robot {}'s identity "
+                       "may write there)", st.robot_id(), binn::dds::to_string(w), binn::dds::robot_partition(st.robot_id()), st.robot_id());
+        continue;
+      }
       // A robot id belongs to the participant that said hello as it first, as long as that
       // one lives: another participant's hello (a stranger, a second robot with the same id,
       // a restart before its predecessor's lease ran out) is ignored until then (issue 16).
@@ -382,7 +390,14 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           spdlog::warn("world: dropped a command from arm '{}': expected two finite joint torques, got {}", c.robot_id(), tq.size());
           continue;
         }
-        // Only the participant that said hello as the robot commands it (issue 16).
+        // Only the participant that said hello as the robot commands it (issue 16), and with DDS
+        // Security only from the robot's partition.
+        if (!p.writer_speaks_for(cw, c.robot_id())) {
+          if (rejected_commands.insert(cw).second)
+            spdlog::warn("world: rejected commands for robot {} from writer {}: not written in partition {} (only robot {}'s "
+                         "identity may write there)", c.robot_id(), binn::dds::to_string(cw), binn::dds::robot_partition(c.robot_id()), c.robot_id());
+          continue;
+        }
         if (const auto& owner = writer_of[it->second]; !owner || binn::dds::participant_of(*owner) != binn::dds::participant_of(cw)) {
           if (rejected_commands.insert(cw).second)
             spdlog::warn("world: rejected commands for robot {} from writer {}: not from participant {}, which said hello as {}",
@@ -594,7 +609,10 @@ int main(int argc, char** argv) {
                  "this run's id, 1 to 16 hex digits (binn launch gives the world and its robots one; default: random), "
                  "carried in binn/world/map: a robot started with --run-id takes only the world of its run")
       ->check(binn::world::check_run_id);
+  std::string security;
+  app.add_option("--security", security, binn::dds::kSecurityOptionHelp);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
+    if (const auto dir = binn::dds::security_dir(security); !dir.empty()) binn::dds::use_security(dir, binn::dds::Identity::world());
     const auto n = static_cast<double>(sc.robots.size());
     return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n,
                observers, exclusive_wait, run_id_text.empty() ? binn::dds::random_run_id() : std::stoull(run_id_text, nullptr, 16));

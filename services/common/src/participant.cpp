@@ -18,6 +18,7 @@
 
 #include <binnTypeObject.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 namespace binn::dds {
 
@@ -216,6 +217,63 @@ std::string resolve_profile(const std::string& wanted, const std::string& file) 
 
 double lease_for(std::size_t robots) { return 2.0 + 0.125 * static_cast<double>(robots); }
 
+/// With security: every remote writer's partitions, from discovery (Fast DDS 2.9's
+/// DataReader::get_matched_publication_data is unsupported), for writer_speaks_for. It forwards
+/// the discovery callbacks to the caller's listener.
+class WriterPartitions : public fdds::DomainParticipantListener {
+ public:
+  explicit WriterPartitions(fdds::DomainParticipantListener* user) : user_(user) {}
+  void on_participant_discovery(fdds::DomainParticipant* p, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (user_) user_->on_participant_discovery(p, std::move(info));
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant* p, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    if (user_) user_->on_subscriber_discovery(p, std::move(info));
+  }
+  void on_publisher_discovery(fdds::DomainParticipant* p, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    {
+      using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+      WriterKey k{};
+      const auto& g = info.info.guid();
+      for (std::size_t i = 0; i < 12; ++i) k[i] = g.guidPrefix.value[i];
+      for (std::size_t i = 0; i < 4; ++i) k[12 + i] = g.entityId.value[i];
+      const std::lock_guard<std::mutex> lock(m_);
+      if (info.status == S::REMOVED_WRITER) {
+        writers_.erase(k);
+      } else {
+        std::vector<std::string> names;
+        for (auto it = info.info.m_qos.m_partition.begin(); it != info.info.m_qos.m_partition.end(); ++it) names.emplace_back(it->name());
+        writers_[k] = std::move(names);
+      }
+    }
+    if (user_) user_->on_publisher_discovery(p, std::move(info));
+  }
+  std::optional<std::vector<std::string>> of(const WriterKey& w) const {
+    const std::lock_guard<std::mutex> lock(m_);
+    const auto it = writers_.find(w);
+    if (it == writers_.end()) return std::nullopt;
+    return it->second;
+  }
+
+ private:
+  fdds::DomainParticipantListener* user_;
+  mutable std::mutex m_;
+  std::map<WriterKey, std::vector<std::string>> writers_;
+};
+
+bool Participant::writer_speaks_for(const WriterKey& w, const std::string& robot_id, std::chrono::milliseconds wait) const {
+  if (!partitions_) return true;
+  std::optional<std::vector<std::string>> names;
+  wait_until([&] { return (names = partitions_->of(w)).has_value(); }, wait);
+  return names && names->size() == 1 && names->front() == robot_partition(robot_id);
+}
+
+// A participant's listener gets discovery callbacks only (they ignore the mask), no entity
+// statuses: Fast DDS 2.9.1's DataWriterImpl::deadline_missed calls the writer's own listener
+// where it found the participant's (listener_-> for listener->, DataWriterImpl.cpp:1385), a
+// SIGSEGV in every writer with a deadline and no listener of its own (binn/robot/command) whose
+// deadline passes, once its participant has a listener (security's WriterPartitions).
+const fdds::StatusMask kListenerMask = fdds::StatusMask::none();
+
 Participant::Participant(int domain, const std::string& profile_file, const std::string& wanted_profile, double lease_at_least,
                          fdds::DomainParticipantListener* listener)
     : domain_(domain) {
@@ -229,6 +287,12 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
   load_profiles(profile_file);
   const std::string profile = resolve_profile(wanted_profile, profile_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  security_ = security_in_use();
+  const auto& security = security_;
+  if (security) {
+    partitions_ = std::make_unique<WriterPartitions>(listener);
+    listener = partitions_.get();
+  }
   if (const char* drop = std::getenv("BINN_DDS_TEST_DROP_PERCENT"); drop && *drop) {
     // Test hook (tests/dds/robustness_test.cpp): the profile's discovery and QoS over Fast
     // DDS's test UDP transport on 127.0.0.1, dropping that share of the DATA messages it sends
@@ -259,14 +323,20 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
       peers.push_back(loc);
     }
     if (!participant_name().empty()) qos.name(participant_name());
-    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener);
-  } else if (lease_at_least > 0 || !participant_name().empty()) {
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener, kListenerMask);
+  } else if (lease_at_least > 0 || !participant_name().empty() || security) {
     fdds::DomainParticipantQos qos = profile_qos(profile, profile_file, lease_at_least);
     if (!participant_name().empty()) qos.name(participant_name());
-    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener);
+    if (security)
+      for (const auto& [name, value] : security_properties(*security)) qos.properties().properties().emplace_back(name, value);
+    p_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener, kListenerMask);
   } else {
-    p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile, listener);
+    p_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), profile, listener, kListenerMask);
   }
+  if (!p_ && security)
+    throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " + profile_file +
+                   " and the identity " + security->who.name() + " of " + security->dir.string() +
+                   ": Fast DDS's security plugins refused it (its log above says why)");
   if (!p_)
     throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +
                    profile_file + ": creation failed (unknown profile, or transports unavailable)");
@@ -280,7 +350,11 @@ Participant::~Participant() {
 
 fdds::Publisher* Participant::publisher() {
   if (!pub_) {
-    pub_ = p_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    // A robot's writers, with security: in its own partition, the only one its permissions let it
+    // write binn/robot/* in (security.hpp).
+    if (const auto& s = security_; s && s->who.kind == Identity::Kind::Robot) qos.partition().push_back(robot_partition(s->who.robot).c_str());
+    pub_ = p_->create_publisher(qos);
     if (!pub_) throw DdsError("publisher on domain " + std::to_string(domain_) + ": creation failed");
   }
   return pub_;
@@ -288,7 +362,13 @@ fdds::Publisher* Participant::publisher() {
 
 fdds::Subscriber* Participant::subscriber() {
   if (!sub_) {
-    sub_ = p_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    // With security: the default partition (the world's writers) and robot.* (the robots').
+    if (security_) {
+      qos.partition().push_back("");
+      qos.partition().push_back("robot.*");
+    }
+    sub_ = p_->create_subscriber(qos);
     if (!sub_) throw DdsError("subscriber on domain " + std::to_string(domain_) + ": creation failed");
   }
   return sub_;

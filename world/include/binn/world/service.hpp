@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "binn/dds/error.hpp"
+#include "binn/dds/security.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/isa.hpp"
 #include "binn/world/scenario.hpp"
@@ -64,6 +65,9 @@ int service_main(CLI::App& app, int argc, char** argv, const std::string& scenar
     spdlog::error("{}", e.what());
     return 2;
   } catch (const lattice::ParameterError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const dds::SecurityError& e) {  // credentials that cannot be used: before any DDS entity
     spdlog::error("{}", e.what());
     return 2;
   } catch (const dds::DdsError& e) {

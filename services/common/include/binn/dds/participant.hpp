@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,6 +30,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "binn/dds/error.hpp"
+#include "binn/dds/security.hpp"
 #include "binn/dds/topics.hpp"
 #include "binn/dds/types.hpp"
 
@@ -63,6 +65,10 @@ inline constexpr const char* kProfileOptionHelp =
 
 /// A participant, by its GUID prefix (the first 12 bytes of its writers' handles).
 using ParticipantKey = std::array<std::uint8_t, 12>;
+/// A remote DataWriter, by its publication handle (SampleInfo::publication_handle): GUID prefix
+/// and entity id.
+using WriterKey = std::array<std::uint8_t, 16>;
+class WriterPartitions;
 
 /// The name this process's participants announce (DDS discovery: `binn echo --list --live`,
 /// Fast DDS Monitor), e.g. "binn-robot r1"; empty (the default): none.
@@ -78,6 +84,9 @@ class Participant {
   /// lease_at_least: a participant lease of at least that many seconds (announced every
   /// quarter of it) where the profile's is shorter; 0: the profile's (lease_for).
   /// listener: gets the participant's discovery callbacks from its creation on (none: null).
+  /// With security_in_use(), the participant authenticates as its identity (security.hpp); its
+  /// writers are in the partition robot.ID where the identity is a robot's, and its readers read
+  /// the default partition and robot.*.
   explicit Participant(int domain, const std::string& profile_file = default_profile_file(),
                        const std::string& profile = "", double lease_at_least = 0.0,
                        fdds::DomainParticipantListener* listener = nullptr);
@@ -97,8 +106,17 @@ class Participant {
   /// per call. Its readers announce the filter, so binn's writers filter on their side.
   fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const std::string& expression,
                                        const std::vector<std::string>& parameters);
+  /// Whether writer `w` may speak for robot `robot_id`: always without security; with it, only a
+  /// writer in the partition robot.ID, which the permissions let robot ID's identity alone write
+  /// in. A writer not discovered yet is waited for up to `wait`.
+  bool writer_speaks_for(const WriterKey& w, const std::string& robot_id,
+                         std::chrono::milliseconds wait = std::chrono::milliseconds(500)) const;
+  /// The security this participant was made with (security_in_use() then; none: plain DDS).
+  const std::optional<SecurityConfig>& security() const { return security_; }
 
  private:
+  std::optional<SecurityConfig> security_;
+  std::unique_ptr<WriterPartitions> partitions_;  // with security: every remote writer's partitions
   int domain_;
   fdds::DomainParticipant* p_{nullptr};
   fdds::Publisher* pub_{nullptr};
@@ -180,8 +198,6 @@ class Writer {
   fdds::DataWriter* w_{nullptr};
 };
 
-/// A remote DataWriter, by its publication handle (SampleInfo::publication_handle).
-using WriterKey = std::array<std::uint8_t, 16>;
 inline WriterKey writer_key(const fdds::InstanceHandle_t& h) {
   WriterKey k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = h.value[i];
@@ -276,7 +292,13 @@ class Reader {
   /// From now on, take only the samples written by participant `p` (the world's, for a robot's
   /// world topics: issue 16); the others are dropped, their writers kept for take_rejected().
   void accept_only(const ParticipantKey& p) { only_ = p; }
-  /// The writers whose samples accept_only() dropped, each once (the first call after its first
+  /// With DDS Security: take a sample only where its writer may speak for the robot that
+  /// `robot_of(sample)` names (Participant::writer_speaks_for: its partition is robot.ID); the
+  /// others are dropped, their writers kept for take_rejected(). Without security: no change.
+  void require_robot_writer(std::function<std::string(const T&)> robot_of) {
+    if (p_.security()) robot_of_ = std::move(robot_of);
+  }
+  /// The writers whose samples accept_only() or require_robot_writer() dropped, each once (the first call after its first
   /// dropped sample).
   std::vector<WriterKey> take_rejected() {
     std::vector<WriterKey> out;
@@ -329,9 +351,9 @@ class Reader {
     fdds::SampleInfo info;
     while (r_->take_next_sample(&sample, &info) == RETCODE_OK_) {
       if (!info.valid_data) continue;
-      if (only_) {
+      if (only_ || robot_of_) {
         const WriterKey w = writer_key(info.publication_handle);
-        if (participant_of(w) != *only_) {
+        if ((only_ && participant_of(w) != *only_) || (robot_of_ && !p_.writer_speaks_for(w, robot_of_(sample)))) {
           if (rejected_.insert(w).second) new_rejected_.push_back(w);
           continue;
         }
@@ -346,6 +368,7 @@ class Reader {
   fdds::ContentFilteredTopic* cft_{nullptr};
   fdds::DataReader* r_{nullptr};
   std::optional<ParticipantKey> only_;
+  std::function<std::string(const T&)> robot_of_;
   std::set<WriterKey> rejected_;
   std::vector<WriterKey> new_rejected_;
 };
