@@ -71,8 +71,10 @@ set_tests_properties(install.engine_only PROPERTIES LABELS install TIMEOUT 600)
 # Across hosts (issue 16): three network namespaces joined by veth pairs to a bridge, the world
 # on one, the robots on another, binn echo on a third (tests/multihost_check.sh): multicast
 # discovery (test domain number 3), a discovery server (4), multicast with netem delay and loss
-# where the kernel has netem (5; skipped without). Root only (skipped otherwise).
-foreach(mode_number multicast:3 server:4 netem:5)
+# where the kernel has netem (5; skipped without), multicast with DDS Security, each host holding
+# only its own identities, and a plain participant on the third host getting nothing (10). Root
+# only (skipped otherwise).
+foreach(mode_number multicast:3 server:4 netem:5 secure:10)
   string(REPLACE ":" ";" mn ${mode_number})
   list(GET mn 0 mode)
   list(GET mn 1 number)
@@ -184,7 +186,7 @@ target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:bin
                            BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_launch_tests binn binn-world binn-robot)
 binn_set_warnings(binn_launch_tests)
-gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;launch" TIMEOUT 180)
+gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180)
 
 # Kill -9 of a robot: the world reports it and it rejoins (test domain 33); the launcher with a
 # crashed child (36); 30 % packet loss (31); rogue samples (30); coordination under 20 % loss (40, 41);
@@ -209,4 +211,4 @@ target_compile_definitions(binn_security_tests PRIVATE BINN_EXE="$<TARGET_FILE:b
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
 add_dependencies(binn_security_tests binn binn-world binn-robot)
 binn_set_warnings(binn_security_tests)
-gtest_discover_tests(binn_security_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dds;security" TIMEOUT 240)
+gtest_discover_tests(binn_security_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 240)

@@ -18,7 +18,7 @@ for f in ./usr/bin/binn ./usr/bin/binn-world ./usr/bin/binn-robot ./usr/share/bi
 done
 info=$(dpkg-deb -I "$deb")
 depends=$(sed -n 's/^ Depends: //p' <<<"$info")
-for lib in libfastrtps libbox2d libspdlog libyaml-cpp; do
+for lib in libfastrtps libbox2d libspdlog libyaml-cpp libssl3; do  # libssl3: DDS Security (binn security)
   grep -q "$lib" <<<"$depends" || fail "Depends lacks $lib: $depends"
 done
 unit=$(dpkg-deb --fsys-tarfile "$deb" | tar -xO ./usr/lib/systemd/system/binn-robot@.service)

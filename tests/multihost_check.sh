@@ -8,6 +8,11 @@
 #              binn-discovery-server.xml pointing at it and whitelisting its host's address
 #   netem:     multicast again with 100 ms delay and 10 % loss on every host's link, where the
 #              kernel has netem (else skipped, exit 77)
+#   secure:    multicast with DDS Security: `binn security init` on the "operator's machine",
+#              each host given the CA certificate, governance, permissions and only its own
+#              identities (no CA key): the world's on host 1, r1's and r2's on host 2, the
+#              observer's on host 3 (through BINN_SECURITY); a plain `binn echo binn/clock` on
+#              host 3 gets no sample
 # Usage: multihost_check.sh BIN_DIR SCENARIO MODE TEST_NUMBER   (domain: $BINN_TEST_DOMAIN_BASE + N)
 set -euo pipefail
 bin=$(cd "$1" && pwd) scenario=$2 mode=$3
@@ -51,7 +56,7 @@ done
 # The profile file each host uses.
 profile() {  # host number
   case $mode in
-    multicast|netem) echo "$share/binn-multihost.xml" ;;
+    multicast|netem|secure) echo "$share/binn-multihost.xml" ;;
     server)  # the server's address in its RemoteServer entry, the host's own everywhere else
       # as deploy/README.md says: the server's address, the host's own added to the whitelist
       # (127.0.0.1 kept) and in the unicast locators
@@ -63,7 +68,7 @@ profile() {  # host number
         /<\/interfaceWhiteList>/ {w = 0}
         /<\/RemoteServer>/ {r = 0}' "$share/binn-discovery-server.xml" >"$work/ds-$1.xml"
       echo "$work/ds-$1.xml" ;;
-    *) fail "mode '$mode': expected multicast, server or netem" ;;
+    *) fail "mode '$mode': expected multicast, server, netem or secure" ;;
   esac
 }
 # Runs a command on host N with its own /dev/shm (`ip netns exec` gives it a mount namespace).
@@ -72,21 +77,54 @@ on_host() {  # N command...
   ip netns exec "${hosts[n - 1]}" sh -c 'mount -t tmpfs binn-shm /dev/shm && exec "$@"' _ "$@"
 }
 p1=$(profile 1) p2=$(profile 2) p3=$(profile 3)
+# secure: each host's credentials folder, as an operator hands them out (deploy/README.md).
+env1=() env2=() env3=()
+if [[ $mode == secure ]]; then
+  "$bin/binn" security init "$work/operator" --scenario "$scenario" 2>"$work/init.log" || { cat "$work/init.log"; fail "binn security init"; }
+  for i in 1 2 3; do
+    mkdir -p "$work/sec-$i/ca"
+    cp "$work/operator/ca/ca.pem" "$work/sec-$i/ca/"
+    cp "$work/operator/governance.p7s" "$work/operator/permissions.p7s" "$work/sec-$i/"
+  done
+  cp -a "$work/operator/world" "$work/sec-1/"
+  cp -a "$work/operator/robot.r1" "$work/operator/robot.r2" "$work/sec-2/"
+  cp -a "$work/operator/observer" "$work/sec-3/"
+  env1=(env "BINN_SECURITY=$work/sec-1") env2=(env "BINN_SECURITY=$work/sec-2") env3=(env "BINN_SECURITY=$work/sec-3")
+  # A plain participant on host 3, listening from before the run to after it.
+  on_host 3 "$bin/binn" echo binn/clock --domain "$domain" --profile "$p3" --count 1 --timeout 15 >"$work/plain.json" 2>"$work/plain.log" &
+  plain_pid=$!
+  pids+=($plain_pid)
+fi
 if [[ $mode == server ]]; then
   on_host 1 fastdds discovery -i 0 -l "$net.1" -p 11811 >"$work/server.log" 2>&1 &
   pids+=($!)
 fi
-on_host 3 "$bin/binn" echo binn/world/summary --domain "$domain" --profile "$p3" --count 1 --timeout 240 >"$work/echo.json" 2>"$work/echo.log" &
+on_host 3 "${env3[@]}" "$bin/binn" echo binn/world/summary --domain "$domain" --profile "$p3" --count 1 --timeout 240 >"$work/echo.json" 2>"$work/echo.log" &
 echo_pid=$!
 pids+=($echo_pid)
-on_host 2 sh -c '"$1" "$2" --id r1 --domain "$3" --profile "$4" & "$1" "$2" --id r2 --domain "$3" --profile "$4" & wait' _ \
+on_host 2 "${env2[@]}" sh -c '"$1" "$2" --id r1 --domain "$3" --profile "$4" & "$1" "$2" --id r2 --domain "$3" --profile "$4" & wait' _ \
   "$bin/binn-robot" "$scenario" "$domain" "$p2" >"$work/robots.log" 2>&1 &
 pids+=($!)
 rc=0
-on_host 1 timeout 240 "$bin/binn-world" "$scenario" --domain "$domain" --profile "$p1" --out "$work/run" >"$work/world.log" 2>&1 || rc=$?
+on_host 1 "${env1[@]}" timeout 240 "$bin/binn-world" "$scenario" --domain "$domain" --profile "$p1" --out "$work/run" >"$work/world.log" 2>&1 || rc=$?
 show() { for f in world robots echo server; do [[ -s $work/$f.log ]] && { echo "--- $f.log"; tail -20 "$work/$f.log"; }; done; }
 [[ $rc == 0 ]] || { show; fail "binn-world on host 1 exited $rc ($mode)"; }
 grep -q '"success": true' "$work/run/summary.json" || { show; fail "the run's summary is not a success"; }
 wait "$echo_pid" || { show; fail "binn echo on host 3 exited $?"; }
 grep -q '"success":true' "$work/echo.json" || { show; cat "$work/echo.json"; fail "host 3 did not see the successful summary"; }
+# Across hosts without security every executable says so; with it, none does.
+warning="reaches other hosts and DDS Security is off"
+if [[ $mode == secure ]]; then
+  ! grep -q "$warning" "$work/world.log" "$work/robots.log" || { show; fail "a secure process warned that security is off"; }
+else
+  grep -q "$warning" "$work/world.log" || { show; fail "binn-world did not warn that its profile reaches other hosts without security"; }
+fi
+if [[ $mode == secure ]]; then
+  prc=0
+  wait "$plain_pid" || prc=$?
+  [[ $prc == 1 && ! -s $work/plain.json ]] || { show; cat "$work/plain.log"; fail "a plain binn echo on host 3 got a tick of the secure run (exit $prc)"; }
+  grep -q "world: DDS Security: joining as world with the credentials in $work/sec-1" "$work/world.log" || { show; fail "the world did not join securely"; }
+  [[ $(grep -c "DDS Security: joining as robot.r[12] with the credentials in $work/sec-2" "$work/robots.log") == 2 ]] || { show; fail "the robots did not join securely"; }
+  echo "secure: world, robots and observer joined with their hosts' own credentials; a plain binn echo binn/clock on host 3 got nothing in 15 s (exit 1)"
+fi
 echo "$mode: world on $net.1, robots r1 r2 on $net.2, binn echo on $net.3: success, and host 3 printed the summary"

@@ -9,5 +9,5 @@ add_library(binn::dds ALIAS binn_dds)
 target_include_directories(binn_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # OpenSSL: DDS Security's credentials (binn security init) and their checks before Fast DDS sees them.
 find_package(OpenSSL REQUIRED)
-target_link_libraries(binn_dds PUBLIC binn::idl binn::lattice fastrtps fastcdr PRIVATE OpenSSL::Crypto)
+target_link_libraries(binn_dds PUBLIC binn::idl binn::lattice fastrtps fastcdr PRIVATE OpenSSL::Crypto spdlog::spdlog)
 binn_set_warnings(binn_dds)

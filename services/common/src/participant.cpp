@@ -1,7 +1,10 @@
 #include "binn/dds/participant.hpp"
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <spdlog/spdlog.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
@@ -267,6 +270,24 @@ bool Participant::writer_speaks_for(const WriterKey& w, const std::string& robot
   return names && names->size() == 1 && names->front() == robot_partition(robot_id);
 }
 
+namespace {
+// Whether a participant of `q` can send to another host: Fast DDS's builtin transports (UDP on
+// every interface), or a socket transport whose whitelist is empty or names an address other
+// than 127.0.0.1. Shared memory stays on the host.
+bool reaches_other_hosts(const fdds::DomainParticipantQos& q) {
+  const auto& t = q.transport();
+  if (t.use_builtin_transports) return true;
+  for (const auto& d : t.user_transports) {
+    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(d.get())) continue;
+    const auto* socket = dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(d.get());
+    if (!socket || socket->interfaceWhiteList.empty()) return true;
+    for (const auto& a : socket->interfaceWhiteList)
+      if (a != "127.0.0.1") return true;
+  }
+  return false;
+}
+}  // namespace
+
 // A participant's listener gets discovery callbacks only (they ignore the mask), no entity
 // statuses: Fast DDS 2.9.1's DataWriterImpl::deadline_missed calls the writer's own listener
 // where it found the participant's (listener_-> for listener->, DataWriterImpl.cpp:1385), a
@@ -340,6 +361,14 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
   if (!p_)
     throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +
                    profile_file + ": creation failed (unknown profile, or transports unavailable)");
+  // Across hosts without DDS Security: said once per process (deploy/README.md, "Secure runs").
+  static std::once_flag warned;
+  if (!security && reaches_other_hosts(p_->get_qos()))
+    std::call_once(warned, [&] {
+      spdlog::warn("DDS profile '{}' from {} reaches other hosts and DDS Security is off: any participant on domain {} that "
+                   "those networks reach can read binn's topics and write robot states and intents (--security DIR; "
+                   "deploy/README.md, \"Secure runs\")", profile, profile_file, domain);
+    });
 }
 
 Participant::~Participant() {
