@@ -16,6 +16,7 @@ namespace {
 struct InitArgs {
   std::string dir, scenario;
   std::vector<std::string> robots;
+  std::string protection{"full"};
   int days{365};
   bool force{false};
 };
@@ -40,6 +41,12 @@ void add_security_command(CLI::App& app, int* exit_code) {
   init->add_option("--robots", a->robots, "robot ids, e.g. --robots r1,r2,r3")->delimiter(',');
   init->add_option("--scenario", a->scenario, "take the robot ids from this scenario file (YAML)");
   init->add_option("--days", a->days, "validity of every certificate and grant, from now")->check(CLI::PositiveNumber)->capture_default_str();
+  init->add_option("--protection", a->protection,
+                   "full: every message, submessage and payload encrypted (no participant can forge another's samples); "
+                   "payload: only the payloads (strangers still get nothing, but a participant that reads a writer could forge "
+                   "its samples on the wire; about half the cost: docs/performance.md)")
+      ->check(CLI::IsMember({"full", "payload"}))
+      ->capture_default_str();
   init->add_flag("--force", a->force, "replace a CA already in DIR (and so every identity it signed)");
   init->callback([a, exit_code] {
     std::vector<std::string> robots = a->robots;
@@ -54,7 +61,7 @@ void add_security_command(CLI::App& app, int* exit_code) {
     }
     if (robots.empty()) throw CLI::ValidationError("security init", "--robots or --scenario: expected at least one robot id");
     try {
-      dds::init_security(a->dir, robots, a->days, a->force);
+      dds::init_security(a->dir, robots, a->days, a->force, dds::parse_protection(a->protection));
     } catch (const dds::SecurityError& e) {
       spdlog::error("security init: {}", e.what());
       *exit_code = 2;

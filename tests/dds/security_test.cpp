@@ -92,6 +92,20 @@ TEST(Security, InitMakesCredentialsThatCheckAndEveryBadFileIsNamed) {
                        (foreign / "ca" / "ca.pem").string()),
             std::string::npos)
       << r.out;
+  // --protection payload: discovery, liveliness and payloads encrypted, submessages and messages
+  // not; a run with it (binn launch --security DIR) still succeeds.
+  const fs::path payload = out / "payload";
+  r = run("security init " + payload.string() + " --scenario " + swap + " --protection payload 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string gov = slurp(payload / "governance.xml");
+  EXPECT_NE(gov.find("<metadata_protection_kind>NONE</metadata_protection_kind>"), std::string::npos) << gov;
+  EXPECT_NE(gov.find("<data_protection_kind>ENCRYPT</data_protection_kind>"), std::string::npos) << gov;
+  EXPECT_NE(slurp(dir / "governance.xml").find("<metadata_protection_kind>ENCRYPT</metadata_protection_kind>"), std::string::npos);
+  r = run("launch " + swap + " --domain " + domain_arg(9) + " --security " + payload.string() + " --out " + (out / "run").string() + " 2>&1");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("DDS Security: joining as world with the credentials in " + fs::absolute(payload).string()), std::string::npos) << r.out;
+  r = run("security init " + (out / "bad2").string() + " --robots r1 --protection some 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
   // A key that is not the certificate's.
   fs::copy_file(out / "other" / "robot.r1" / "key.pem", tampered / "robot.r2" / "key.pem", fs::copy_options::overwrite_existing);
   fs::copy_file(dir / "permissions.p7s", tampered / "permissions.p7s", fs::copy_options::overwrite_existing);

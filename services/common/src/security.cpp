@@ -279,11 +279,15 @@ std::string smime_signed(const std::string& doc, X509* ca, EVP_PKEY* ca_key) {
 
 constexpr const char* kDomains = "<domains><id_range><min>0</min><max>232</max></id_range></domains>";
 
-std::string governance_xml() {
+std::string governance_xml(Protection protection) {
+  const bool full = protection == Protection::Full;
+  const std::string wire = full ? "ENCRYPT" : "NONE";
   std::ostringstream g;
   g << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-       "<!-- binn governance (binn security init): only authenticated participants join; discovery, liveliness\n"
-       "     and every binn topic are encrypted, and reading and writing them needs a permission. -->\n"
+       "<!-- binn governance (binn security init, protection "
+    << (full ? "full" : "payload")
+    << "): only authenticated participants join; discovery,\n"
+       "     liveliness and every binn topic are encrypted, and reading and writing them needs a permission. -->\n"
        "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\"\n"
        "     xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_governance.xsd\">\n"
        "  <domain_access_rules>\n"
@@ -295,7 +299,9 @@ std::string governance_xml() {
        "      <enable_join_access_control>true</enable_join_access_control>\n"
        "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
        "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
-       "      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>\n"
+       "      <rtps_protection_kind>"
+    << wire
+    << "</rtps_protection_kind>\n"
        "      <topic_access_rules>\n"
        "        <topic_rule>\n"
        "          <topic_expression>*</topic_expression>\n"
@@ -303,7 +309,9 @@ std::string governance_xml() {
        "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
        "          <enable_read_access_control>true</enable_read_access_control>\n"
        "          <enable_write_access_control>true</enable_write_access_control>\n"
-       "          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n"
+       "          <metadata_protection_kind>"
+    << wire
+    << "</metadata_protection_kind>\n"
        "          <data_protection_kind>ENCRYPT</data_protection_kind>\n"
        "        </topic_rule>\n"
        "      </topic_access_rules>\n"
@@ -338,7 +346,13 @@ std::string grant_xml(const std::string& who, const std::string& from, const std
 
 }  // namespace
 
-void init_security(const fs::path& dir, const std::vector<std::string>& robots, int days, bool force) {
+Protection parse_protection(const std::string& name) {
+  if (name == "full") return Protection::Full;
+  if (name == "payload") return Protection::Payload;
+  throw SecurityError("--protection '" + name + "': expected full or payload");
+}
+
+void init_security(const fs::path& dir, const std::vector<std::string>& robots, int days, bool force, Protection protection) {
   static const std::regex id_ok("[A-Za-z0-9_-]+");
   for (const auto& r : robots)
     if (!std::regex_match(r, id_ok))
@@ -382,7 +396,7 @@ void init_security(const fs::path& dir, const std::vector<std::string>& robots, 
     }
   }
   perms << "  </permissions>\n</dds>\n";
-  const std::string gov = governance_xml();
+  const std::string gov = governance_xml(protection);
   write_file(dir / "governance.xml", gov, false);
   write_file(dir / "governance.p7s", smime_signed(gov, ca.get(), ca_key.get()), false);
   write_file(dir / "permissions.xml", perms.str(), false);

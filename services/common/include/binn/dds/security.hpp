@@ -70,10 +70,24 @@ void use_no_security();
 /// The security in use (none: nullopt, plain DDS).
 const std::optional<SecurityConfig>& security_in_use();
 
+/// What the governance protects on the wire.
+enum class Protection {
+  /// Every RTPS message, every submessage (with receiver-specific MACs) and every payload
+  /// encrypted: no participant, not even an authenticated reader, can forge another's samples.
+  Full,
+  /// Only the payloads encrypted (and discovery, liveliness): strangers still read and write
+  /// nothing, but an authenticated participant that reads a writer holds that writer's key and
+  /// could forge its samples on the wire. About half the cost (docs/performance.md).
+  Payload,
+};
+/// "full" or "payload". @throws SecurityError naming the value.
+Protection parse_protection(const std::string& name);
+
 /// `binn security init DIR`: a new CA, governance, permissions and an identity for the world, the
 /// observer and each of `robots`, valid from now for `days` days. Refuses (SecurityError) when
 /// DIR already holds a CA, unless `force`; a robot id that is not [A-Za-z0-9_-]+ is an error too.
-void init_security(const std::filesystem::path& dir, const std::vector<std::string>& robots, int days, bool force);
+void init_security(const std::filesystem::path& dir, const std::vector<std::string>& robots, int days, bool force,
+                   Protection protection = Protection::Full);
 
 /// --security's help text, the same for every executable.
 inline constexpr const char* kSecurityOptionHelp =
