@@ -179,36 +179,29 @@ add_dependencies(binn_dds_tests binn)
 binn_set_warnings(binn_dds_tests)
 gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 
+# A test executable that runs the services as separate processes: binn, binn-world and
+# binn-robot named to it, and the shipped scenarios; its tests discovered with label dds and
+# these extra properties. (DISCOVERY_TIMEOUT goes before PROPERTIES: after it, it would end the
+# property list. gtest_discover_tests cannot pass a list, so each has the one label.)
+function(binn_process_tests name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
+                             BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
+  add_dependencies(${name} binn binn-world binn-robot)
+  binn_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds ${ARGN})
+endfunction()
+
 # The services as separate processes, started by `binn launch`.
-add_executable(binn_launch_tests dds/launch_test.cpp)
-target_link_libraries(binn_launch_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(binn_launch_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
-                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
-add_dependencies(binn_launch_tests binn binn-world binn-robot)
-binn_set_warnings(binn_launch_tests)
-gtest_discover_tests(binn_launch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180)
+binn_process_tests(binn_launch_tests dds/launch_test.cpp TIMEOUT 180)
 
 # Kill -9 of a robot: the world reports it and it rejoins (test domain 33); the launcher with a
 # crashed child (36); 30 % packet loss (31); rogue samples (30); coordination under 20 % loss (40, 41);
 # the launcher killed with SIGKILL (42); the world killed (43). Each runs alone
 # (RUN_SERIAL): two count zombie shared-memory segments, one times liveliness loss.
-# (DISCOVERY_TIMEOUT goes before PROPERTIES: after it, it would end the property list.)
-add_executable(binn_robustness_tests dds/robustness_test.cpp)
-target_link_libraries(binn_robustness_tests PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(binn_robustness_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
-                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
-add_dependencies(binn_robustness_tests binn binn-world binn-robot)
-binn_set_warnings(binn_robustness_tests)
-gtest_discover_tests(binn_robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE)
+binn_process_tests(binn_robustness_tests dds/robustness_test.cpp TIMEOUT 180 RUN_SERIAL TRUE)
 
 # DDS Security (issue 16, item 4; test numbers 8, 9): credentials checked and every bad one named;
 # a secure run closed to a plain participant, no robot writing as another, the observer's echo.
-add_executable(binn_security_tests dds/security_test.cpp)
-target_link_libraries(binn_security_tests PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(binn_security_tests PRIVATE BINN_EXE="$<TARGET_FILE:binn>"
-                           BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
-                           BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
-add_dependencies(binn_security_tests binn binn-world binn-robot)
-binn_set_warnings(binn_security_tests)
-gtest_discover_tests(binn_security_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 240)
+binn_process_tests(binn_security_tests dds/security_test.cpp TIMEOUT 240)

@@ -49,8 +49,13 @@ unshare -m bash -euo pipefail -c '
       cat launch.log; echo "FAIL: the installed binn launch failed with the trees hidden"; exit 1; }
   grep -q "binn launch: success" launch.log || { cat launch.log; echo "FAIL: no success line"; exit 1; }
   grep -q "\"success\": *true" run/summary.json || { cat run/summary.json; echo "FAIL: summary not a success"; exit 1; }
+  # And a secure run (binn launch --secure: the run'"'"'s own credentials, DDS Security).
+  env -u BINN_DDS_PROFILE -u BINN_WORLD_EXE -u BINN_ROBOT_EXE -u BINN_SECURITY \
+    "$prefix/bin/binn" launch "$prefix/share/binn/scenarios/swap.yaml" --domain "$domain" --secure --out secure-run >secure.log 2>&1 || {
+      cat secure.log; echo "FAIL: the installed binn launch --secure failed"; exit 1; }
+  grep -q "DDS Security: joining as world" secure.log || { cat secure.log; echo "FAIL: the world did not join securely"; exit 1; }
 ' _ "$build" "$src" "$prefix" "$domain" "$work/elsewhere"
-echo "the installed binn launched swap.yaml from $work/elsewhere with the source and build trees hidden: success"
+echo "the installed binn launched swap.yaml from $work/elsewhere with the source and build trees hidden, plainly and with --secure: success"
 
 # A downstream project against the prefix.
 cmake -S "$src/tests/downstream" -B "$work/downstream" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >"$work/ds.log" 2>&1 ||

@@ -16,6 +16,7 @@
 #include "binn/dds/convert.hpp"
 #include "binn/dds/participant.hpp"
 #include "processes.hpp"
+#include "stranger.hpp"
 
 namespace {
 
@@ -331,23 +332,8 @@ TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
     m::RobotState intruder;
     intruder.robot_id("intruder");
     state.write(intruder);
-    // Steering: r1 commanded towards r2's start, and hellos as r1, for 1.5 s. (Commands and
-    // states are keep-last-1 per robot: r1's own next sample replaces one sent once.)
-    m::RobotState hello;
-    hello.robot_id("r1");
-    hello.footprint(binn::dds::to_wire(binn::lattice::rectangle(-0.1, -0.1, 0.1, 0.1)));
-    std::uint64_t latest = 0;
-    for (int i = 0; i < 750; ++i) {
-      for (const auto& t : clock.take()) latest = t.tick();
-      m::Command steer;
-      steer.robot_id("r1");
-      steer.tick(latest + 1);
-      steer.next().x(1.5);
-      steer.next().y(2.0);
-      cmd.write(steer);
-      if (i % 5 == 0) state.write(hello);
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    // Steering: r1 commanded towards r2's start, and hellos as r1, for 1.5 s.
+    const std::uint64_t latest = steer_r1(clock, state, cmd);
     m::Obstacle wall;  // across the whole room: heeded, neither robot could pass
     wall.id("stranger-wall");
     wall.shape(binn::dds::to_wire(binn::lattice::rectangle(2.8, -1.0, 3.2, 5.0)));

@@ -16,6 +16,7 @@
 #include "binn/dds/participant.hpp"
 #include "binn/dds/security.hpp"
 #include "processes.hpp"
+#include "stranger.hpp"
 
 namespace {
 
@@ -175,22 +176,7 @@ TEST(Security, ASecureRunIsClosedToStrangersAndNoRobotWritesAsAnother) {
           << "a writer in robot.r1's partition with robot.r2's permissions";
       impostor.get()->delete_publisher(pub);
     }
-    m::RobotState hello;
-    hello.robot_id("r1");
-    hello.footprint(binn::dds::to_wire(binn::lattice::rectangle(-0.1, -0.1, 0.1, 0.1)));
-    std::uint64_t latest = 0;
-    for (int i = 0; i < 750; ++i) {
-      for (const auto& t : clock.take()) latest = t.tick();
-      m::Command steer;  // r1 driven towards r2's start
-      steer.robot_id("r1");
-      steer.tick(latest + 1);
-      steer.next().x(1.5);
-      steer.next().y(2.0);
-      cmd.write(steer);
-      plain_cmd.write(steer);
-      if (i % 5 == 0) state.write(hello);
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    const std::uint64_t latest = steer_r1(clock, state, cmd, plain_cmd);  // as r2, and as nobody
     m::RunSummary fake;
     fake.scenario("swap");
     fake.success(true);

@@ -67,21 +67,18 @@ std::string read_text(const fs::path& f) {
   return s.str();
 }
 
-Own<X509> read_cert(const fs::path& f) {
+// A PEM object of `f`, read by `read` (PEM_read_bio_X509, PEM_read_bio_PrivateKey); `what` names
+// it in the error.
+template <class T, class Read>
+Own<T> read_pem(const fs::path& f, Read read, const char* what) {
   const std::string text = read_text(f);
   Own<BIO> b(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
-  Own<X509> x(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
-  if (!x) throw SecurityError(f.string() + ": not a PEM certificate (" + ssl_error() + ")");
+  Own<T> x(read(b.get(), nullptr, nullptr, nullptr));
+  if (!x) throw SecurityError(f.string() + ": not a PEM " + what + " (" + ssl_error() + ")");
   return x;
 }
-
-Own<EVP_PKEY> read_key(const fs::path& f) {
-  const std::string text = read_text(f);
-  Own<BIO> b(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
-  Own<EVP_PKEY> k(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
-  if (!k) throw SecurityError(f.string() + ": not a PEM private key (" + ssl_error() + ")");
-  return k;
-}
+Own<X509> read_cert(const fs::path& f) { return read_pem<X509>(f, PEM_read_bio_X509, "certificate"); }
+Own<EVP_PKEY> read_key(const fs::path& f) { return read_pem<EVP_PKEY>(f, PEM_read_bio_PrivateKey, "private key"); }
 
 Own<X509_STORE> store_of(X509* ca) {
   Own<X509_STORE> s(X509_STORE_new());
