@@ -185,7 +185,7 @@ gtest_discover_tests(binn_dds_tests TEST_FILTER "-DdsChild.*" DISCOVERY_TIMEOUT 
 # property list. gtest_discover_tests cannot pass a list, so each has the one label.)
 function(binn_process_tests name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE binn::dds GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE binn::dds binn::world GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE BINN_EXE="$<TARGET_FILE:binn>" BINN_ROBOT_EXE="$<TARGET_FILE:binn-robot>"
                              BINN_WORLD_EXE="$<TARGET_FILE:binn-world>" BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios")
   add_dependencies(${name} binn binn-world binn-robot)

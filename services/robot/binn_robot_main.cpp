@@ -46,6 +46,16 @@ lat::Polygon grown(binn::world::ScenarioRobot r, double by) {
   return binn::world::footprint(r);
 }
 
+// The landscape's maximum over θ, cell (x, y) at x + width·y (a 2-D lattice: its only plane):
+// what the published slices and the snapshots show.
+std::vector<double> max_over_heading(const std::vector<double>& act, const lat::Shape& shape) {
+  const std::size_t plane = static_cast<std::size_t>(shape.size(0)) * static_cast<std::size_t>(shape.size(1));
+  std::vector<double> top(act.begin(), act.begin() + static_cast<std::ptrdiff_t>(plane));
+  for (int z = 1; z < (shape.axes() == 3 ? shape.size(2) : 1); ++z)
+    for (std::size_t i = 0; i < plane; ++i) top[i] = std::max(top[i], act[static_cast<std::size_t>(z) * plane + i]);
+  return top;
+}
+
 struct Snapshots {
   std::string dir;  // empty: none
   int every{0};     // ticks
@@ -492,39 +502,36 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       state_written = false;
     }
     last_state = st;
-    // For viewers: the activity of the θ-plane the robot is in (the only plane of a 2-D
-    // lattice), after this tick's integration. Best effort; never delays the answer above.
+    // For viewers: the landscape's maximum over θ (a 2-D lattice: its only plane) after this
+    // tick's integration, as the snapshots below; `heading` names the θ-plane the robot is in.
+    // Best effort; never delays the answer above.
     if (landscape_every > 0 && tick.tick() % static_cast<std::uint64_t>(landscape_every) == 0) {
-      const auto act = planner.network().activity();
-      const int w = shape.size(0), h = shape.size(1);
       int plane = 0;
       if (pose && shape.axes() == 3)
         if (const auto cur = binn::dds::to_cell(shape, *pose)) plane = (*cur)[2];
+      const auto top = max_over_heading(planner.network().activity(), shape);
       m::LandscapeSlice ls;
       ls.robot_id(id);
       ls.tick(tick.tick());
-      ls.width(static_cast<std::uint32_t>(w));
-      ls.height(static_cast<std::uint32_t>(h));
+      ls.width(static_cast<std::uint32_t>(shape.size(0)));
+      ls.height(static_cast<std::uint32_t>(shape.size(1)));
       ls.heading(static_cast<std::uint32_t>(plane));
-      const std::size_t base = static_cast<std::size_t>(plane) * static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-      ls.activity().resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-      for (std::size_t i = 0; i < ls.activity().size(); ++i) ls.activity()[i] = static_cast<float>(act[base + i]);
+      ls.activity().resize(top.size());
+      std::transform(top.begin(), top.end(), ls.activity().begin(), [](double a) { return static_cast<float>(a); });
       io.landscape.write(ls);
     }
     answer_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tick_in).count());
     // After the answer: a landscape snapshot for the run folder's pictures (binn render).
     if (!snap.dir.empty() && snap_every > 0 && tick.tick() % static_cast<std::uint64_t>(snap_every) == 0) {
-      const auto act = planner.network().activity();
+      const auto& act = planner.network().activity();
       binn::world::Landscape l;
       l.robot = id;
       l.tick = static_cast<long long>(tick.tick());
       l.width = shape.size(0);
       l.height = shape.size(1);
       l.resolution = res;
-      const std::size_t plane = static_cast<std::size_t>(l.width) * static_cast<std::size_t>(l.height);
-      l.activity.assign(act.begin(), act.begin() + static_cast<std::ptrdiff_t>(plane));
-      for (int z = 1; z < (shape.axes() == 3 ? shape.size(2) : 1); ++z)  // max over θ
-        for (std::size_t i = 0; i < plane; ++i) l.activity[i] = std::max(l.activity[i], act[z * plane + i]);
+      const auto top = max_over_heading(act, shape);
+      l.activity.assign(top.begin(), top.end());
       try {
         binn::world::write_landscape(snap.dir + "/" + binn::world::landscape_file_name(id, l.tick), l);
       } catch (const binn::world::WriteError& e) {

@@ -1,5 +1,5 @@
 // `binn launch` end to end over DDS; every test on its own domain id (test_domain.hpp: 23-29, 46,
-// 32, 34-39, 49).
+// 32, 34-39, 49, 1).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,8 +10,10 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
+#include "binn/world/landscape.hpp"
 #include "processes.hpp"
 
 namespace {
@@ -308,6 +310,38 @@ TEST(Launch, RobotsPublishTheirLandscapeSlices) {
       if (a[i].get<double>() > a[best].get<double>()) best = i;
     EXPECT_EQ(best, target) << s.at("robot_id") << " tick " << s.at("tick");
   }
+}
+
+// A holonomic robot's published landscape (x, y, θ: 22 × 22 × 24 in fig. 4.2) is the maximum
+// over θ, as its snapshots are (issue 17: binn view shows it): every slice recorded at a tick
+// with a snapshot equals that snapshot (the snapshot's 6 significant digits); the robot's own
+// θ-plane differs from it at the start (test number 1).
+TEST(Launch, APublishedLandscapeIsTheMaximumOverHeading) {
+  const auto out = fresh_dir("binn-launch-maxtheta");
+  const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/fig4_2_dead_end.yaml --domain " + domain_arg(1) +
+                       " --record --snapshot-every 10 --out " + out.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Result rec = run("echo --from " + out.string() + " binn/robot/landscape 2>&1");
+  ASSERT_EQ(rec.code, 0) << rec.out;
+  std::istringstream lines(rec.out);
+  std::string line;
+  int compared = 0;
+  while (std::getline(lines, line)) {
+    const auto s = nlohmann::json::parse(line);
+    const long long tick = s.at("tick").get<long long>();
+    const fs::path snap = out / binn::world::landscape_file_name(s.at("robot_id").get<std::string>(), tick);
+    if (!fs::exists(snap)) continue;
+    const auto l = binn::world::read_landscape(snap.string());
+    const auto& a = s.at("activity");
+    ASSERT_EQ(a.size(), l.activity.size()) << snap;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double x = a[i].get<double>(), y = l.activity[i];
+      // (1e-44: the slice is float, whose subnormals are 1.4e-45 apart.)
+      ASSERT_LE(std::abs(x - y), 1e-5 * std::max(std::abs(x), std::abs(y)) + 1e-44) << snap << " cell " << i;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 10) << rec.out.substr(0, 2000);
 }
 
 // A box sweeping back and forth across the robot's way (binn/world/obstacles, a kinematic
