@@ -561,7 +561,8 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
 int main(int argc, char** argv) {
   spdlog::set_pattern("binn-robot: %^%l%$: %v");
   CLI::App app{"binn-robot — one robot's neural-lattice planning service over DDS"};
-  app.footer("Exit codes: 0 the run ended (the world's summary came), 2 bad input (the scenario, an option, an unknown --id), "
+  app.footer("Exit codes: 0 the run ended (the world's summary came), 2 bad input (the scenario, an option, an unknown --id, "
+             "--security credentials that cannot be used: the file named), "
              "3 a world, DDS or file failure (no world within the start's wait, the world left mid-run without a summary, or a "
              "landscape snapshot or log that could not be written: the message names the file and why).");
   std::string scenario, id, profile;

@@ -569,7 +569,7 @@ int main(int argc, char** argv) {
   CLI::App app{"binn-world — the Box2D world of a scenario over DDS (lockstep)"};
   app.footer("Exit codes: 0 the scenario succeeded, 1 it did not, 4 every check held but some are deviations from the thesis "
              "(the scenario's `deviation:` claims: binn measures something else than the thesis states), 2 bad input (the scenario, an option, an --out that cannot be a "
-             "run folder, a --domain where another world runs), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
+             "run folder, a --domain where another world runs, --security credentials that cannot be used: the file named), 3 a world, DDS or file failure (robots not ready within --ready-timeout; the run folder's "
              "scenario copy or summary.json could not be written: the message names the file and why).");
   std::string scenario, profile, out;
   int domain = 0;
