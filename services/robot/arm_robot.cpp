@@ -94,7 +94,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   g.Kd = me.kd * ctl::Mat::Identity(2, 2);
   g.P = ctl::Mat::Identity(2, 2);
   g.Gamma = me.gamma * ctl::Mat::Identity(5, 5);
-  ctl::Controller controller(me.law == "B" ? ctl::Law::B : ctl::Law::A, g,
+  ctl::Controller controller(me.law == binn::world::ArmLaw::B ? ctl::Law::B : ctl::Law::A, g,
                              [](const ctl::Vec& q, const ctl::Vec& v, const ctl::Vec& a) { return ctl::two_link_regressor(q, v, a, 0.0); },
                              ctl::initial_weights(5, 1));
 
@@ -103,7 +103,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     return 3;
   }
   spdlog::info("robot {}: arm, {}x{} joint lattice, model {}, controller law {}, {} thread{}, waiting for ticks", id,
-               js.size(0), js.size(1), lat::to_string(me.model.model), me.law, threads, threads == 1 ? "" : "s");
+               js.size(0), js.size(1), lat::to_string(me.model.model), me.law == binn::world::ArmLaw::B ? "B" : "A", threads, threads == 1 ? "" : "s");
   // Where the world has the arm: its start, or (restarted mid-run) its latest pose.
   std::array<double, 4> measured{me.start_joints[0], me.start_joints[1], 0.0, 0.0};
   std::map<std::string, m::RobotPose> poses;
@@ -114,7 +114,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     m::RobotState st;
     st.robot_id(id);
     st.tick(tick);
-    st.kind("arm");
+    st.kind(binn::world::kind_name(binn::world::RobotKind::Arm));
     // The links' hull in the frame of the world's pose of an arm (its tip, heading link 2's).
     const double th = measured[0] + measured[1];
     const lat::Vec2 tip = lat::arm_tip(spec, measured[0], measured[1]);

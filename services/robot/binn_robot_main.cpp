@@ -104,7 +104,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   for (const auto& o : binn::robot::static_obstacles(wm, id)) cs.add(o);
   // A car connects only along its six motion primitives per heading bin (thesis ch. 5).
   lat::DynamicPlanner planner =
-      me.kind == "car"
+      me.kind == binn::world::RobotKind::Car
           ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}), threads)
           : lat::DynamicPlanner(shape, me.model, lat::NeighbourhoodSpec{}, threads);
   planner.set_blocked(cs.blocked());
@@ -192,7 +192,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     // Hello from where the world has this robot: its start, or — restarted mid-run — the pose
     // its body holds (the world's latest pose of it, if one has arrived).
     hello.robot_id(id);
-    hello.kind(me.kind);
+    hello.kind(binn::world::kind_name(me.kind));
     hello.footprint(binn::dds::to_wire(body));
     hello.status(m::ROBOT_IDLE);
     hello.pose().x(me.start.x);
@@ -457,7 +457,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     m::RobotState st;
     st.robot_id(id);
     st.tick(tick.tick());
-    st.kind(me.kind);
+    st.kind(binn::world::kind_name(me.kind));
     st.footprint(binn::dds::to_wire(body));
     st.status(m::ROBOT_IDLE);
     if (pose) {

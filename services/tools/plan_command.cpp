@@ -20,6 +20,7 @@
 #include "binn/lattice/planner.hpp"
 #include "binn/lattice/statistics.hpp"
 #include "binn/lattice/threads.hpp"
+#include "binn/world/scenario.hpp"
 #include "movingai.hpp"
 #include "render.hpp"
 
@@ -32,6 +33,7 @@ using nlohmann::json;
 struct PlanArgs {
   std::string map, scen, start, goal, png, precision{"double"}, model{"shunting"};
   std::string robot{"point"}, footprint, links{"1,1.1"};
+  world::RobotKind kind{world::RobotKind::Point};  // --robot, parsed
   std::vector<std::string> obstacles;  // arm: x,y,r discs in metres
   int headings{24}, joint_cells{60};
   double link_radius{0.05};
@@ -168,7 +170,7 @@ int run_kind(const PlanArgs& a) {
   json extra;
   const GridMap* map_ptr = nullptr;
   GridMap m;
-  if (a.robot == "arm") {
+  if (a.kind == world::RobotKind::Arm) {
     if (!a.map.empty()) throw lat::ParameterError("--robot arm plans in joint space: give --obstacle x,y,r, not a map");
     const auto l = parse_numbers(a.links, "--links", 2, 2, "l1,l2 (metres)");
     lat::ArmSpec arm{l[0], l[1], a.link_radius, {0, 0}};
@@ -195,7 +197,7 @@ int run_kind(const PlanArgs& a) {
   } else {
     m = load_map(a.map);
     map_ptr = &m;
-    const bool car = a.robot == "car";
+    const bool car = a.kind == world::RobotKind::Car;
     shape = lat::Shape({lat::Axis{m.width, 1.0, false}, lat::Axis{m.height, 1.0, false},
                         lat::Axis{a.headings, 2 * std::numbers::pi / a.headings, true}});
     std::vector<double> fp = car ? std::vector<double>{-0.5, -0.6, 2.5, 0.6} : std::vector<double>{-1.0, -0.4, 1.0, 0.4};
@@ -238,7 +240,7 @@ int run_kind(const PlanArgs& a) {
   }
   json path = json::array();
   for (const auto& c : r.path) {
-    if (a.robot == "arm")
+    if (a.kind == world::RobotKind::Arm)
       path.push_back({c[0] * extra["joint_step_deg"].get<double>(), c[1] * extra["joint_step_deg"].get<double>()});
     else
       path.push_back({c[0], c[1], c[2]});
@@ -246,7 +248,7 @@ int run_kind(const PlanArgs& a) {
   if (a.json_out) {
     json j{{"robot", a.robot}, {"reached", r.reached}, {"path", path}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations}, {"settled", r.settled},
-           {"outcome", r.outcome}, {"model", lat::to_string(opt.model.model)}};
+           {"outcome", r.outcome}, {"model", lat::to_string(opt.model.model)}, {"A", opt.model.A}};
     j.update(extra);
     if (best.found) j["optimal"] = best.length;
     std::cout << j.dump() << "\n";
@@ -396,8 +398,8 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   for (const auto& m : lat::models()) model_help += std::string("\n  ") + m.name + " " + m.equation + ": " + m.summary;
   cmd->add_option("--model", pa.model, model_help)->capture_default_str();
   CLI::Option* a_opt = cmd->add_option("-A,--A", o.model.A,
-                                       "passive decay rate A, eq. (2.7); holonomic robots default to 50 "
-                                       "(A = 10 saturates with 26 neighbours)")
+                                       "passive decay rate A, eq. (2.7); holonomic robots and cars default to 50, as in scenarios "
+                                       "(A = 10 saturates with a holonomic robot's 26 neighbours; docs/cspace.md)")
                            ->capture_default_str();
   cmd->add_option("-B,--B", o.model.B, "upper activity bound B")->capture_default_str();
   cmd->add_option("-D,--D", o.model.D, "lower activity bound -D")->capture_default_str();
@@ -424,15 +426,16 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--threads", o.threads, "worker threads for the lattice update (capped at this computer's cores, with a warning)")->capture_default_str();
   cmd->callback([args, exit_code, a_opt]() {
     auto& a = *args;
-    if (a.robot == "holonomic" && a_opt->count() == 0) a.opt.model.A = 50;
+    a.kind = *world::parse_robot_kind(a.robot);  // one of them: --robot's check
+    if (world::has_heading(a.kind) && a_opt->count() == 0) a.opt.model.A = lattice::kHeadingLatticeA;
     const bool single = !a.start.empty() || !a.goal.empty();
     if (single == !a.scen.empty())
       throw CLI::ValidationError("plan", "give either --start and --goal, or --scen (not both)");
     if (single && (a.start.empty() || a.goal.empty()))
       throw CLI::ValidationError("plan", "--start and --goal go together");
-    if (single && a.map.empty() && a.robot != "arm")
+    if (single && a.map.empty() && a.kind != world::RobotKind::Arm)
       throw CLI::ValidationError("plan", "a map file is required with --start/--goal");
-    if (!single && a.robot != "point") throw CLI::ValidationError("plan", "--scen plans point robots only");
+    if (!single && a.kind != world::RobotKind::Point) throw CLI::ValidationError("plan", "--scen plans point robots only");
     if (!a.png.empty() && !single) throw CLI::ValidationError("plan", "--png needs a single query (--start/--goal)");
     if (a.opt.threads >= 1 && a.opt.threads <= 1024) {  // outside: PlanOptions::validate() says why
       const auto tc = lat::cap_threads(a.opt.threads);
@@ -442,7 +445,7 @@ void add_plan_command(CLI::App& app, int* exit_code) {
     try {
       a.opt.precision = lat::precision_from_string(a.precision);
       a.opt.model.model = lat::model_from_string(a.model);
-      *exit_code = !single ? run_scen(a) : (a.robot == "point" ? run_single(a) : run_kind(a));
+      *exit_code = !single ? run_scen(a) : (a.kind == world::RobotKind::Point ? run_single(a) : run_kind(a));
     } catch (const lat::ParameterError& e) {
       spdlog::error("plan: {}", e.what());
       *exit_code = 2;

@@ -411,7 +411,7 @@ RunPictures draw_trajectories(cairo_t* c, const Run& run) {
     cairo_arc(c, lx + 6, ly, 5, 0, 2 * std::numbers::pi);
     cairo_fill(c);
     cairo_set_source_rgb(c, 0, 0, 0);
-    right = std::max(right, text_right(c, lx + 18, ly + 4, 12, sc.robots[i].id + " (" + sc.robots[i].kind + ")", edge));
+    right = std::max(right, text_right(c, lx + 18, ly + 4, 12, sc.robots[i].id + " (" + world::kind_name(sc.robots[i].kind) + ")", edge));
     ly += 20;
   }
   cairo_set_source_rgb(c, 0, 0, 0);

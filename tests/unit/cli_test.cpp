@@ -82,11 +82,13 @@ TEST(Cli, RobotKindsPlanInTheirConfigurationSpaces) {
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.std_out);
   EXPECT_EQ(j.at("robot"), "holonomic");
+  EXPECT_EQ(j.at("A").get<double>(), 50.0) << "lattice::kHeadingLatticeA, as scenarios give it";
   EXPECT_EQ(j.at("path").front(), (nlohmann::json{5, 5, 0}));
   EXPECT_EQ(j.at("path").back(), (nlohmann::json{40, 40, 12}));
   r = run(arena + "--robot car --start 3,3,0 --goal 40,40,6 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   j = nlohmann::json::parse(r.std_out);
+  EXPECT_EQ(j.at("A").get<double>(), 50.0) << "a car has a heading too: the same A as a holonomic robot and a scenario's car";
   const auto& path = j.at("path");
   for (std::size_t i = 1; i < path.size(); ++i) {
     const int dk = ((path[i][2].get<int>() - path[i - 1][2].get<int>()) % 24 + 24) % 24;

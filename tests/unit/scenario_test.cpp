@@ -331,6 +331,9 @@ TEST(Scenario, BasePointResolutionAndPrimitiveChecks) {
                                                          " turning_radius: 5, start: [3, 5, 0], target: g}\n"
                                                          "expect:\n  - {robot: car, primitives_only: true}\n"));
   const auto& car = s.robot("car");
+  EXPECT_EQ(car.kind, RobotKind::Car);
+  EXPECT_STREQ(kind_name(car.kind), "car");
+  EXPECT_DOUBLE_EQ(car.model.A, binn::lattice::kHeadingLatticeA) << "every robot with a heading: binn plan's default too (Cli)";
   const auto fp = footprint(car);  // the rear axle 1 m from the centre: the body from −0.5 to 2.5 along x
   double x0 = 1e9, x1 = -1e9;
   for (const auto& v : fp.v) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);

@@ -306,7 +306,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       pose_w.write(rp);
       traj[i].push_back({t, q.x, q.y, sim.heading(i)});
       const auto& rb = sc.robots[i];
-      if (rb.is_arm() || rb.kind == "point")  // its least clearance from the obstacles there now
+      if (rb.is_arm() || rb.kind == binn::world::RobotKind::Point)  // its least clearance from the obstacles there now
         for (const auto& o : sc.obstacles)
           if (o.moving() || (o.switched ? present.at(o.id) : o.present))
             least_clearance[i] = std::min(least_clearance[i], binn::world::clearance(rb, q, jq[0], jq[1], o.at(t)));

@@ -210,6 +210,22 @@ Verdict judge(const Scenario& s, const RunRecord& run) {
   return v;
 }
 
+const char* kind_name(RobotKind k) {
+  switch (k) {
+    case RobotKind::Point: return "point";
+    case RobotKind::Holonomic: return "holonomic";
+    case RobotKind::Car: return "car";
+    case RobotKind::Arm: return "arm";
+  }
+  return "point";
+}
+
+std::optional<RobotKind> parse_robot_kind(const std::string& word) {
+  for (const RobotKind k : {RobotKind::Point, RobotKind::Holonomic, RobotKind::Car, RobotKind::Arm})
+    if (word == kind_name(k)) return k;
+  return std::nullopt;
+}
+
 const ScenarioRobot& Scenario::robot(const std::string& id) const {
   for (const auto& r : robots)
     if (r.id == id) return r;
@@ -528,9 +544,10 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     sr.id = c.id(c.required(r, "id", "robot"), "robot.id");
     unique(r["id"], sr.id);
     if (r["kind"]) {
-      sr.kind = c.text(r["kind"], "robot.kind");
-      if (sr.kind != "point" && sr.kind != "holonomic" && sr.kind != "car" && sr.kind != "arm")
-        c.fail(r["kind"], "robot.kind '" + sr.kind + "': expected point, holonomic, car or arm");
+      const std::string word = c.text(r["kind"], "robot.kind");
+      const auto kind = parse_robot_kind(word);
+      if (!kind) c.fail(r["kind"], "robot.kind '" + word + "': expected point, holonomic, car or arm");
+      sr.kind = *kind;
     }
     for (const char* k : {"shoulder", "links", "link_radius", "masses", "joint_cells", "control"})
       if (r[k] && !sr.is_arm()) c.fail(r[k], "robot '" + sr.id + "': " + k + " is for arms");
@@ -555,8 +572,9 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
         const auto k = r["control"];
         c.keys(k, "robot.control", {"law", "kp", "kd", "gamma"});
         if (k["law"]) {
-          sr.law = c.text(k["law"], "control.law");
-          if (sr.law != "A" && sr.law != "B") c.fail(k["law"], "control.law '" + sr.law + "': expected A (eq. 6.13) or B (eq. 6.16-6.29)");
+          const std::string law = c.text(k["law"], "control.law");
+          if (law != "A" && law != "B") c.fail(k["law"], "control.law '" + law + "': expected A (eq. 6.13) or B (eq. 6.16-6.29)");
+          sr.law = law == "A" ? ArmLaw::A : ArmLaw::B;
         }
         if (k["kp"]) sr.kp = c.number(k["kp"], "control.kp", 1e-3, 1e6);
         if (k["kd"]) sr.kd = c.number(k["kd"], "control.kd", 1e-3, 1e6);
@@ -564,11 +582,11 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       }
     }
     if (r["turning_radius"]) {
-      if (sr.kind != "car") c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
+      if (sr.kind != RobotKind::Car) c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
       sr.turning_radius = c.number(r["turning_radius"], "robot.turning_radius (m)", 0.01, 1e3);
     }
     if (sr.has_heading()) {
-      sr.model.A = 50;  // sub-critical with 26 neighbours (A = 10 saturates); a model.A overrides it
+      sr.model.A = lattice::kHeadingLatticeA;  // a model.A overrides it
       if (r["footprint"]) {
         const auto f = c.numbers(r["footprint"], "robot.footprint [length, width]", 2);
         if (!(f[0] > 0 && f[1] > 0)) c.fail(r["footprint"], "robot.footprint: expected length, width > 0");
@@ -635,7 +653,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
     if (r["grid_speed"]) {
       sr.grid_speed = c.boolean(r["grid_speed"], "robot.grid_speed");
-      if (sr.grid_speed && sr.kind != "point") c.fail(r["grid_speed"], "robot '" + sr.id + "': grid_speed is for point robots");
+      if (sr.grid_speed && sr.kind != RobotKind::Point) c.fail(r["grid_speed"], "robot '" + sr.id + "': grid_speed is for point robots");
     }
     if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
     if (r["model"]) {
@@ -882,7 +900,7 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
       if (e["primitives_only"]) {
         ++claims;
         const auto& rb = s.robot(x.robot);
-        if (rb.kind != "car") c.fail(e["primitives_only"], w + ".primitives_only: " + x.robot + " is not a car");
+        if (rb.kind != RobotKind::Car) c.fail(e["primitives_only"], w + ".primitives_only: " + x.robot + " is not a car");
         if (!c.boolean(e["primitives_only"], w + ".primitives_only")) c.fail(e["primitives_only"], w + ".primitives_only: expected true");
         x.kind = Expectation::Kind::Primitives;
         x.value = rb.turning_radius;
@@ -892,7 +910,8 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         if (!e[k]) continue;
         ++claims;
         const auto& rb = s.robot(x.robot);
-        if (rb.kind != "arm" && rb.kind != "point") c.fail(e[k], w + "." + k + ": measured for arms and point robots; " + x.robot + " is a " + rb.kind);
+        if (rb.kind != RobotKind::Arm && rb.kind != RobotKind::Point)
+          c.fail(e[k], w + "." + k + ": measured for arms and point robots; " + x.robot + " is a " + kind_name(rb.kind));
         const bool above = std::string(k) == "clearance_above";
         x.kind = above ? Expectation::Kind::ClearanceAbove : Expectation::Kind::ClearanceBelow;
         x.value = c.number(e[k], w + "." + k + " (m)", 0, 1e6);

@@ -156,7 +156,7 @@ void Simulation::add_arm(const ScenarioRobot& r) {
 
 void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) {
   const auto& r = sc_.robots[i];
-  if (!is_arm(i) && r.kind != "car" && (p.x != seg_to_[i].x || p.y != seg_to_[i].y)) {
+  if (!is_arm(i) && r.kind != RobotKind::Car && (p.x != seg_to_[i].x || p.y != seg_to_[i].y)) {
     const double tol = 1e-4 * r.cell_size(sc_.resolution);
     const lattice::Vec2 at = position(i);
     auto dist = [&](const lattice::Vec2& q) { return std::hypot(at.x - q.x, at.y - q.y); };
@@ -183,7 +183,7 @@ void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) 
 
 bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
   const auto& r = sc_.robots[i];
-  if (is_arm(i) || r.kind == "car") return true;
+  if (is_arm(i) || r.kind == RobotKind::Car) return true;
   const double cell = r.cell_size(sc_.resolution);
   // Lattice nodes lie at whole multiples of the cell. p must be one, and among the 8
   // neighbours of (or equal to) the node nearest an end e of the segment (a start may lie
@@ -253,7 +253,7 @@ std::vector<Contact> Simulation::step(double dt) {
       anchor_[i] = goal_[i];
     const lattice::Vec2 to = via_[i] ? *via_[i] : goal_[i];
     const double dx = to.x - p.x, dy = to.y - p.y, d = std::hypot(dx, dy);
-    if (r.kind == "car") {
+    if (r.kind == RobotKind::Car) {
       // Only along its heading (no sideways velocity), one whole motion primitive at a time:
       // the commanded configuration picks forward or backward (the goal ahead or behind) and
       // straight or turning at the minimum radius toward the goal heading; the body then drives
@@ -288,7 +288,7 @@ std::vector<Contact> Simulation::step(double dt) {
     const double speed = r.grid_speed && cheb > 1e-9 ? r.speed * d / cheb : r.speed;
     const double v = std::min(speed, d / dt);  // arrive, do not overshoot
     double w = 0.0;
-    if (r.kind == "holonomic") {
+    if (r.kind == RobotKind::Holonomic) {
       const double dth = std::remainder(goal_heading_[i] - heading(i), 2 * std::numbers::pi);
       const double w_max = r.speed / std::max(1e-6, reach(r));
       w = std::clamp(dth / dt, -w_max, w_max);

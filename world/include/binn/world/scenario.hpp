@@ -57,9 +57,21 @@ struct ScenarioTarget {
   lattice::Vec2 position(double t) const;
 };
 
+/// A robot's kind (`kind:`): point (a disc of `radius`, x, y lattice), holonomic or car (a
+/// `footprint` rectangle, x, y, θ lattice), arm (two links, joint lattice).
+enum class RobotKind { Point, Holonomic, Car, Arm };
+/// "point", "holonomic", "car", "arm": the scenario file's and binn/robot/state's word for it.
+const char* kind_name(RobotKind k);
+/// The kind a word names; nullopt: none.
+std::optional<RobotKind> parse_robot_kind(const std::string& word);
+/// Holonomic robots and cars plan on an x, y, θ lattice and must arrive facing the target.
+inline bool has_heading(RobotKind k) { return k == RobotKind::Holonomic || k == RobotKind::Car; }
+/// An arm's ch. 6 learning law (`control.law`): A (eq. 6.13) or B (eq. 6.16-6.29).
+enum class ArmLaw { A, B };
+
 struct ScenarioRobot {
   std::string id;
-  std::string kind{"point"};  ///< point (a disc of `radius`), holonomic or car (a `footprint` rectangle)
+  RobotKind kind{RobotKind::Point};
   double radius{0.25};
   double length{1.0}, width{0.5};  ///< holonomic, car: the footprint rectangle, heading +x
   double base_x{0.0}, base_y{0.0}; ///< the base point in the footprint's frame, from its centre (`base`)
@@ -69,16 +81,16 @@ struct ScenarioRobot {
   double turning_radius{1.9};      ///< car: minimum turning radius, m (thesis ch. 5)
   double clearance{0.0};           ///< m: the footprint grown by this in the robot's configuration space
   /// Robots with a footprint plan on an x, y, θ lattice and must arrive facing the target.
-  bool has_heading() const { return kind == "holonomic" || kind == "car"; }
+  bool has_heading() const { return world::has_heading(kind); }
   // --- arm (thesis ch. 3.3.3 and ch. 6): a two-link planar arm on a fixed shoulder ---------
-  bool is_arm() const { return kind == "arm"; }
+  bool is_arm() const { return kind == RobotKind::Arm; }
   lattice::Vec2 shoulder;            ///< arm: the first joint's world position (`shoulder`)
   double l1{1.0}, l2{1.1};           ///< arm: link lengths, m (`links`)
   double link_radius{0.05};          ///< arm: half a link's width, m
   double m1{2.0}, m2{1.0};           ///< arm: point masses at the links' far ends, kg (`masses`)
   std::array<double, 2> start_joints{0.0, 0.0};  ///< arm: radians; `start: [q1, q2]` in degrees
   int joint_cells{60};               ///< arm: cells per joint axis of its periodic joint lattice
-  std::string law{"A"};              ///< arm: the ch. 6 learning law, A (eq. 6.13) or B (eq. 6.16-6.29)
+  ArmLaw law{ArmLaw::A};             ///< arm: the ch. 6 learning law
   double kp{100}, kd{14}, gamma{15}; ///< arm: the controller's gains (times the identity)
   lattice::Vec2 start;
   double start_heading{0.0};       ///< radians; `start: [x, y, deg]`
@@ -169,7 +181,7 @@ struct Scenario {
   /// one cell of its lattice (2·radius + kCoordinationMargin <= cell), the rule's model of one
   /// robot per cell; the others see their peers as moving obstacles.
   bool coordinates(const ScenarioRobot& r) const {
-    return coordination == Coordination::Pibt && r.kind == "point" && 2 * r.radius + kCoordinationMargin <= r.cell_size(resolution) + 1e-12;
+    return coordination == Coordination::Pibt && r.kind == RobotKind::Point && 2 * r.radius + kCoordinationMargin <= r.cell_size(resolution) + 1e-12;
   }
   static constexpr double kCoordinationMargin = 0.05;  ///< m, added to two robots' radii by the rule
   double width{10}, height{10}, resolution{0.5};

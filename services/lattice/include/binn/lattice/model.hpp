@@ -39,6 +39,13 @@ bool descends(Model m);
 /// True for the models whose activity is bounded in [−D, B] (the shunting family and max-lateral).
 bool bounded(Model m);
 
+/// The decay A binn gives a robot whose lattice has a heading axis (holonomic robots and cars:
+/// x, y, θ) where the scenario or `binn plan --A` sets none: with μ = 1 the thesis' A = 10 is
+/// super-critical on the holonomic robot's 26-neighbour lattice (gain 1.91: a plateau,
+/// docs/numerics.md); 50 is the thesis' own fig. 4.5 value (gain 0.38). One rule for scenarios
+/// and `binn plan` (cars too: their six primitives are sub-critical at 10 as well, gain 0.48).
+inline constexpr double kHeadingLatticeA = 50.0;
+
 /// Parameters of every model. Defaults are the thesis' ch. 2 values (A = 10, B = D = 1, μ = 1,
 /// E = 100) plus the ch. 3 safety pair and Glasius et al.'s γ; each model reads what it uses.
 struct ModelParams {
