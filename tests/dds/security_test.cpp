@@ -155,6 +155,9 @@ TEST(Security, ASecureRunIsClosedToStrangersAndNoRobotWritesAsAnother) {
     binn::dds::Participant observer(domain);
     binn::dds::Reader<m::ClockTick> clock(observer, "binn/clock");
     ASSERT_TRUE(clock.wait(std::chrono::seconds(90))) << "the secure run did not start\n" << slurp(out / "launch.log");
+    // The observer writes nothing: its permissions refuse it a writer of any topic.
+    EXPECT_THROW(binn::dds::Writer<m::RunSummary>(observer, "binn/world/summary"), binn::dds::DdsError);
+    EXPECT_THROW(binn::dds::Writer<m::RobotState>(observer, "binn/robot/state"), binn::dds::DdsError);
 
     binn::dds::use_security(creds, binn::dds::Identity::robot_id("r2"));
     binn::dds::Participant impostor(domain);
