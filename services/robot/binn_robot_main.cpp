@@ -600,10 +600,8 @@ int main(int argc, char** argv) {
   app.add_option("--security", security, binn::dds::kSecurityOptionHelp);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
     const bool arm = sc.robot(id).is_arm();  // an unknown --id: exit 2 first
-    if (const auto dir = binn::dds::security_dir(security); !dir.empty()) {
-      binn::dds::use_security(dir, binn::dds::Identity::robot_id(id));
+    if (binn::dds::use_security_option(security, binn::dds::Identity::robot_id(id)))
       spdlog::info("robot {}: DDS Security: joining as robot.{} with the credentials in {}", id, id, binn::dds::security_in_use()->dir.string());
-    }
     if (!run_id.empty()) binn::robot::expect_run(std::stoull(run_id, nullptr, 16));
     if (const auto tc = binn::lattice::cap_threads(threads); !tc.warning.empty()) {
       spdlog::warn("{}", tc.warning);

@@ -342,9 +342,9 @@ void add_echo_command(CLI::App& app, int* exit_code) {
       return;
     }
     if (a.live && !a.list) throw CLI::ValidationError("echo", "--live goes with --list");
-    if (const auto dir = dds::security_dir(a.security); !dir.empty() && !(a.list && !a.live) && a.from.empty()) {
+    if (!a.list || a.live) {  // it joins a domain (a plain --list does not; --from returned above)
       try {
-        dds::use_security(dir, dds::Identity::parse(a.identity));
+        dds::use_security_option(a.security, dds::Identity::parse(a.identity));
       } catch (const dds::SecurityError& e) {
         spdlog::error("echo: {}", e.what());
         *exit_code = 2;

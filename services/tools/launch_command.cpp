@@ -212,9 +212,9 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
     dds::init_security(a.security, ids, 1, true);
   }
   if (!a.security.empty()) {
-    dds::use_security(a.security, dds::Identity::world());
-    for (const auto& r : sc.robots) dds::use_security(a.security, dds::Identity::robot_id(r.id));
-    if (a.view_port >= 0 || a.record) dds::use_security(a.security, dds::Identity::observer());
+    dds::check_credentials(a.security, dds::Identity::world());
+    for (const auto& r : sc.robots) dds::check_credentials(a.security, dds::Identity::robot_id(r.id));
+    if (a.view_port >= 0 || a.record) dds::check_credentials(a.security, dds::Identity::observer());
     common.insert(common.end(), {"--security", std::filesystem::absolute(a.security).string()});
   }
   std::vector<std::string> w{world_exe, a.scenario};

@@ -81,7 +81,7 @@ void add_security_command(CLI::App& app, int* exit_code) {
   check->callback([c, exit_code] {
     try {
       const auto who = dds::Identity::parse(c->second);
-      dds::use_security(c->first, who);
+      dds::check_credentials(c->first, who);
       std::printf("%s: identity %s: good\n", c->first.c_str(), who.name().c_str());
       *exit_code = 0;
     } catch (const dds::SecurityError& e) {

@@ -459,8 +459,7 @@ void add_view_command(CLI::App& app, int* exit_code) {
       throw CLI::ValidationError("view", "--record records a live domain; a replay has its recording already");
     try {
       if (args->replay.empty()) dds::set_participant_name("binn view");
-      if (const auto dir = dds::security_dir(args->security); args->replay.empty() && !dir.empty())
-        dds::use_security(dir, dds::Identity::observer());
+      if (args->replay.empty()) dds::use_security_option(args->security, dds::Identity::observer());
       *exit_code = run_view(*args);
     } catch (const dds::DdsError& e) {
       spdlog::error("view: {}", e.what());

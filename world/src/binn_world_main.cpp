@@ -612,10 +612,8 @@ int main(int argc, char** argv) {
   std::string security;
   app.add_option("--security", security, binn::dds::kSecurityOptionHelp);
   return binn::world::service_main(app, argc, argv, scenario, [&](const binn::world::Scenario& sc) {
-    if (const auto dir = binn::dds::security_dir(security); !dir.empty()) {
-      binn::dds::use_security(dir, binn::dds::Identity::world());
+    if (binn::dds::use_security_option(security, binn::dds::Identity::world()))
       spdlog::info("world: DDS Security: joining as world with the credentials in {}", binn::dds::security_in_use()->dir.string());
-    }
     const auto n = static_cast<double>(sc.robots.size());
     return run(sc, domain, profile, out, late > 0 ? late : 2.0 + 0.05 * n, real_time, ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n,
                observers, exclusive_wait, run_id_text.empty() ? binn::dds::random_run_id() : std::stoull(run_id_text, nullptr, 16));

@@ -235,10 +235,7 @@ class WriterPartitions : public fdds::DomainParticipantListener {
   void on_publisher_discovery(fdds::DomainParticipant* p, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     {
       using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
-      WriterKey k{};
-      const auto& g = info.info.guid();
-      for (std::size_t i = 0; i < 12; ++i) k[i] = g.guidPrefix.value[i];
-      for (std::size_t i = 0; i < 4; ++i) k[12 + i] = g.entityId.value[i];
+      const WriterKey k = writer_key(fdds::InstanceHandle_t(info.info.guid()));  // as a sample's publication handle
       const std::lock_guard<std::mutex> lock(m_);
       if (info.status == S::REMOVED_WRITER) {
         writers_.erase(k);

@@ -48,6 +48,13 @@ struct Free {
 template <class T>
 using Own = std::unique_ptr<T, Free>;
 
+// What a memory BIO holds.
+std::string text_of(BIO* b) {
+  char* d = nullptr;
+  const long n = BIO_get_mem_data(b, &d);
+  return std::string(d, static_cast<std::size_t>(n));
+}
+
 // OpenSSL's last error, as text ("" when none).
 std::string ssl_error() {
   std::string out;
@@ -99,9 +106,7 @@ std::string verified_document(const fs::path& p7s, X509_STORE* store, const fs::
   if (PKCS7_verify(p7.get(), nullptr, store, indata.get(), out.get(), PKCS7_TEXT) != 1)
     throw SecurityError(p7s.string() + ": its signature does not verify against " + ca_file.string() +
                         ": the file was changed after it was signed, or another CA signed it (" + ssl_error() + ")");
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return text_of(out.get());
 }
 
 std::optional<SecurityConfig>& config() {
@@ -129,7 +134,7 @@ std::string security_dir(const std::string& option) {
   return env ? env : "";
 }
 
-void use_security(const fs::path& dir_in, const Identity& who) {
+SecurityConfig check_credentials(const fs::path& dir_in, const Identity& who) {
   std::error_code ec;
   const fs::path dir = fs::absolute(dir_in, ec).lexically_normal();
   if (!fs::is_directory(dir))
@@ -169,7 +174,16 @@ void use_security(const fs::path& dir_in, const Identity& who) {
       throw SecurityError((dir / "permissions.p7s").string() + ": the grant for CN=" + who.name() + " is valid from " + m[1].str() +
                           " to " + m[2].str() + " UTC, not now (" + now + "); make new credentials with `binn security init`");
   }
-  config() = SecurityConfig{dir, who};
+  return SecurityConfig{dir, who};
+}
+
+void use_security(const fs::path& dir, const Identity& who) { config() = check_credentials(dir, who); }
+
+bool use_security_option(const std::string& option, const Identity& who) {
+  const std::string dir = security_dir(option);
+  if (dir.empty()) return false;
+  use_security(dir, who);
+  return true;
 }
 
 std::vector<std::pair<std::string, std::string>> security_properties(const SecurityConfig& cfg) {
@@ -206,17 +220,13 @@ void write_file(const fs::path& f, const std::string& text, bool secret) {
 std::string pem_of(X509* x) {
   Own<BIO> b(BIO_new(BIO_s_mem()));
   PEM_write_bio_X509(b.get(), x);
-  char* d = nullptr;
-  const long n = BIO_get_mem_data(b.get(), &d);
-  return std::string(d, static_cast<std::size_t>(n));
+  return text_of(b.get());
 }
 
 std::string pem_of(EVP_PKEY* k) {
   Own<BIO> b(BIO_new(BIO_s_mem()));
   PEM_write_bio_PrivateKey(b.get(), k, nullptr, nullptr, 0, nullptr, nullptr);
-  char* d = nullptr;
-  const long n = BIO_get_mem_data(b.get(), &d);
-  return std::string(d, static_cast<std::size_t>(n));
+  return text_of(b.get());
 }
 
 Own<EVP_PKEY> new_key() {
@@ -269,9 +279,7 @@ std::string smime_signed(const std::string& doc, X509* ca, EVP_PKEY* ca_key) {
   Own<BIO> out(BIO_new(BIO_s_mem()));
   if (SMIME_write_PKCS7(out.get(), p7.get(), again.get(), PKCS7_DETACHED | PKCS7_TEXT | PKCS7_STREAM) != 1)
     throw SecurityError("security init: cannot write the signed document (" + ssl_error() + ")");
-  char* d = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &d);
-  return std::string(d, static_cast<std::size_t>(n));
+  return text_of(out.get());
 }
 
 constexpr const char* kDomains = "<domains><id_range><min>0</min><max>232</max></id_range></domains>";

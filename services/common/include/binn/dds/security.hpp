@@ -59,12 +59,18 @@ struct SecurityConfig {
   Identity who;
 };
 
+/// Checks the credentials of `who` in `dir` for what Fast DDS would refuse without saying why:
+/// every file there, the certificate signed by ca/ca.pem and matching its key, governance and
+/// permissions signed by the CA (a changed byte breaks the signature) and holding a grant for
+/// `who`, within its validity. Returns them (`dir` made absolute). @throws SecurityError naming
+/// the file and what was expected.
+SecurityConfig check_credentials(const std::filesystem::path& dir, const Identity& who);
 /// From now on every Participant of this process authenticates as `who` with the credentials in
-/// `dir`. Checks first what Fast DDS would refuse without saying why: every file there, the
-/// certificate signed by ca/ca.pem and matching its key, governance and permissions signed by the
-/// CA (a changed byte breaks the signature) and holding a grant for `who`, within its validity.
-/// @throws SecurityError naming the file and what was expected.
+/// `dir`, checked first (check_credentials). @throws SecurityError.
 void use_security(const std::filesystem::path& dir, const Identity& who);
+/// An executable's --security: use_security(`option`, else $BINN_SECURITY, `who`) and true; false
+/// (plain DDS) where neither names a folder. @throws SecurityError.
+bool use_security_option(const std::string& option, const Identity& who);
 /// Participants made from now on are plain DDS again (those made before keep theirs).
 void use_no_security();
 /// The security in use (none: nullopt, plain DDS).
