@@ -57,6 +57,12 @@ if(NOT BINN_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_tests_properties(portable.older_cpus_emulated PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
+# The docs' command blocks (issue 19): every binn, binn-world and binn-robot invocation in
+# README.md, docs/, deploy/README.md and world/README.md uses subcommands and options that exist,
+# every repository path they name is there, and the blocks marked `<!-- doc-test: run -->` run.
+add_test(NAME docs.commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_check.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(docs.commands PROPERTIES LABELS "unit;docs" TIMEOUT 300)
+
 # Installed (issue 16, docs/install.md): a fresh prefix, the trees hidden, swap launched from
 # elsewhere (test domain number 2), a downstream find_package(binn) project; the Debian package.
 add_test(NAME install.relocated_prefix
@@ -163,9 +169,10 @@ foreach(mode live launch replay)
   set_tests_properties(view.browser.${mode} PROPERTIES LABELS "dds;browser" TIMEOUT 300)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
-# Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow.
-if(binn_scenario_domain GREATER 116)
-  message(FATAL_ERROR "tests/CMakeLists.txt: ${binn_scenario_domain} test domain numbers needed, 115 available (tests/test_domain.cmake)")
+# Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow;
+# 115 itself is a C++ test's (Robustness.ACarCommandedOffItsMotionPrimitivesFailsTheRun).
+if(binn_scenario_domain GREATER 115)
+  message(FATAL_ERROR "tests/CMakeLists.txt: numbers 50 to ${binn_scenario_domain} needed, 50 to 114 available (tests/test_domain.cmake)")
 endif()
 
 # The thesis' claims on the engine alone (tests/claims; also built with -DBINN_SERVICE=OFF).

@@ -262,8 +262,10 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     cmd.joint_torques({finite ? tau.total[0] : 0.0, finite ? tau.total[1] : 0.0});
     if (!finite) spdlog::error("robot {}: tick {}: the controller diverged (non-finite torque); commanding zero", id, tick.tick());
     io.command.write(cmd);
-    const lat::Cell here = joint_cell(js, measured[0], measured[1]);
-    const bool reached = std::find(target_cells.begin(), target_cells.end(), here) != target_cells.end();
+    bool reached = false;  // the world's rule (at_target_joints), for every target present
+    for (const auto& tid : me.targets)
+      if (target_present[tid] && sc.target(tid).joints)
+        reached = reached || binn::world::at_target_joints(me, measured[0], measured[1], *sc.target(tid).joints);
     // Every tick: the links' hull changes with the joints, and peers rasterise it.
     io.state.write(state_of(tick.tick(), reached ? m::ROBOT_REACHED : (waypoint ? m::ROBOT_MOVING : m::ROBOT_STUCK), next));
     if (log.is_open() && !write_failed) {

@@ -89,11 +89,9 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   if (!map) return 0;
   const m::WorldMap& wm = *map;
   const double res = me.cell_size(wm.resolution());  // its own lattice resolution, or the world's
-  const int nx = static_cast<int>(std::lround(wm.width() / res)) + 1, ny = static_cast<int>(std::lround(wm.height() / res)) + 1;
   const bool holonomic = me.has_heading();  // holonomic robots and cars: x, y, θ lattices
-  const lat::Shape shape = holonomic ? lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false},
-                                                   lat::Axis{me.headings, 2 * std::numbers::pi / me.headings, true}})
-                                     : lat::Shape({lat::Axis{nx, res, false}, lat::Axis{ny, res, false}});
+  const lat::Shape shape = binn::world::planning_lattice(me, wm.width(), wm.height(), wm.resolution());
+  const int nx = shape.size(0), ny = shape.size(1);
   const lat::Polygon body = binn::world::footprint(me);
   lat::CSpace cs(shape, body, me.clearance);  // the footprint grown by the robot's clearance
   // The world's boundary is a wall: slabs just outside it.
@@ -102,11 +100,13 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
                            lat::rectangle(-slab_t, -slab_t, 0, H + slab_t), lat::rectangle(W, -slab_t, W + slab_t, H + slab_t)})
     cs.add(slab);
   for (const auto& o : binn::robot::static_obstacles(wm, id)) cs.add(o);
-  // A car connects only along its six motion primitives per heading bin (thesis ch. 5).
-  lat::DynamicPlanner planner =
-      me.kind == binn::world::RobotKind::Car
-          ? lat::DynamicPlanner(shape, me.model, lat::Neighbourhood::car(shape, lat::CarSpec{me.turning_radius / res}), threads)
-          : lat::DynamicPlanner(shape, me.model, lat::NeighbourhoodSpec{}, threads);
+  // A car connects only along its six motion primitives per heading bin (thesis ch. 5); every
+  // other robot to its neighbours. The planner's lattice is connected by the robot's motion
+  // rule, and every command is checked against that rule (a copy of it, held apart from the
+  // planner's): a planner that breaks it is caught here, and again by the world.
+  const lat::Neighbourhood rule = binn::world::motion_rule(me, shape);
+  lat::DynamicPlanner planner(shape, me.model, binn::world::motion_rule(me, shape), threads);
+  int broken_moves = 0;  // planned moves that were not one of the rule's (commanded as a stay)
   planner.set_blocked(cs.blocked());
   (void)cs.take_changes();
   std::map<std::string, int> peer_ids;                 // robot id -> its obstacle in the C-space
@@ -234,7 +234,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   // in transit it goes on to the cell it commanded; at rest it waits for every coordinating
   // peer's intent of tick k (a silent peer is an obstacle where the world has it, and not
   // waited for again until it speaks) and takes its own part of the joint decision.
-  auto coordinate = [&](const lat::Cell& cur, bool on_target, std::uint64_t k) -> lat::Cell {
+  auto coordinate = [&](const lat::Cell& cur, bool on_goal_cell, std::uint64_t k) -> lat::Cell {
     const auto here = binn::dds::to_pose(shape, cur);
     const bool at_centre = std::hypot(pose->x() - here.x(), pose->y() - here.y()) < 1e-3 * res;
     const bool at_rest = at_centre && (!commanded || ((*commanded)[0] == cur[0] && (*commanded)[1] == cur[1]));
@@ -271,7 +271,7 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
     }
     // PIBT's priority: how long it has been off its target, and a fixed tie-break in (0, 1).
     const double tie = static_cast<double>(team.size() - my_slot) / static_cast<double>(team.size() + 1);
-    own.priority((on_target ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since))) + tie);
+    own.priority((on_goal_cell ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since))) + tie);
     io.intent.write(own);
     intents[id] = own;
     if (!at_rest) return going;
@@ -473,18 +473,33 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
       }
       m::Pose2D next = *pose;
       if (cur) {
-        const bool on_target = std::find(target_cells.begin(), target_cells.end(), *cur) != target_cells.end();
-        if (on_target) off_goal_since = tick.tick() + 1;
+        // On its goal cell (the lattice's target: the coordination rule's priority), which is
+        // not "reached": that is the world's rule (at_target), which the status below reports.
+        const bool on_goal_cell = std::find(target_cells.begin(), target_cells.end(), *cur) != target_cells.end();
+        if (on_goal_cell) off_goal_since = tick.tick() + 1;
         lat::Cell to = *cur;
         if (coordinating) {
-          to = coordinate(*cur, on_target, tick.tick());
+          to = coordinate(*cur, on_goal_cell, tick.tick());
         } else {
           const lat::Move mv = planner.next_move(*cur);
           if (!mv.stay()) to = mv.to;
+          if (to != *cur && !lat::connecting_offset(shape, rule, *cur, to)) {
+            // A planner fault: the body cannot make this move (a car's is not one of its
+            // primitives). It stays, and the robot's exit status says so.
+            if (broken_moves++ < 3)
+              spdlog::error("robot {}: tick {}: the planner's move from cell ({}, {}, {}) to ({}, {}, {}) is not {}; staying", id,
+                            tick.tick(), (*cur)[0], (*cur)[1], (*cur)[2], to[0], to[1], to[2],
+                            me.kind == binn::world::RobotKind::Car ? "one of its motion primitives" : "one step to a neighbour");
+            to = *cur;
+          }
         }
         commanded = to;
         next = binn::dds::to_pose(shape, to);
-        st.status(on_target ? m::ROBOT_REACHED : (to == *cur ? m::ROBOT_STUCK : m::ROBOT_MOVING));
+        bool reached = false;
+        for (const auto& [tid, t] : my_targets)
+          reached = reached || (t.present() && binn::world::at_target(me, wm.resolution(), {pose->x(), pose->y()}, pose->theta(),
+                                                                      {t.pose().x(), t.pose().y()}, t.pose().theta(), sc.success.together));
+        st.status(reached ? m::ROBOT_REACHED : (to == *cur ? m::ROBOT_STUCK : m::ROBOT_MOVING));
       }
       cmd.next(next);
       st.pose(*pose);
@@ -548,12 +563,14 @@ int run(const binn::world::Scenario& sc, const std::string& id, int domain, cons
   if (!answer_ms.empty())
     spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id,
                  answer_ms.size(), binn::lattice::percentile(answer_ms, 0.5), binn::lattice::percentile(answer_ms, 0.99));
+  if (broken_moves > 0)
+    spdlog::error("robot {}: {} planned move(s) broke its motion rule and were not commanded (a planner fault)", id, broken_moves);
   if (last_state && !state_written) io.state.write(*last_state);  // the final state, always
   // The last state reaches its readers before this writer goes away (lossy links included),
   // also when a stop signal came after the run's end (a launcher stopping what is left); not
   // when it stopped the run itself: the launcher that sent it waits 5 s before SIGKILL.
   if (summary_seen || !g_stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(g_stop ? 1.0 : 2.0));
-  return world_left || write_failed ? 3 : 0;
+  return world_left || write_failed || broken_moves > 0 ? 3 : 0;
 }
 
 }  // namespace
@@ -564,7 +581,8 @@ int main(int argc, char** argv) {
   app.footer("Exit codes: 0 the run ended (the world's summary came), 2 bad input (the scenario, an option, an unknown --id, "
              "--security credentials that cannot be used: the file named), "
              "3 a world, DDS or file failure (no world within the start's wait, the world left mid-run without a summary, or a "
-             "landscape snapshot or log that could not be written: the message names the file and why).");
+             "landscape snapshot or log that could not be written: the message names the file and why; or a planner fault: a planned "
+             "move that broke the robot's motion rule, which it did not command).");
   std::string scenario, id, profile;
   int domain = 0;
   app.add_option("scenario", scenario, "scenario file (YAML): the robot's kind, speed, target, model")->required();

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -435,6 +436,90 @@ TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
   EXPECT_EQ(lossy.at("trajectories"), clean.at("trajectories")) << "the same joint decisions, tick by tick";
   const std::string log = slurp(out / "lossy.log");
   EXPECT_EQ(log.find("no intent from peer"), std::string::npos) << "no intent was given up on";
+}
+
+// Issue 19: a planner that breaks a car's motion rule fails the run. Against a real binn-world,
+// this test plays the car with a planner on the plain lattice: every tick it commands the cell
+// beside it (a sideways step, which the 8-neighbour lattice allows and no car can make). The
+// world refuses every such command, holds the body (it never moves sideways), counts them, and
+// the run fails: the check `primitives_only` fails with the count (a world that drove whatever
+// it was commanded, or picked a primitive of its own, would pass it). Test number 115.
+TEST(Robustness, ACarCommandedOffItsMotionPrimitivesFailsTheRun) {
+  namespace m = binn::msg;
+  const int domain = test_domain(115);
+  const fs::path out = fresh_dir("binn-car-rule");
+  const fs::path scenario = out / "car.yaml";
+  std::ofstream(scenario) << "name: car-rule\nworld: {width: 12, height: 9, resolution: 0.25}\ntime: {dt: 0.05, max: 1.5}\n"
+                             "targets:\n  - {id: bay, at: [9.5, 6.5, 90]}\n"
+                             "robots:\n  - {id: car, kind: car, footprint: [1.0, 0.5], turning_radius: 1.9, start: [2.0, 2.0, 0], "
+                             "target: bay, speed: 1.0}\n"
+                             "expect:\n  - {robot: car, primitives_only: true}\n";
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario.string(), "--domain", std::to_string(domain), "--out", (out / "run").string()},
+                                   out / "world.log");
+  ASSERT_GT(world, 0);
+  int commanded = 0;
+  {
+    binn::dds::Participant p(domain);
+    binn::dds::Reader<m::ClockTick> clock(p, "binn/clock");
+    binn::dds::Reader<m::RobotPose> poses(p, "binn/world/robot_pose");
+    binn::dds::Writer<m::Command> cmd(p, "binn/robot/command");
+    binn::dds::Writer<m::RobotState> state(p, "binn/robot/state");
+    binn::dds::Reader<m::RunSummary> summary(p, "binn/world/summary");
+    m::RobotState hello;
+    hello.robot_id("car");
+    hello.kind("car");
+    hello.footprint(binn::dds::to_wire(binn::lattice::rectangle(-0.5, -0.25, 0.5, 0.25)));
+    hello.pose().x(2.0);
+    hello.pose().y(2.0);
+    ASSERT_TRUE(state.wait_for_readers(1, std::chrono::seconds(30))) << slurp(out / "world.log");
+    // Hello until the first tick (volatile: a hello before the world's reader matched is lost).
+    const auto t0 = Clock::now();
+    while (!clock.wait(std::chrono::milliseconds(100)) && Clock::now() - t0 < std::chrono::seconds(30)) state.write(hello);
+    std::map<std::uint64_t, m::RobotPose> pose_of_tick;
+    for (auto last = Clock::now(); Clock::now() - last < std::chrono::seconds(10) && summary.take().empty();) {
+      for (const auto& q : poses.take()) pose_of_tick[q.tick()] = q;
+      for (const auto& t : clock.take()) {
+        // This tick's pose (published before it), then the sideways command.
+        const auto until = Clock::now() + std::chrono::seconds(5);
+        while (!pose_of_tick.count(t.tick()) && Clock::now() < until) {
+          poses.wait(std::chrono::milliseconds(5));
+          for (const auto& q : poses.take()) pose_of_tick[q.tick()] = q;
+        }
+        ASSERT_TRUE(pose_of_tick.count(t.tick())) << "no pose of tick " << t.tick();
+        const auto& at = pose_of_tick[t.tick()].pose();
+        m::Command c;
+        c.robot_id("car");
+        c.tick(t.tick());
+        c.next().x(std::round(at.x() / 0.25) * 0.25);
+        c.next().y(std::round(at.y() / 0.25) * 0.25 + 0.25);  // the cell to its left, facing as it does
+        c.next().theta(0.0);
+        cmd.write(c);
+        ++commanded;
+        last = Clock::now();
+      }
+      clock.wait(std::chrono::milliseconds(50));
+    }
+  }
+  EXPECT_EQ(wait_exit(world, std::chrono::seconds(60)), 1) << slurp(out / "world.log");
+  const std::string log = slurp(out / "world.log");
+  EXPECT_NE(log.find("refused a command of 'car' to (2.000, 2.250, 0.0°): not one of its motion primitives from its body's node at "
+                     "(2.000, 2.000, 0.0°); it holds"),
+            std::string::npos)
+      << log;
+  const auto j = read_json(out / "run" / "summary.json");
+  EXPECT_FALSE(j.at("success").get<bool>());
+  ASSERT_GT(commanded, 20);
+  EXPECT_EQ(j.at("refused_commands").at("car").get<int>(), commanded) << "every command refused";
+  bool checked = false;
+  for (const auto& c : j.at("checks"))
+    if (c.at("check").get<std::string>().find("commanded only its motion primitives") != std::string::npos) {
+      checked = true;
+      EXPECT_EQ(c.at("status"), "failed") << c.dump();
+      EXPECT_NE(c.at("measured").get<std::string>().find(std::to_string(commanded) + " command(s) not a motion primitive"), std::string::npos)
+          << c.dump();
+    }
+  EXPECT_TRUE(checked) << j.dump(1);
+  for (const auto& q : j.at("trajectories").at("car")) EXPECT_NEAR(q[2].get<double>(), 2.0, 1e-3) << "never sideways";
 }
 
 }  // namespace

@@ -18,18 +18,11 @@ Shape xyt(int w, int h) { return Shape({Axis{w, 1.0, false}, Axis{h, 1.0, false}
 // A 3 × 1.2 car, base point on the rear axle 0.5 from its back.
 const Polygon kCar = rectangle(-0.5, -0.6, 2.5, 0.6);
 
-// The primitive of `nb` that takes a to b, or nullptr.
-const Offset* primitive(const Shape& s, const Neighbourhood& nb, const Cell& a, const Cell& b) {
-  for (const auto& o : nb.offsets(a[2]))
-    if (s.wrap({a[0] + o.delta[0], a[1] + o.delta[1], a[2] + o.delta[2]}) == b) return &o;
-  return nullptr;
-}
-
 // Every step is one of the six primitives of its heading bin; returns the direction changes.
 int check_primitives(const Shape& s, const Neighbourhood& nb, const std::vector<Cell>& path) {
   int flips = 0, dir = 0;
   for (std::size_t i = 1; i < path.size(); ++i) {
-    const Offset* o = primitive(s, nb, path[i - 1], path[i]);
+    const Offset* o = connecting_offset(s, nb, path[i - 1], path[i]);
     EXPECT_NE(o, nullptr) << "step " << i << " is not a primitive";
     if (!o) return -1;
     EXPECT_LE(std::abs(o->curvature), 1.0 / nb.car_spec().turning_radius + 1e-12);
@@ -84,6 +77,43 @@ TEST(Car, PrimitivesAreSymmetricSnappedArcsWithinTheTurningRadius) {
   bad.turning_radius = 0.5;
   EXPECT_THROW(Neighbourhood::car(s, bad), ParameterError);
   EXPECT_THROW(Neighbourhood::car(Shape::grid2d(5, 5), spec), ParameterError);
+}
+
+// The check binn-robot makes of every command and the world of every car command
+// (connecting_offset against the car's primitives): a planner on the plain 26-neighbour x, y, θ
+// lattice — issue 19's mutation, which every car test once survived — is caught at its first
+// diagonal or sideways step; the car's own planner never is.
+TEST(Car, TheMotionRuleCatchesAPlannerThatIsNotACars) {
+  const Shape s = xyt(40, 30);
+  const Neighbourhood rule = Neighbourhood::car(s, CarSpec{});
+  auto broken_moves = [&](const Scene& sc) {
+    const SceneResult r = run_scene(sc);
+    int broken = 0;
+    for (std::size_t i = 1; i < r.robot.size(); ++i) broken += connecting_offset(s, rule, r.robot[i - 1].cell, r.robot[i].cell) == nullptr;
+    return std::pair{broken, r.steps};
+  };
+  Scene sc;
+  sc.shape = s;
+  SceneTarget t;
+  t.id = "goal";
+  t.route.points = {{30, 22, 6}};  // up and to the right, facing 90°
+  sc.targets = {t};
+  sc.catch_distance = 0;
+  sc.robot.start = {6, 6, 0};
+  sc.robot.speed = 20;
+  sc.duration = 20;
+  sc.model.A = kHeadingLatticeA;
+  const auto [plain_broken, plain_steps] = broken_moves(sc);  // no car: the isotropic neighbourhood
+  ASSERT_GT(plain_steps, 0);
+  EXPECT_GT(plain_broken, 0) << "the plain lattice's planner is not a car's";
+  sc.car = CarSpec{};
+  const auto [car_broken, car_steps] = broken_moves(sc);
+  ASSERT_GT(car_steps, 0);
+  EXPECT_EQ(car_broken, 0);
+  // Staying, and a move off the lattice, are no primitive.
+  EXPECT_EQ(connecting_offset(s, rule, {6, 6, 0}, {6, 6, 0}), nullptr);
+  EXPECT_EQ(connecting_offset(s, rule, {-1, 6, 0}, {1, 6, 0}), nullptr);
+  EXPECT_NE(connecting_offset(s, rule, {6, 6, 0}, {8, 6, 0}), nullptr) << "forward straight: 1.99 cells, snapped to 2";
 }
 
 struct Parking {

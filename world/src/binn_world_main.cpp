@@ -311,11 +311,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
           if (o.moving() || (o.switched ? present.at(o.id) : o.present))
             least_clearance[i] = std::min(least_clearance[i], binn::world::clearance(rb, q, jq[0], jq[1], o.at(t)));
       if (sc.success.together) {  // on its (one) target now, or not
-        const binn::lattice::Vec2 at = sc.target(rb.targets[0]).position(t);
         // At its target's cell centre (a tenth of a cell): arrived, not passing by.
-        const bool on = std::hypot(q.x - at.x, q.y - at.y) <= 0.1 * rb.cell_size(sc.resolution) &&
-                        (!rb.has_heading() || std::abs(std::remainder(sim.heading(i) - sc.target(rb.targets[0]).heading, 2 * std::numbers::pi)) <=
-                                                  std::numbers::pi / rb.headings);
+        const auto& tg = sc.target(rb.targets[0]);
+        const bool on = binn::world::at_target(rb, sc.resolution, q, sim.heading(i), tg.position(t), tg.heading, true);
         if (on && !reached[i]) {
           reached[i] = true, reached_at[i] = t;
           if (caught[i].empty()) caught[i].push_back(rb.targets[0]);
@@ -330,19 +328,9 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
       for (const auto& tid : rb.targets) {
         const auto& tg = sc.target(tid);
         if (!target_present(tg, t) || std::find(caught[i].begin(), caught[i].end(), tid) != caught[i].end()) continue;
-        const binn::lattice::Vec2 at = tg.position(t);
-        if (rb.is_arm()) {  // at the target configuration: both joints within half a lattice cell
-          const double half = std::numbers::pi / rb.joint_cells;
-          if (std::abs(std::remainder(jq[0] - (*tg.joints)[0], 2 * std::numbers::pi)) > half ||
-              std::abs(std::remainder(jq[1] - (*tg.joints)[1], 2 * std::numbers::pi)) > half)
-            continue;
-        } else {
-        const bool near = std::hypot(q.x - at.x, q.y - at.y) <= (rb.has_heading() ? 0.75 : 0.5) * rb.cell_size(sc.resolution) +
-                                                                      (rb.has_heading() ? 0.0 : rb.radius);
-        const bool facing = !rb.has_heading() ||
-                            std::abs(std::remainder(sim.heading(i) - tg.heading, 2 * std::numbers::pi)) <= std::numbers::pi / rb.headings;
-        if (!near || !facing) continue;
-        }
+        const bool at = rb.is_arm() ? binn::world::at_target_joints(rb, jq[0], jq[1], *tg.joints)
+                                    : binn::world::at_target(rb, sc.resolution, q, sim.heading(i), tg.position(t), tg.heading);
+        if (!at) continue;
         caught[i].push_back(tid);
         catches.push_back({{"robot", rb.id}, {"target", tid}, {"tick", k}, {"time", t}});
         spdlog::info("world: tick {} (t = {:.2f} s): {} caught {}", k, t, rb.id, tid);
@@ -410,15 +398,22 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
         ++answers;
         if (sim.is_arm(it->second)) {
           sim.torque(it->second, tq[0], tq[1]);
-        } else if (!sim.one_step(it->second, {c.next().x(), c.next().y()})) {
-          // Not one lattice step from where its body is: a planner's fault (or a stranger's
-          // sample); executing it would drive the body straight through whatever lies between.
-          // The body holds, the command is counted, and the run fails.
+        } else if (!sim.one_step(it->second, {c.next().x(), c.next().y()}, c.next().theta())) {
+          // Not one lattice step from where its body is (a car: not one of its motion
+          // primitives): a planner's fault (or a stranger's sample); executing it would drive the
+          // body straight through whatever lies between, or sideways. The body holds, the
+          // command is counted, and the run fails.
           if (refused[it->second]++ < 3) {
             const auto at = sim.position(it->second);
-            spdlog::error("world: tick {}: refused a command of '{}' to ({:.3f}, {:.3f}): not a neighbouring cell of its body's at "
-                          "({:.3f}, {:.3f}); it holds",
-                          k, c.robot_id(), c.next().x(), c.next().y(), at.x, at.y);
+            if (sc.robots[it->second].kind == binn::world::RobotKind::Car)
+              spdlog::error("world: tick {}: refused a command of '{}' to ({:.3f}, {:.3f}, {:.1f}°): not one of its motion primitives "
+                            "from its body's node at ({:.3f}, {:.3f}, {:.1f}°); it holds",
+                            k, c.robot_id(), c.next().x(), c.next().y(), c.next().theta() * 180 / std::numbers::pi, at.x, at.y,
+                            sim.heading(it->second) * 180 / std::numbers::pi);
+            else
+              spdlog::error("world: tick {}: refused a command of '{}' to ({:.3f}, {:.3f}): not a neighbouring cell of its body's at "
+                            "({:.3f}, {:.3f}); it holds",
+                            k, c.robot_id(), c.next().x(), c.next().y(), at.x, at.y);
           }
           sim.hold(it->second);
         } else {
@@ -472,6 +467,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   record.collisions = collisions.size();
   record.caught = caught;
   record.clearance = least_clearance;
+  record.refused = refused;
   const auto verdict = binn::world::judge(sc, record);
   const int refused_total = std::accumulate(refused.begin(), refused.end(), 0);
   const bool success = verdict.success && refused_total == 0;
@@ -481,7 +477,7 @@ int run(const binn::world::Scenario& sc, int domain, const std::string& profile,
   for (std::size_t i = 0; i < sc.robots.size(); ++i)
     if (refused[i] > 0) refused_by[sc.robots[i].id] = refused[i];
   if (refused_total > 0) {
-    failed = std::to_string(refused_total) + " command(s) refused: not one lattice step (" + refused_by.dump() + ")";
+    failed = std::to_string(refused_total) + " command(s) refused: not one lattice step or motion primitive (" + refused_by.dump() + ")";
     spdlog::warn("world: {}", failed);
   }
   for (const auto& c : verdict.checks) {

@@ -129,7 +129,11 @@ std::pair<bool, std::string> evaluate(const Expectation& x, std::size_t i, const
                                                    : !got.empty() && got.front() == x.target,
               got.empty() ? "caught nothing" : "caught " + list};
     }
-    case Expectation::Kind::Primitives: {  // a car: no sideways motion, no turn tighter than its radius
+    case Expectation::Kind::Primitives: {
+      // A car: every command one of its motion primitives (the world refuses any other and
+      // counts it), and the body's motion a car's: no sideways motion, no turn tighter than its
+      // radius.
+      const int refused = i < run.refused.size() ? run.refused[i] : 0;
       double sideways = 0.0, tightest = 1e300;
       for (std::size_t k = 1; k < tr.size(); ++k) {
         const double dx = tr[k][1] - tr[k - 1][1], dy = tr[k][2] - tr[k - 1][2], th = tr[k - 1][3];
@@ -137,10 +141,10 @@ std::pair<bool, std::string> evaluate(const Expectation& x, std::size_t i, const
         sideways = std::max(sideways, std::abs(-dx * std::sin(th) + dy * std::cos(th)));
         if (dth > 1e-6) tightest = std::min(tightest, ds / dth);
       }
-      char b[128];
-      if (tightest > 1e299) std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, never turned", sideways);
-      else std::snprintf(b, sizeof b, "sideways at most %.2g m per tick, tightest turn %.2f m", sideways, tightest);
-      return {sideways < 1e-3 && tightest >= 0.99 * x.value, b};
+      char b[160];
+      if (tightest > 1e299) std::snprintf(b, sizeof b, "%d command(s) not a motion primitive, sideways at most %.2g m per tick, never turned", refused, sideways);
+      else std::snprintf(b, sizeof b, "%d command(s) not a motion primitive, sideways at most %.2g m per tick, tightest turn %.2f m", refused, sideways, tightest);
+      return {refused == 0 && sideways < 1e-3 && tightest >= 0.99 * x.value, b};
     }
     case Expectation::Kind::ReachesWithin: {
       const double t = i < run.reached_at.size() ? run.reached_at[i] : -1.0;
@@ -246,6 +250,32 @@ lattice::Polygon footprint(const ScenarioRobot& r) {
   const double R = r.radius / std::cos(std::numbers::pi / 8);
   for (int k = 0; k < 8; ++k) v.push_back({R * std::cos(k * std::numbers::pi / 4), R * std::sin(k * std::numbers::pi / 4)});
   return lattice::convex_hull(v);
+}
+
+bool at_target(const ScenarioRobot& r, double world_resolution, const lattice::Vec2& at, double heading,
+               const lattice::Vec2& target, double target_heading, bool settled) {
+  const double cell = r.cell_size(world_resolution), d = std::hypot(at.x - target.x, at.y - target.y);
+  const bool near = settled ? d <= 0.1 * cell : d <= (r.has_heading() ? 0.75 * cell : 0.5 * cell + r.radius);
+  return near && (!r.has_heading() || std::abs(std::remainder(heading - target_heading, 2 * std::numbers::pi)) <= std::numbers::pi / r.headings);
+}
+
+bool at_target_joints(const ScenarioRobot& r, double q1, double q2, const std::array<double, 2>& target) {
+  const double half = std::numbers::pi / r.joint_cells;
+  return std::abs(std::remainder(q1 - target[0], 2 * std::numbers::pi)) <= half &&
+         std::abs(std::remainder(q2 - target[1], 2 * std::numbers::pi)) <= half;
+}
+
+lattice::Shape planning_lattice(const ScenarioRobot& r, double width, double height, double world_resolution) {
+  const double res = r.cell_size(world_resolution);
+  const int nx = static_cast<int>(std::lround(width / res)) + 1, ny = static_cast<int>(std::lround(height / res)) + 1;
+  if (!r.has_heading()) return lattice::Shape({lattice::Axis{nx, res, false}, lattice::Axis{ny, res, false}});
+  return lattice::Shape({lattice::Axis{nx, res, false}, lattice::Axis{ny, res, false},
+                         lattice::Axis{r.headings, 2 * std::numbers::pi / r.headings, true}});
+}
+
+lattice::Neighbourhood motion_rule(const ScenarioRobot& r, const lattice::Shape& shape) {
+  if (r.kind == RobotKind::Car) return lattice::Neighbourhood::car(shape, lattice::CarSpec{r.turning_radius / shape.axis(0).cell_size});
+  return lattice::Neighbourhood(shape, lattice::NeighbourhoodSpec{});
 }
 
 lattice::Polygon arm_hull(const ScenarioRobot& r, double q1, double q2) {
@@ -904,7 +934,8 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
         if (!c.boolean(e["primitives_only"], w + ".primitives_only")) c.fail(e["primitives_only"], w + ".primitives_only: expected true");
         x.kind = Expectation::Kind::Primitives;
         x.value = rb.turning_radius;
-        x.text = x.robot + " moves only along its heading, turning no tighter than " + Ctx::fmt(rb.turning_radius) + " m";
+        x.text = x.robot + " is commanded only its motion primitives and moves only along its heading, turning no tighter than " +
+                 Ctx::fmt(rb.turning_radius) + " m";
       }
       for (const char* k : {"clearance_above", "clearance_below"}) {
         if (!e[k]) continue;

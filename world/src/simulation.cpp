@@ -44,6 +44,12 @@ Simulation::Simulation(const Scenario& s) : sc_(s) {
     held_.push_back(false);
     goal_heading_.push_back(r.start_heading);
     primitive_.push_back({});
+    car_rule_.push_back(std::nullopt);
+    if (r.kind == RobotKind::Car) {
+      auto shape = planning_lattice(r, s.width, s.height, s.resolution);
+      auto primitives = motion_rule(r, shape);
+      car_rule_.back().emplace(CarRule{std::move(shape), std::move(primitives)});
+    }
   }
   b2BodyDef sd;  // one static body carries every fixed obstacle and the world's walls
   b2Body* statics = world_.CreateBody(&sd);
@@ -152,6 +158,7 @@ void Simulation::add_arm(const ScenarioRobot& r) {
   held_.push_back(false);
   goal_heading_.push_back(0.0);
   primitive_.push_back({});
+  car_rule_.push_back(std::nullopt);
 }
 
 void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) {
@@ -181,9 +188,10 @@ void Simulation::command(std::size_t i, const lattice::Vec2& p, double heading) 
   goal_heading_[i] = heading;
 }
 
-bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
+bool Simulation::one_step(std::size_t i, const lattice::Vec2& p, double heading) const {
   const auto& r = sc_.robots[i];
-  if (is_arm(i) || r.kind == RobotKind::Car) return true;
+  if (is_arm(i)) return true;
+  if (car_rule_[i]) return car_step(i, p, heading);
   const double cell = r.cell_size(sc_.resolution);
   // Lattice nodes lie at whole multiples of the cell. p must be one, and among the 8
   // neighbours of (or equal to) the node nearest an end e of the segment (a start may lie
@@ -197,6 +205,29 @@ bool Simulation::one_step(std::size_t i, const lattice::Vec2& p) const {
   return neighbour(anchor_[i]) || neighbour(seg_to_[i]) || (via_[i] && neighbour(*via_[i]));
 }
 
+// A car's command: a node of its lattice, and one of its primitives from (or equal to) the node
+// its robot planned from. Lockstep or real time, the world takes a tick's command before it
+// steps: the body is where the robot saw it, so both round it to the same node.
+bool Simulation::car_step(std::size_t i, const lattice::Vec2& p, double heading) const {
+  const CarRule& rule = *car_rule_[i];
+  const double cell = rule.shape.axis(0).cell_size;
+  const int bins = rule.shape.size(2);
+  auto bin_of = [&](double th) {
+    const long b = std::lround(th / (2 * std::numbers::pi) * bins);
+    return static_cast<int>(((b % bins) + bins) % bins);
+  };
+  auto node = [&](const lattice::Vec2& q, double th) {
+    return lattice::Cell{static_cast<int>(std::lround(q.x / cell)), static_cast<int>(std::lround(q.y / cell)), bin_of(th)};
+  };
+  const double px = p.x / cell, py = p.y / cell, pb = heading / (2 * std::numbers::pi) * bins;
+  if (std::abs(px - std::round(px)) > 1e-4 || std::abs(py - std::round(py)) > 1e-4 || std::abs(pb - std::round(pb)) > 1e-4)
+    return false;  // not a node
+  const lattice::Cell to = node(p, heading);
+  for (const lattice::Cell& from : {node(position(i), this->heading(i)), node(goal_[i], this->heading(i))})
+    if (from == to || lattice::connecting_offset(rule.shape, rule.primitives, from, to)) return true;
+  return false;
+}
+
 void Simulation::hold(std::size_t i) {
   // Its segment shrinks to the point where it stands, like a start between nodes: a restarted
   // robot plans from the node nearest the body, which need not be an end of the old segment
@@ -205,6 +236,7 @@ void Simulation::hold(std::size_t i) {
   goal_heading_[i] = heading(i);
   via_[i].reset();
   held_[i] = true;
+  primitive_[i] = {};  // a car stops where it is, not at the end of its arc
 }
 
 void Simulation::torque(std::size_t i, double tau1, double tau2) {

@@ -139,4 +139,11 @@ Neighbourhood Neighbourhood::car(const Shape& shape, const CarSpec& spec) {
   return nb;
 }
 
+const Offset* connecting_offset(const Shape& shape, const Neighbourhood& nb, const Cell& from, const Cell& to) {
+  if (!shape.contains(from)) return nullptr;
+  for (const auto& o : nb.offsets(nb.is_car() ? from[2] : 0))
+    if (shifted(shape, from, o.delta) == to) return &o;
+  return nullptr;
+}
+
 }  // namespace binn::lattice

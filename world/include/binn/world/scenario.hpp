@@ -212,6 +212,24 @@ lattice::Polygon arm_hull(const ScenarioRobot& r, double q1, double q2);
 double clearance(const ScenarioRobot& r, const lattice::Vec2& at, double q1, double q2, const lattice::Obstacle& o);
 /// An arm robot's geometry for the engine (shoulder, links, link radius).
 lattice::ArmSpec arm_spec(const ScenarioRobot& r);
+/// The one meaning of "reached" (issue 19), for the world's verdict and catches and for the
+/// REACHED status robots publish: robot r's base point at `at`, facing `heading`, is at a target
+/// at `target` facing `target_heading` when it is within half a cell plus its radius of it (robots
+/// with a heading: within 0.75 cell, and facing it to within half a heading bin). `settled`: at
+/// the target's cell centre, within a tenth of a cell (success `together`: arrived, not passing by).
+bool at_target(const ScenarioRobot& r, double world_resolution, const lattice::Vec2& at, double heading,
+               const lattice::Vec2& target, double target_heading, bool settled = false);
+/// An arm at joints (q1, q2) is at target joints when both are within half a joint-lattice cell.
+bool at_target_joints(const ScenarioRobot& r, double q1, double q2, const std::array<double, 2>& target);
+/// Robot r's planning lattice over a world of width × height m (not an arm's: arm_spec): x and
+/// y at its cell size, nodes at whole multiples of it with both edges included; robots with a
+/// heading add θ in r.headings periodic bins.
+lattice::Shape planning_lattice(const ScenarioRobot& r, double width, double height, double world_resolution);
+/// The moves robot r may make on that lattice: a car's six motion primitives per heading bin
+/// (thesis ch. 5; its turning radius in cells), every other robot's one step to a neighbour
+/// (eq. 2.6, r0 = 2). binn-robot plans on it and checks every command it sends against it; the
+/// world refuses a car command that is not one of its primitives.
+lattice::Neighbourhood motion_rule(const ScenarioRobot& r, const lattice::Shape& shape);
 
 /// @throws ScenarioError naming the file, line, column and what was expected.
 Scenario load_scenario(const std::string& file);
@@ -224,6 +242,7 @@ struct RunRecord {
   std::size_t collisions{0};
   std::vector<std::vector<std::string>> caught;  ///< per robot, the targets it caught, in order
   std::vector<double> clearance;  ///< per robot (arms, point robots), its least distance from any obstacle present, m
+  std::vector<int> refused;       ///< per robot, the commands the world refused (not one lattice step or motion primitive)
 };
 
 struct Check {

@@ -35,12 +35,14 @@ class Simulation : public b2ContactListener {
   /// nearer end of the segment it is on (a tie: the end it was heading to — the cell its robot
   /// planned from, binn-robot's rule), then on to p.
   void command(std::size_t i, const lattice::Vec2& p, double heading = 0.0);
-  /// Whether a command to p is one lattice step for robot i (a point or holonomic robot): p is
-  /// a lattice node (a whole multiple of the cell) among the 8 neighbours of, or equal to, the
-  /// node nearest an end of the segment its body is on (the ends it can leave by; a start, or a
-  /// body held by hold(), may lie between nodes). Cars and arms: always (their motions are
-  /// checked elsewhere).
-  bool one_step(std::size_t i, const lattice::Vec2& p) const;
+  /// Whether a command to p (facing `heading`) is one lattice step for robot i. A point or
+  /// holonomic robot: p is a lattice node (a whole multiple of the cell) among the 8 neighbours
+  /// of, or equal to, the node nearest an end of the segment its body is on (the ends it can
+  /// leave by; a start, or a body held by hold(), may lie between nodes). A car: (p, heading) is
+  /// a node of its x, y, θ lattice and one of its six motion primitives (motion_rule) from — or
+  /// equal to — the node its robot plans from: the one nearest its body, or the last commanded
+  /// cell at the body's heading bin (binn-robot's half-way rule). Arms: always (torques).
+  bool one_step(std::size_t i, const lattice::Vec2& p, double heading = 0.0) const;
   /// Robot i holds where its body stands (its robot was lost, or its command refused); its next
   /// command goes on via the node nearest the body, where its robot plans from.
   void hold(std::size_t i);
@@ -62,6 +64,7 @@ class Simulation : public b2ContactListener {
 
  private:
   void drive(std::size_t i, double vx, double vy, double w);
+  bool car_step(std::size_t i, const lattice::Vec2& p, double heading) const;
   void add_arm(const ScenarioRobot& r);
   const Scenario& sc_;
   b2World world_{b2Vec2(0.0f, 0.0f)};
@@ -93,6 +96,11 @@ class Simulation : public b2ContactListener {
     double dir{0}, curvature{0}, left{0};  // ±1, signed 1/m, arc length still to drive (m)
   };
   std::vector<Primitive> primitive_;
+  struct CarRule {             // a car's lattice and motion primitives, the commands' rule
+    lattice::Shape shape;
+    lattice::Neighbourhood primitives;
+  };
+  std::vector<std::optional<CarRule>> car_rule_;  // per robot; set for cars
   double t_{0.0};              // simulated time of the next step's start
 };
 

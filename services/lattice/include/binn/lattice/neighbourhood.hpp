@@ -93,6 +93,12 @@ inline Cell shifted(const Shape& shape, const Cell& c, const Cell& d) {
   return shape.wrap(j);
 }
 
+/// The offset of `nb` that takes cell `from` to `to` (wrapped on periodic axes), or nullptr:
+/// whether a move is one of the lattice's connections — for a car, one of the six motion
+/// primitives of `from`'s heading bin, eq. (5.4)–(5.5). Robots check their commands with it and
+/// the world checks what it is commanded (a planner that breaks the rule is caught twice).
+const Offset* connecting_offset(const Shape& shape, const Neighbourhood& nb, const Cell& from, const Cell& to);
+
 /// The move (or connection) from c along o is clear: every cell between the two ends is
 /// inside the lattice and not blocked, unless corner cutting. The destination itself is
 /// not checked. `blocked(cell)` answers for cells inside the lattice.
