@@ -5,6 +5,6 @@ target_include_directories(binn_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 target_link_libraries(binn_world PUBLIC binn::lattice box2d::box2d PRIVATE yaml-cpp)
 binn_set_warnings(binn_world)
 
-add_executable(binn-world src/binn_world_main.cpp)
+add_executable(binn-world src/binn_world_main.cpp src/world_run.cpp)
 target_link_libraries(binn-world PRIVATE binn::world binn::dds CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 binn_set_warnings(binn-world)
