@@ -156,21 +156,14 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
     if (!log.write("t,q1_d,q2_d,q1,q2,tau1_nn,tau2_nn,tau1_pd,tau2_pd,tau1,tau2,tip_x_d,tip_y_d,tip_x,tip_y\n"))
       log_failed(log.error() + "; no tracking log");
   }
-  bool ticking = false, summary_seen = false;
+  bool summary_seen = false, world_left = false;
   std::uint64_t ticks = 0;
-  while (!stop) {
-    if (!io.summary.take().empty()) {
-      summary_seen = true;
-      break;
-    }
-    if (!io.clock.wait(200ms)) {
-      if (!ticking) io.state.write(hello);
-      continue;
-    }
-    ticking = true;
-    const auto got = io.clock.take();
-    if (got.empty()) continue;
-    const m::ClockTick tick = got.back();
+  for (;;) {
+    const auto next_tick = io.next_tick(stop, hello, id, domain);
+    summary_seen = next_tick.what == RobotTopics::NextTick::What::Summary;
+    world_left = next_tick.what == RobotTopics::NextTick::What::WorldLeft;
+    if (next_tick.what != RobotTopics::NextTick::What::Tick) break;
+    const m::ClockTick& tick = next_tick.tick;
     const double dt = tick.dt();
     // Lockstep: this tick's poses and moving obstacles, all published before the tick.
     auto inputs_of_tick = [&] {
@@ -308,7 +301,7 @@ int run_arm(const binn::world::Scenario& sc, const std::string& id, int domain, 
   spdlog::info("robot {}: {} ticks answered", id, ticks);
   if (log.is_open() && !log.close()) log_failed(log.error());
   if (summary_seen || !stop) io.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(stop ? 1.0 : 2.0));
-  return write_failed ? 3 : 0;
+  return write_failed || world_left ? 3 : 0;
 }
 
 }  // namespace binn::robot

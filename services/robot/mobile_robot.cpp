@@ -591,33 +591,12 @@ void MobileRobot::write_snapshot(std::uint64_t tick) {
 }
 
 void MobileRobot::run_ticks() {
-  bool ticking = false;
-  while (!stop_) {
-    if (!io_.summary.take().empty()) {
-      summary_seen_ = true;
-      break;
-    }
-    if (!io_.clock.wait(200ms)) {
-      // Until the first tick, say hello again: the world's state reader may not have matched
-      // this writer when the first one went out (volatile: it would never arrive).
-      if (!ticking) io_.state.write(hello_);
-      // The world gone mid-run (its clock writer unmatched: it exited, or its participant's
-      // lease expired after a kill) and no summary: nothing will tick again.
-      if (ticking && io_.clock.matched() == 0) {
-        if (!io_.summary.take().empty()) {
-          summary_seen_ = true;
-          break;
-        }
-        spdlog::error("robot {}: the world left domain {} without a summary (its clock writer is gone); stopping", id_, o_.domain);
-        world_left_ = true;
-        break;
-      }
-      continue;
-    }
-    ticking = true;
-    const auto ticks = io_.clock.take();
-    if (ticks.empty()) continue;
-    const m::ClockTick tick = ticks.back();
+  for (;;) {
+    const auto next = io_.next_tick(stop_, hello_, id_, o_.domain);
+    summary_seen_ = next.what == RobotTopics::NextTick::What::Summary;
+    world_left_ = next.what == RobotTopics::NextTick::What::WorldLeft;
+    if (next.what != RobotTopics::NextTick::What::Tick) break;
+    const m::ClockTick& tick = next.tick;
     const auto tick_in = std::chrono::steady_clock::now();
     io_.wait_for_tick([&] { return take_inputs(tick.tick()); }, stop_, id_, tick.tick(),
                       tick.tick() == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 2s) : 2s);
