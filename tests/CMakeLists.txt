@@ -170,9 +170,10 @@ foreach(mode live launch replay)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
 # Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow;
-# 115 itself is a C++ test's (Robustness.ACarCommandedOffItsMotionPrimitivesFailsTheRun).
-if(binn_scenario_domain GREATER 115)
-  message(FATAL_ERROR "tests/CMakeLists.txt: numbers 50 to ${binn_scenario_domain} needed, 50 to 114 available (tests/test_domain.cmake)")
+# 114 and 115 are C++ tests' (Robustness.RobotsEndWhenTheirWorldDies' arm,
+# Robustness.ACarCommandedOffItsMotionPrimitivesFailsTheRun).
+if(binn_scenario_domain GREATER 114)
+  message(FATAL_ERROR "tests/CMakeLists.txt: numbers 50 to ${binn_scenario_domain} needed, 50 to 113 available (tests/test_domain.cmake)")
 endif()
 
 # The thesis' claims on the engine alone (tests/claims; also built with -DBINN_SERVICE=OFF).

@@ -273,9 +273,9 @@ TEST(Robustness, ChildrenDieWithAKilledLauncher) {
   std::system("fastdds shm clean > /dev/null 2>&1");
 }
 
-// The world killed mid-run (SIGKILL: no summary): its robots notice that its clock writer is
-// gone (its participant's lease) and end with exit 3 and one line saying so, instead of
-// waiting for ticks for ever.
+// The world killed mid-run (SIGKILL: no summary): its robots — mobile robots and an arm — notice
+// that its clock writer is gone (its participant's lease) and end with exit 3 and one line
+// saying so, instead of waiting for ticks for ever.
 TEST(Robustness, RobotsEndWhenTheirWorldDies) {
   const fs::path out = fresh_dir("binn-world-killed");
   const std::string d = domain_arg(43);
@@ -294,6 +294,18 @@ TEST(Robustness, RobotsEndWhenTheirWorldDies) {
   EXPECT_NE(slurp(out / "r1.log").find("robot r1: the world left domain " + d + " without a summary"), std::string::npos)
       << slurp(out / "r1.log");
   EXPECT_FALSE(services_left(test_domain(43)));
+  // An arm the same (its own loop until session 17 never noticed: it waited for ever), on test
+  // number 114: fig. 3.4 lasts 5.4 s at the clock's pace.
+  const std::string da = domain_arg(114), arm = std::string(BINN_SCENARIOS) + "/fig3_4_arm_one_obstacle.yaml";
+  const pid_t world2 = spawn_logged({BINN_WORLD_EXE, arm, "--domain", da, "--real-time", "1"}, out / "world2.log");
+  const pid_t a = spawn_logged({BINN_ROBOT_EXE, arm, "--id", "arm", "--domain", da}, out / "arm.log");
+  ASSERT_EQ(ticks_pass(test_domain(114), 20), 0) << slurp(out / "world2.log");
+  kill(world2, SIGKILL);
+  waitpid(world2, &st, 0);
+  EXPECT_EQ(wait_exit(a, std::chrono::seconds(60)), 3) << slurp(out / "arm.log");
+  EXPECT_NE(slurp(out / "arm.log").find("robot arm: the world left domain " + da + " without a summary"), std::string::npos)
+      << slurp(out / "arm.log");
+  EXPECT_FALSE(services_left(test_domain(114)));
   std::system("fastdds shm clean > /dev/null 2>&1");
 }
 
