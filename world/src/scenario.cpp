@@ -325,7 +325,6 @@ double reach(const ScenarioRobot& r) {
 namespace {
 
 Scenario parse_scenario(const std::string& file, const YAML::Node& root);
-void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s);
 
 // YAML leaves duplicate keys to the reader, and yaml-cpp's lookup takes the first silently: a
 // mapping anywhere in the file with a key twice is an error at the second.
@@ -368,18 +367,47 @@ Scenario load_scenario(const std::string& file) {
 
 namespace {
 
-Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
-  const Ctx c{file};
-  Scenario s;
-  s.file = file;
-  c.keys(root, "scenario", {"name", "world", "map", "time", "obstacles", "targets", "robots", "events", "success", "expect",
-                            "coordination"});
-  s.name = c.id(c.required(root, "name", "scenario"), "name");
-  if (root["coordination"]) {
-    const auto v = c.text(root["coordination"], "coordination");
-    if (v != "pibt" && v != "none") c.fail(root["coordination"], "coordination = " + v + ": expected pibt (the default) or none");
-    s.coordination = v == "pibt" ? Scenario::Coordination::Pibt : Scenario::Coordination::None;
-  }
+// The sections of a scenario file, each parsed by one step of parse_scenario; every error names
+// the file, line and field (Ctx).
+struct Sections {
+  const Ctx& c;
+  const YAML::Node& root;
+  Scenario& s;
+  std::set<std::string> ids;  // obstacles' and targets' ids: one namespace
+
+  void coordination() const;
+  void world_or_map();
+  void time() const;
+  std::optional<Motion> motion(const YAML::Node& n, const std::string& what, lattice::Vec2 start) const;
+  void unique(const YAML::Node& n, const std::string& id);
+  void obstacles();
+  void targets();
+  void robots();
+  ScenarioRobot robot(const YAML::Node& r);
+  void arm_fields(const YAML::Node& r, ScenarioRobot& sr) const;
+  void robot_targets(const YAML::Node& r, ScenarioRobot& sr) const;
+  void model(const YAML::Node& m, ScenarioRobot& sr) const;
+  // After the robots: what needs them all.
+  void collected_targets() const;  // a catch-all robot's targets vanish when caught
+  void starts() const;             // free, inside the world, apart
+  std::string robot_id(const YAML::Node& n, const std::string& what) const;
+  Region region(const YAML::Node& n, const std::string& what) const;
+  void events() const;
+  void success() const;
+  void expectations() const;
+  void target_positions() const;   // inside the world, not inside a fixed obstacle
+};
+
+void Sections::coordination() const {
+  if (!root["coordination"]) return;
+  const auto v = c.text(root["coordination"], "coordination");
+  if (v != "pibt" && v != "none") c.fail(root["coordination"], "coordination = " + v + ": expected pibt (the default) or none");
+  s.coordination = v == "pibt" ? Scenario::Coordination::Pibt : Scenario::Coordination::None;
+}
+
+// map: a MovingAI grid or a Nav2 occupancy map, whose blocked cells become static obstacles;
+// or world: its size and resolution.
+void Sections::world_or_map() {
   std::vector<ScenarioObstacle> map_cells;  // a map's blocked cells, as static rectangles
   if (root["map"]) {
     // map: {file: F.map | F.yaml, cell: metres}: a MovingAI grid or a Nav2 occupancy map (YAML +
@@ -389,7 +417,7 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     c.keys(mp, "map", {"file", "cell"});
     const auto name = c.text(c.required(mp, "file", "map"), "map.file");
     const auto path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
-                                                                : std::filesystem::path(file).parent_path() / name;
+                                                                : std::filesystem::path(s.file).parent_path() / name;
     const auto ext = path.extension().string();
     const bool occupancy = ext == ".yaml" || ext == ".yml";
     // A MovingAI map: 1 m per cell unless `cell` says; a Nav2 map: its own resolution, or a
@@ -454,6 +482,13 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (s.width / s.resolution > 2000 || s.height / s.resolution > 2000)
       c.fail(w, "world: more than 2000 cells along an axis; use a coarser resolution");
   }
+  for (auto& o : map_cells) {
+    ids.insert(o.id);
+    s.obstacles.push_back(std::move(o));
+  }
+}
+
+void Sections::time() const {
   if (root["time"]) {
     const auto t = root["time"];
     c.keys(t, "time", {"dt", "max", "step"});
@@ -461,39 +496,39 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     if (t["max"]) s.max_time = c.number(t["max"], "time.max", 0.01, 86400);
     if (t["step"]) s.step = c.number(t["step"], "time.step", 1e-5, 1);
   }
-  std::set<std::string> ids;
-  for (auto& o : map_cells) {
-    ids.insert(o.id);
-    s.obstacles.push_back(std::move(o));
+}
+
+// path: [[x, y], ...] (the waypoints after the start), speed (m/s, > 0), delay (s), mode.
+std::optional<Motion> Sections::motion(const YAML::Node& n, const std::string& what, lattice::Vec2 start) const {
+  if (!n["path"]) {
+    for (const char* k : {"speed", "delay", "mode"})
+      if (n[k]) c.fail(n[k], what + "." + k + ": only with a 'path'");
+    return std::nullopt;
   }
-  // path: [[x, y], ...] (the waypoints after the start), speed (m/s, > 0), delay (s), mode.
-  auto motion = [&](const YAML::Node& n, const std::string& what, lattice::Vec2 start) -> std::optional<Motion> {
-    if (!n["path"]) {
-      for (const char* k : {"speed", "delay", "mode"})
-        if (n[k]) c.fail(n[k], what + "." + k + ": only with a 'path'");
-      return std::nullopt;
-    }
-    if (!n["path"].IsSequence() || n["path"].size() == 0) c.fail(n["path"], what + ".path: expected a list of [x, y] waypoints");
-    Motion m;
-    m.points.push_back({start.x, start.y, 0.0});
-    for (const auto& q : n["path"]) {
-      const auto v = c.numbers(q, what + ".path point [x, y]", 2);
-      m.points.push_back({v[0], v[1], 0.0});
-    }
-    m.speed = c.number(c.required(n, "speed", what + " with a path"), what + ".speed (m/s)", 1e-6, 1e3);
-    if (n["delay"]) m.delay = c.number(n["delay"], what + ".delay (s)", 0, 1e6);
-    if (n["mode"]) {
-      const auto mode = c.text(n["mode"], what + ".mode");
-      if (mode == "once") m.mode = Motion::Mode::Once;
-      else if (mode == "loop") m.mode = Motion::Mode::Loop;
-      else if (mode == "back-and-forth") m.mode = Motion::Mode::BackAndForth;
-      else c.fail(n["mode"], what + ".mode '" + mode + "': expected once, loop or back-and-forth");
-    }
-    return m;
-  };
-  auto unique = [&](const YAML::Node& n, const std::string& id) {
-    if (!ids.insert(id).second) c.fail(n, "duplicate id '" + id + "'");
-  };
+  if (!n["path"].IsSequence() || n["path"].size() == 0) c.fail(n["path"], what + ".path: expected a list of [x, y] waypoints");
+  Motion m;
+  m.points.push_back({start.x, start.y, 0.0});
+  for (const auto& q : n["path"]) {
+    const auto v = c.numbers(q, what + ".path point [x, y]", 2);
+    m.points.push_back({v[0], v[1], 0.0});
+  }
+  m.speed = c.number(c.required(n, "speed", what + " with a path"), what + ".speed (m/s)", 1e-6, 1e3);
+  if (n["delay"]) m.delay = c.number(n["delay"], what + ".delay (s)", 0, 1e6);
+  if (n["mode"]) {
+    const auto mode = c.text(n["mode"], what + ".mode");
+    if (mode == "once") m.mode = Motion::Mode::Once;
+    else if (mode == "loop") m.mode = Motion::Mode::Loop;
+    else if (mode == "back-and-forth") m.mode = Motion::Mode::BackAndForth;
+    else c.fail(n["mode"], what + ".mode '" + mode + "': expected once, loop or back-and-forth");
+  }
+  return m;
+}
+
+void Sections::unique(const YAML::Node& n, const std::string& id) {
+  if (!ids.insert(id).second) c.fail(n, "duplicate id '" + id + "'");
+}
+
+void Sections::obstacles() {
   if (root["obstacles"]) {
     if (!root["obstacles"].IsSequence()) c.fail(root["obstacles"], "obstacles: expected a list");
     for (const auto& o : root["obstacles"]) {
@@ -537,6 +572,9 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
       s.obstacles.push_back(so);
     }
   }
+}
+
+void Sections::targets() {
   if (!root["targets"] || !root["targets"].IsSequence()) c.fail(root, "scenario: missing 'targets' (a list)");
   for (const auto& t : root["targets"]) {
     c.keys(t, "target", {"id", "at", "joints", "path", "speed", "delay", "mode", "until", "vanish"});
@@ -564,161 +602,197 @@ Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
     }
     s.targets.push_back(st);
   }
+}
+
+void Sections::robots() {
   if (!root["robots"] || !root["robots"].IsSequence() || root["robots"].size() == 0)
     c.fail(root, "scenario: missing 'robots' (a non-empty list)");
-  for (const auto& r : root["robots"]) {
-    c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
-                        "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model",
-                        "shoulder", "links", "link_radius", "masses", "joint_cells", "control"});
-    ScenarioRobot sr;
-    sr.id = c.id(c.required(r, "id", "robot"), "robot.id");
-    unique(r["id"], sr.id);
-    if (r["kind"]) {
-      const std::string word = c.text(r["kind"], "robot.kind");
-      const auto kind = parse_robot_kind(word);
-      if (!kind) c.fail(r["kind"], "robot.kind '" + word + "': expected point, holonomic, car or arm");
-      sr.kind = *kind;
-    }
-    for (const char* k : {"shoulder", "links", "link_radius", "masses", "joint_cells", "control"})
-      if (r[k] && !sr.is_arm()) c.fail(r[k], "robot '" + sr.id + "': " + k + " is for arms");
-    if (sr.is_arm()) {
-      for (const char* k : {"radius", "footprint", "headings", "base", "resolution", "grid_speed"})
-        if (r[k]) c.fail(r[k], "robot '" + sr.id + "': " + k + " is not for arms (an arm has shoulder, links, link_radius, masses)");
-      const auto sh = c.numbers(c.required(r, "shoulder", "robot"), "robot.shoulder [x, y] (m)", 2);
-      sr.shoulder = {sh[0], sh[1]};
-      if (r["links"]) {
-        const auto l = c.numbers(r["links"], "robot.links [l1, l2] (m)", 2);
-        if (!(l[0] > 0 && l[1] > 0 && l[0] <= 100 && l[1] <= 100)) c.fail(r["links"], "robot.links: expected two lengths in (0, 100] m");
-        sr.l1 = l[0], sr.l2 = l[1];
-      }
-      if (r["link_radius"]) sr.link_radius = c.number(r["link_radius"], "robot.link_radius (m)", 0.001, 1);
-      if (r["masses"]) {
-        const auto ms = c.numbers(r["masses"], "robot.masses [m1, m2] (kg)", 2);
-        if (!(ms[0] > 0 && ms[1] > 0 && ms[0] <= 1e4 && ms[1] <= 1e4)) c.fail(r["masses"], "robot.masses: expected two masses in (0, 1e4] kg");
-        sr.m1 = ms[0], sr.m2 = ms[1];
-      }
-      if (r["joint_cells"]) sr.joint_cells = static_cast<int>(c.number(r["joint_cells"], "robot.joint_cells", 8, 720));
-      if (r["control"]) {
-        const auto k = r["control"];
-        c.keys(k, "robot.control", {"law", "kp", "kd", "gamma"});
-        if (k["law"]) {
-          const std::string law = c.text(k["law"], "control.law");
-          if (law != "A" && law != "B") c.fail(k["law"], "control.law '" + law + "': expected A (eq. 6.13) or B (eq. 6.16-6.29)");
-          sr.law = law == "A" ? ArmLaw::A : ArmLaw::B;
-        }
-        if (k["kp"]) sr.kp = c.number(k["kp"], "control.kp", 1e-3, 1e6);
-        if (k["kd"]) sr.kd = c.number(k["kd"], "control.kd", 1e-3, 1e6);
-        if (k["gamma"]) sr.gamma = c.number(k["gamma"], "control.gamma", 1e-3, 1e6);
-      }
-    }
-    if (r["turning_radius"]) {
-      if (sr.kind != RobotKind::Car) c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
-      sr.turning_radius = c.number(r["turning_radius"], "robot.turning_radius (m)", 0.01, 1e3);
-    }
-    if (sr.has_heading()) {
-      sr.model.A = lattice::kHeadingLatticeA;  // a model.A overrides it
-      if (r["footprint"]) {
-        const auto f = c.numbers(r["footprint"], "robot.footprint [length, width]", 2);
-        if (!(f[0] > 0 && f[1] > 0)) c.fail(r["footprint"], "robot.footprint: expected length, width > 0");
-        sr.length = f[0], sr.width = f[1];
-      }
-      if (r["headings"]) sr.headings = static_cast<int>(c.number(r["headings"], "robot.headings", 4, 360));
-    } else if (r["footprint"] || r["headings"]) {
-      c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots and cars");
-    }
-    if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
-    if (r["base"]) {
-      if (!sr.has_heading()) c.fail(r["base"], "robot '" + sr.id + "': base is for holonomic robots and cars (a point robot's is its centre)");
-      const auto b = c.numbers(r["base"], "robot.base [x, y] (m, from the footprint's centre)", 2);
-      if (std::abs(b[0]) > sr.length / 2 || std::abs(b[1]) > sr.width / 2)
-        c.fail(r["base"], "robot '" + sr.id + "': base must lie inside its footprint (|x| <= length/2, |y| <= width/2)");
-      sr.base_x = b[0], sr.base_y = b[1];
-    }
-    if (r["resolution"]) {
-      sr.resolution = c.number(r["resolution"], "robot.resolution (m per cell)", 0.01, 10);
-      if (s.width / sr.resolution > 2000 || s.height / sr.resolution > 2000)
-        c.fail(r["resolution"], "robot '" + sr.id + "': more than 2000 cells along an axis; use a coarser resolution");
-    }
-    if (r["clearance"]) sr.clearance = c.number(r["clearance"], "robot.clearance (m)", 0, 10);
-    const auto st_node = c.required(r, "start", "robot");
-    if (sr.is_arm()) {
-      const auto q = c.numbers(st_node, "robot.start [q1, q2] (an arm's joint angles, degrees)", 2);
-      sr.start_joints = {q[0] * std::numbers::pi / 180.0, q[1] * std::numbers::pi / 180.0};
-      sr.start = sr.shoulder;
-    } else {
-      const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
-                               st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
-      sr.start = {v[0], v[1]};
-      if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
-    }
-    if (r["target"] && r["targets"]) c.fail(r, "robot '" + sr.id + "': give target (one id) or targets (a list), not both");
-    if (!r["target"] && !r["targets"]) c.fail(r, "robot: missing 'target' (an id) or 'targets' (a list of ids)");
-    std::vector<YAML::Node> tnodes;
-    if (r["target"]) {
-      tnodes.push_back(r["target"]);
-    } else {
-      if (!r["targets"].IsSequence() || r["targets"].size() == 0) c.fail(r["targets"], "robot.targets: expected a non-empty list of target ids");
-      for (const auto& n : r["targets"]) tnodes.push_back(n);
-    }
-    for (const auto& n : tnodes) {
-      const auto tid = c.text(n, "robot.target");
-      bool found = false;
-      for (const auto& t : s.targets) found = found || t.id == tid;
-      if (!found) c.fail(n, "robot '" + sr.id + "': unknown target '" + tid + "'");
-      if (sr.is_arm() != s.target(tid).joints.has_value())
-        c.fail(n, "robot '" + sr.id + "': target '" + tid + "'" +
-                      (sr.is_arm() ? " has no joints; an arm's targets are configurations (joints: [deg, deg])"
-                                   : " is an arm's configuration (joints); expected a target with at"));
-      if (std::find(sr.targets.begin(), sr.targets.end(), tid) != sr.targets.end()) c.fail(n, "robot '" + sr.id + "': target '" + tid + "' listed twice");
-      sr.targets.push_back(tid);
-    }
-    sr.target = sr.targets.front();
-    if (r["catch"]) {
-      if (!r["targets"]) c.fail(r["catch"], "robot '" + sr.id + "': catch is for a robot with several targets");
-      const auto mode = c.text(r["catch"], "robot.catch");
-      if (mode == "closest") sr.catch_mode = ScenarioRobot::Catch::Closest;
-      else if (mode == "all") sr.catch_mode = ScenarioRobot::Catch::All;
-      else c.fail(r["catch"], "robot.catch '" + mode + "': expected closest or all");
-    }
-    if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
-    if (r["grid_speed"]) {
-      sr.grid_speed = c.boolean(r["grid_speed"], "robot.grid_speed");
-      if (sr.grid_speed && sr.kind != RobotKind::Point) c.fail(r["grid_speed"], "robot '" + sr.id + "': grid_speed is for point robots");
-    }
-    if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
-    if (r["model"]) {
-      const auto m = r["model"];
-      c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "allow_supercritical", "freed"});
-      try {
-        if (m["freed"]) {
-          const auto f = c.text(m["freed"], "model.freed");
-          if (f != "reset" && f != "recover") c.fail(m["freed"], "model.freed = " + f + ": expected reset (binn's default) or recover (eq. 2.7's transient)");
-          sr.model.freed = f == "reset" ? lattice::ModelParams::Freed::Reset : lattice::ModelParams::Freed::Recover;
-        }
-        if (m["name"]) sr.model.model = lattice::model_from_string(c.text(m["name"], "model.name"));
-        if (m["A"]) sr.model.A = c.number(m["A"], "model.A", 1e-6, 1e6);
-        if (m["B"]) sr.model.B = c.number(m["B"], "model.B", 1e-6, 1e6);
-        if (m["D"]) sr.model.D = c.number(m["D"], "model.D", 1e-6, 1e6);
-        if (m["E"]) sr.model.E = c.number(m["E"], "model.E", 1e-6, 1e9);
-        if (m["mu"]) sr.model.mu = c.number(m["mu"], "model.mu", 1e-6, 1e6);
-        if (m["beta"]) sr.model.beta = c.number(m["beta"], "model.beta", 0, 1);
-        if (m["sigma"]) sr.model.sigma = c.number(m["sigma"], "model.sigma", -10, 0);
-        if (m["gamma"]) sr.model.gamma = c.number(m["gamma"], "model.gamma", 1e-6, 1);
-        if (m["allow_supercritical"]) sr.model.allow_supercritical = c.boolean(m["allow_supercritical"], "model.allow_supercritical");
-        sr.model.validate();
-      } catch (const lattice::ParameterError& e) {
-        c.fail(m, std::string("robot '") + sr.id + "': " + e.what());
-      }
-    }
-    if (sr.start.x < 0 || sr.start.y < 0 || sr.start.x > s.width || sr.start.y > s.height)
-      c.fail(r[sr.is_arm() ? "shoulder" : "start"], "robot '" + sr.id + "': " + (sr.is_arm() ? "shoulder" : "start") + " is outside the world");
-    if (sr.is_arm())  // its targets' positions: the tip at their joints
-      for (auto& t : s.targets)
-        if (std::find(sr.targets.begin(), sr.targets.end(), t.id) != sr.targets.end())
-          t.at = lattice::arm_tip(arm_spec(sr), (*t.joints)[0], (*t.joints)[1]);
-    s.robots.push_back(sr);
+  for (const auto& r : root["robots"]) s.robots.push_back(robot(r));
+}
+
+// One robot: its kind, body, start, targets, speed and model.
+ScenarioRobot Sections::robot(const YAML::Node& r) {
+  c.keys(r, "robot", {"id", "kind", "radius", "footprint", "headings", "turning_radius", "start", "target", "speed",
+                      "targets", "catch", "grid_speed", "peer_horizon", "clearance", "base", "resolution", "model",
+                      "shoulder", "links", "link_radius", "masses", "joint_cells", "control"});
+  ScenarioRobot sr;
+  sr.id = c.id(c.required(r, "id", "robot"), "robot.id");
+  unique(r["id"], sr.id);
+  if (r["kind"]) {
+    const std::string word = c.text(r["kind"], "robot.kind");
+    const auto kind = parse_robot_kind(word);
+    if (!kind) c.fail(r["kind"], "robot.kind '" + word + "': expected point, holonomic, car or arm");
+    sr.kind = *kind;
   }
-  parse_v1_extras(c, root, s);
+  for (const char* k : {"shoulder", "links", "link_radius", "masses", "joint_cells", "control"})
+    if (r[k] && !sr.is_arm()) c.fail(r[k], "robot '" + sr.id + "': " + k + " is for arms");
+  if (sr.is_arm()) arm_fields(r, sr);
+  if (r["turning_radius"]) {
+    if (sr.kind != RobotKind::Car) c.fail(r["turning_radius"], "robot '" + sr.id + "': turning_radius is for cars");
+    sr.turning_radius = c.number(r["turning_radius"], "robot.turning_radius (m)", 0.01, 1e3);
+  }
+  if (sr.has_heading()) {
+    sr.model.A = lattice::kHeadingLatticeA;  // a model.A overrides it
+    if (r["footprint"]) {
+      const auto f = c.numbers(r["footprint"], "robot.footprint [length, width]", 2);
+      if (!(f[0] > 0 && f[1] > 0)) c.fail(r["footprint"], "robot.footprint: expected length, width > 0");
+      sr.length = f[0], sr.width = f[1];
+    }
+    if (r["headings"]) sr.headings = static_cast<int>(c.number(r["headings"], "robot.headings", 4, 360));
+  } else if (r["footprint"] || r["headings"]) {
+    c.fail(r, "robot '" + sr.id + "': footprint and headings are for holonomic robots and cars");
+  }
+  if (r["radius"]) sr.radius = c.number(r["radius"], "robot.radius", 0.01, 10);
+  if (r["base"]) {
+    if (!sr.has_heading()) c.fail(r["base"], "robot '" + sr.id + "': base is for holonomic robots and cars (a point robot's is its centre)");
+    const auto b = c.numbers(r["base"], "robot.base [x, y] (m, from the footprint's centre)", 2);
+    if (std::abs(b[0]) > sr.length / 2 || std::abs(b[1]) > sr.width / 2)
+      c.fail(r["base"], "robot '" + sr.id + "': base must lie inside its footprint (|x| <= length/2, |y| <= width/2)");
+    sr.base_x = b[0], sr.base_y = b[1];
+  }
+  if (r["resolution"]) {
+    sr.resolution = c.number(r["resolution"], "robot.resolution (m per cell)", 0.01, 10);
+    if (s.width / sr.resolution > 2000 || s.height / sr.resolution > 2000)
+      c.fail(r["resolution"], "robot '" + sr.id + "': more than 2000 cells along an axis; use a coarser resolution");
+  }
+  if (r["clearance"]) sr.clearance = c.number(r["clearance"], "robot.clearance (m)", 0, 10);
+  const auto st_node = c.required(r, "start", "robot");
+  if (sr.is_arm()) {
+    const auto q = c.numbers(st_node, "robot.start [q1, q2] (an arm's joint angles, degrees)", 2);
+    sr.start_joints = {q[0] * std::numbers::pi / 180.0, q[1] * std::numbers::pi / 180.0};
+    sr.start = sr.shoulder;
+  } else {
+    const auto v = c.numbers(st_node, "robot.start [x, y] or [x, y, heading in degrees]",
+                             st_node.IsSequence() && st_node.size() == 3 ? 3 : 2);
+    sr.start = {v[0], v[1]};
+    if (v.size() == 3) sr.start_heading = v[2] * std::numbers::pi / 180.0;
+  }
+  robot_targets(r, sr);
+  if (r["speed"]) sr.speed = c.number(r["speed"], "robot.speed", 0.01, 100);
+  if (r["grid_speed"]) {
+    sr.grid_speed = c.boolean(r["grid_speed"], "robot.grid_speed");
+    if (sr.grid_speed && sr.kind != RobotKind::Point) c.fail(r["grid_speed"], "robot '" + sr.id + "': grid_speed is for point robots");
+  }
+  if (r["peer_horizon"]) sr.peer_horizon = c.number(r["peer_horizon"], "robot.peer_horizon", 0, 1e4);
+  if (r["model"]) model(r["model"], sr);
+  if (sr.start.x < 0 || sr.start.y < 0 || sr.start.x > s.width || sr.start.y > s.height)
+    c.fail(r[sr.is_arm() ? "shoulder" : "start"], "robot '" + sr.id + "': " + (sr.is_arm() ? "shoulder" : "start") + " is outside the world");
+  if (sr.is_arm())  // its targets' positions: the tip at their joints
+    for (auto& t : s.targets)
+      if (std::find(sr.targets.begin(), sr.targets.end(), t.id) != sr.targets.end())
+        t.at = lattice::arm_tip(arm_spec(sr), (*t.joints)[0], (*t.joints)[1]);
+  return sr;
+}
+
+// An arm's shoulder, links, link radius, masses, joint cells and control law (ch. 3.3.3, ch. 6).
+void Sections::arm_fields(const YAML::Node& r, ScenarioRobot& sr) const {
+  for (const char* k : {"radius", "footprint", "headings", "base", "resolution", "grid_speed"})
+    if (r[k]) c.fail(r[k], "robot '" + sr.id + "': " + k + " is not for arms (an arm has shoulder, links, link_radius, masses)");
+  const auto sh = c.numbers(c.required(r, "shoulder", "robot"), "robot.shoulder [x, y] (m)", 2);
+  sr.shoulder = {sh[0], sh[1]};
+  if (r["links"]) {
+    const auto l = c.numbers(r["links"], "robot.links [l1, l2] (m)", 2);
+    if (!(l[0] > 0 && l[1] > 0 && l[0] <= 100 && l[1] <= 100)) c.fail(r["links"], "robot.links: expected two lengths in (0, 100] m");
+    sr.l1 = l[0], sr.l2 = l[1];
+  }
+  if (r["link_radius"]) sr.link_radius = c.number(r["link_radius"], "robot.link_radius (m)", 0.001, 1);
+  if (r["masses"]) {
+    const auto ms = c.numbers(r["masses"], "robot.masses [m1, m2] (kg)", 2);
+    if (!(ms[0] > 0 && ms[1] > 0 && ms[0] <= 1e4 && ms[1] <= 1e4)) c.fail(r["masses"], "robot.masses: expected two masses in (0, 1e4] kg");
+    sr.m1 = ms[0], sr.m2 = ms[1];
+  }
+  if (r["joint_cells"]) sr.joint_cells = static_cast<int>(c.number(r["joint_cells"], "robot.joint_cells", 8, 720));
+  if (r["control"]) {
+    const auto k = r["control"];
+    c.keys(k, "robot.control", {"law", "kp", "kd", "gamma"});
+    if (k["law"]) {
+      const std::string law = c.text(k["law"], "control.law");
+      if (law != "A" && law != "B") c.fail(k["law"], "control.law '" + law + "': expected A (eq. 6.13) or B (eq. 6.16-6.29)");
+      sr.law = law == "A" ? ArmLaw::A : ArmLaw::B;
+    }
+    if (k["kp"]) sr.kp = c.number(k["kp"], "control.kp", 1e-3, 1e6);
+    if (k["kd"]) sr.kd = c.number(k["kd"], "control.kd", 1e-3, 1e6);
+    if (k["gamma"]) sr.gamma = c.number(k["gamma"], "control.gamma", 1e-3, 1e6);
+  }
+}
+
+// Its target (one id) or targets (a list, caught closest or all).
+void Sections::robot_targets(const YAML::Node& r, ScenarioRobot& sr) const {
+  if (r["target"] && r["targets"]) c.fail(r, "robot '" + sr.id + "': give target (one id) or targets (a list), not both");
+  if (!r["target"] && !r["targets"]) c.fail(r, "robot: missing 'target' (an id) or 'targets' (a list of ids)");
+  std::vector<YAML::Node> tnodes;
+  if (r["target"]) {
+    tnodes.push_back(r["target"]);
+  } else {
+    if (!r["targets"].IsSequence() || r["targets"].size() == 0) c.fail(r["targets"], "robot.targets: expected a non-empty list of target ids");
+    for (const auto& n : r["targets"]) tnodes.push_back(n);
+  }
+  for (const auto& n : tnodes) {
+    const auto tid = c.text(n, "robot.target");
+    bool found = false;
+    for (const auto& t : s.targets) found = found || t.id == tid;
+    if (!found) c.fail(n, "robot '" + sr.id + "': unknown target '" + tid + "'");
+    if (sr.is_arm() != s.target(tid).joints.has_value())
+      c.fail(n, "robot '" + sr.id + "': target '" + tid + "'" +
+                    (sr.is_arm() ? " has no joints; an arm's targets are configurations (joints: [deg, deg])"
+                                 : " is an arm's configuration (joints); expected a target with at"));
+    if (std::find(sr.targets.begin(), sr.targets.end(), tid) != sr.targets.end()) c.fail(n, "robot '" + sr.id + "': target '" + tid + "' listed twice");
+    sr.targets.push_back(tid);
+  }
+  sr.target = sr.targets.front();
+  if (r["catch"]) {
+    if (!r["targets"]) c.fail(r["catch"], "robot '" + sr.id + "': catch is for a robot with several targets");
+    const auto mode = c.text(r["catch"], "robot.catch");
+    if (mode == "closest") sr.catch_mode = ScenarioRobot::Catch::Closest;
+    else if (mode == "all") sr.catch_mode = ScenarioRobot::Catch::All;
+    else c.fail(r["catch"], "robot.catch '" + mode + "': expected closest or all");
+  }
+}
+
+void Sections::model(const YAML::Node& m, ScenarioRobot& sr) const {
+  c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "allow_supercritical", "freed"});
+  try {
+    if (m["freed"]) {
+      const auto f = c.text(m["freed"], "model.freed");
+      if (f != "reset" && f != "recover") c.fail(m["freed"], "model.freed = " + f + ": expected reset (binn's default) or recover (eq. 2.7's transient)");
+      sr.model.freed = f == "reset" ? lattice::ModelParams::Freed::Reset : lattice::ModelParams::Freed::Recover;
+    }
+    if (m["name"]) sr.model.model = lattice::model_from_string(c.text(m["name"], "model.name"));
+    if (m["A"]) sr.model.A = c.number(m["A"], "model.A", 1e-6, 1e6);
+    if (m["B"]) sr.model.B = c.number(m["B"], "model.B", 1e-6, 1e6);
+    if (m["D"]) sr.model.D = c.number(m["D"], "model.D", 1e-6, 1e6);
+    if (m["E"]) sr.model.E = c.number(m["E"], "model.E", 1e-6, 1e9);
+    if (m["mu"]) sr.model.mu = c.number(m["mu"], "model.mu", 1e-6, 1e6);
+    if (m["beta"]) sr.model.beta = c.number(m["beta"], "model.beta", 0, 1);
+    if (m["sigma"]) sr.model.sigma = c.number(m["sigma"], "model.sigma", -10, 0);
+    if (m["gamma"]) sr.model.gamma = c.number(m["gamma"], "model.gamma", 1e-6, 1);
+    if (m["allow_supercritical"]) sr.model.allow_supercritical = c.boolean(m["allow_supercritical"], "model.allow_supercritical");
+    sr.model.validate();
+  } catch (const lattice::ParameterError& e) {
+    c.fail(m, std::string("robot '") + sr.id + "': " + e.what());
+  }
+}
+
+Scenario parse_scenario(const std::string& file, const YAML::Node& root) {
+  const Ctx c{file};
+  Scenario s;
+  s.file = file;
+  c.keys(root, "scenario", {"name", "world", "map", "time", "obstacles", "targets", "robots", "events", "success", "expect",
+                            "coordination"});
+  s.name = c.id(c.required(root, "name", "scenario"), "name");
+  Sections sections{c, root, s, {}};
+  sections.coordination();
+  sections.world_or_map();
+  sections.time();
+  sections.obstacles();
+  sections.targets();
+  sections.robots();
+  sections.collected_targets();
+  sections.starts();
+  sections.events();
+  sections.success();
+  sections.expectations();
+  sections.target_positions();
   return s;
 }
 
@@ -745,12 +819,15 @@ bool overlap(const lattice::Polygon& a, const lattice::Obstacle& o) {
   return true;
 }
 
-void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
+void Sections::collected_targets() const {
   // A catch-all robot collects its targets: each one is gone once caught.
   for (const auto& r : s.robots)
     if (r.catch_mode == ScenarioRobot::Catch::All)
       for (auto& t : s.targets)
         if (std::find(r.targets.begin(), r.targets.end(), t.id) != r.targets.end()) t.vanish_when_caught = true;
+}
+
+void Sections::starts() const {
   // A robot may not start inside an obstacle that is there at time 0.
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -799,20 +876,26 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
                                                "''s (their footprints at the start overlap); expected starts apart");
     }
   }
-  auto robot_id = [&](const YAML::Node& n, const std::string& what) {
-    const auto id = c.text(n, what);
-    std::string all;
-    for (const auto& r : s.robots) {
-      if (r.id == id) return id;
-      all += (all.empty() ? "" : ", ") + r.id;
-    }
-    c.fail(n, what + ": unknown robot '" + id + "'; robots: " + all);
-  };
-  auto region = [&](const YAML::Node& n, const std::string& what) {
-    const auto v = c.numbers(n, what + " [x0, y0, x1, y1]", 4);
-    if (!(v[0] < v[2] && v[1] < v[3])) c.fail(n, what + ": expected x0 < x1 and y0 < y1");
-    return Region{v[0], v[1], v[2], v[3]};
-  };
+}
+
+// A robot id of the scenario, or an error listing them.
+std::string Sections::robot_id(const YAML::Node& n, const std::string& what) const {
+  const auto id = c.text(n, what);
+  std::string all;
+  for (const auto& r : s.robots) {
+    if (r.id == id) return id;
+    all += (all.empty() ? "" : ", ") + r.id;
+  }
+  c.fail(n, what + ": unknown robot '" + id + "'; robots: " + all);
+}
+
+Region Sections::region(const YAML::Node& n, const std::string& what) const {
+  const auto v = c.numbers(n, what + " [x0, y0, x1, y1]", 4);
+  if (!(v[0] < v[2] && v[1] < v[3])) c.fail(n, what + ": expected x0 < x1 and y0 < y1");
+  return Region{v[0], v[1], v[2], v[3]};
+}
+
+void Sections::events() const {
   if (root["events"]) {
     if (!root["events"].IsSequence()) c.fail(root["events"], "events: expected a list");
     for (const auto& e : root["events"]) {
@@ -858,6 +941,9 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
       s.events.push_back(ev);
     }
   }
+}
+
+void Sections::success() const {
   if (root["success"]) {
     const auto n = root["success"];
     c.keys(n, "success", {"reach", "by", "max_collisions", "together"});
@@ -883,6 +969,9 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
     if (n["by"]) s.success.by = c.number(n["by"], "success.by (s)", 0, 1e6);
     if (n["max_collisions"]) s.success.max_collisions = static_cast<int>(c.number(n["max_collisions"], "success.max_collisions", 0, 1e6));
   }
+}
+
+void Sections::expectations() const {
   if (root["expect"]) {
     if (!root["expect"].IsSequence()) c.fail(root["expect"], "expect: expected a list");
     // One claim about robot `robot` in mapping e (`expect` entries and a deviation's `thesis`).
@@ -971,6 +1060,9 @@ void parse_v1_extras(const Ctx& c, const YAML::Node& root, Scenario& s) {
       s.expect.push_back(x);
     }
   }
+}
+
+void Sections::target_positions() const {
   // Targets with a position: inside the world, and not inside an obstacle that is there from
   // the start and never moves (no robot could reach it).
   if (root["targets"]) {
