@@ -193,11 +193,11 @@ struct CycleScene {
     for (int i = 0; i < 10; ++i) cs.move(ids[static_cast<std::size_t>(i)], moving(i, t));
     for (int i = 0; i < 3; ++i) cs.move(ids[static_cast<std::size_t>(10 + i)], peer(i, t));
   }
-  // The planner's cycle for the tick: changes applied, the tick integrated, the next move.
+  // The planner's cycle for the tick (every robot's: DynamicPlanner::cycle): changes applied,
+  // the tick integrated, the next move.
   Move cycle() {
     planner.apply_changes(cs.take_changes(), cs.blocked());
-    planner.integrate(0.05, 0.05 / substeps);
-    return planner.next_move({10, 10, 0});
+    return planner.cycle(0.05, 0.05 / substeps, Cell{10, 10, 0}).move;
   }
 };
 

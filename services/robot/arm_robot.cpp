@@ -90,7 +90,7 @@ class ArmRobot {
   m::RobotState state_of(std::uint64_t tick, m::RobotStatus status, const lat::Cell& next) const;
   bool take_inputs(std::uint64_t tick);
   void rasterise();
-  void walk_reference(double dt);
+  void walk_reference(double dt, const lat::Move& mv);
   ctl::Torque track(double dt);
   void answer(const m::ClockTick& tick, const ctl::Torque& tau);
   void log_tracking(const m::ClockTick& tick, const ctl::Torque& tau);
@@ -264,13 +264,12 @@ void ArmRobot::rasterise() {
   }
 }
 
-// The reference walks the lattice path: at a cell, it takes the next move from there (eq. 2.8);
+// The reference walks the lattice path: at a cell, it takes the cycle's move from there (eq. 2.8);
 // between cells it goes on, unless the cell ahead became blocked (then it re-plans from the cell
 // it last reached, turning back at once).
-void ArmRobot::walk_reference(double dt) {
+void ArmRobot::walk_reference(double dt, const lat::Move& mv) {
   if (waypoint_ && occupancy_[static_cast<std::size_t>(lat::Indexer(js_).index(next_))]) waypoint_.reset();  // blocked ahead: re-plan now
   if (!waypoint_) {
-    const lat::Move mv = planner_.next_move(at_);
     next_ = mv.stay() ? at_ : mv.to;
     if (!mv.stay())
       waypoint_ = Eigen::Vector2d(unwrap_near(lat::joint_angle(js_, 0, next_[0]), q_ref_[0]),
@@ -373,13 +372,15 @@ void ArmRobot::run_ticks() {
     refresh_targets();
     io_.take_footprints(id_, footprints_);
     rasterise();
-    planner_.integrate(dt, sc_.step);
+    // The planning cycle: integrated over the tick, then the next move from the cell the
+    // reference reached (its joint lattice is its motion rule).
+    const auto d = planner_.cycle(dt, sc_.step, at_);
     if (const auto it = poses_.find(id_); it != poses_.end() && it->second.joints().size() == 4) {
       const auto& j = it->second.joints();
       if (std::all_of(j.begin(), j.end(), [](double x) { return std::isfinite(x); })) std::copy(j.begin(), j.end(), measured_.begin());
       else spdlog::warn("robot {}: tick {}: dropped non-finite joints", id_, tick.tick());
     }
-    walk_reference(dt);
+    walk_reference(dt, d.move);
     const ctl::Torque tau = track(dt);
     answer(tick, tau);
     log_tracking(tick, tau);

@@ -98,13 +98,15 @@ class MobileRobot {
   void refresh_target_cells();
   bool take_inputs(std::uint64_t tick);
   void update_cspace();
-  lat::Cell decide(lat::Cell cur, std::uint64_t tick);
+  std::optional<lat::Cell> planning_cell() const;
+  lat::Cell decide(lat::Cell cur, std::uint64_t tick, const lat::DynamicPlanner::Decision& d);
   lat::Cell coordinate(const lat::Cell& cur, bool on_goal_cell, std::uint64_t k);
   bool gather_intents(std::uint64_t k);
   std::vector<lat::coord::Agent> team_agents(std::uint64_t k);
   std::vector<std::size_t> peer_goal_cells() const;
   lat::coord::DeadEnds goal_pockets(const std::vector<std::size_t>& goals) const;
-  void answer(const m::ClockTick& tick, std::chrono::steady_clock::time_point tick_in);
+  void answer(const m::ClockTick& tick, std::chrono::steady_clock::time_point tick_in, const std::optional<lat::Cell>& cur,
+              const lat::DynamicPlanner::Decision& d);
   void publish_landscape(std::uint64_t tick);
   void write_snapshot(std::uint64_t tick);
 
@@ -478,22 +480,35 @@ void MobileRobot::update_cspace() {
   }
 }
 
-// The cell to command from `cur`: the coordination rule's, or its lattice's next move, which
+// The cell to command from `cur`: the coordination rule's, or the planning cycle's move, which
 // must be one of its motion rule's (a planner fault otherwise: it stays, and its exit status
 // says so).
-lat::Cell MobileRobot::decide(lat::Cell cur, std::uint64_t tick) {
+lat::Cell MobileRobot::decide(lat::Cell cur, std::uint64_t tick, const lat::DynamicPlanner::Decision& d) {
   // On its goal cell (the lattice's target: the coordination rule's priority), which is not
   // "reached": that is the world's rule (at_target), which the robot's status reports.
   const bool on_goal_cell = std::find(target_cells_.begin(), target_cells_.end(), cur) != target_cells_.end();
   if (on_goal_cell) off_goal_since_ = tick + 1;
   if (team_.coordinating) return coordinate(cur, on_goal_cell, tick);
-  const lat::Move mv = planner_.next_move(cur);
-  const lat::Cell to = mv.stay() ? cur : mv.to;
-  if (to == cur || lat::connecting_offset(shape_, rule_, cur, to)) return to;
+  if (!d.broke_rule) return d.move.stay() ? cur : d.move.to;
   if (broken_moves_++ < 3)
     spdlog::error("robot {}: tick {}: the planner's move from cell ({}, {}, {}) to ({}, {}, {}) is not {}; staying", id_, tick,
-                  cur[0], cur[1], cur[2], to[0], to[1], to[2],
+                  cur[0], cur[1], cur[2], d.move.to[0], d.move.to[1], d.move.to[2],
                   me_.kind == RobotKind::Car ? "one of its motion primitives" : "one step to a neighbour");
+  return cur;
+}
+
+// The cell it plans from: the one nearest its pose — or, half-way between two cell centres,
+// the one it heads to, as the world drives it (Simulation::command). None without a pose.
+std::optional<lat::Cell> MobileRobot::planning_cell() const {
+  if (!pose_) return std::nullopt;
+  auto cur = binn::dds::to_cell(shape_, *pose_);
+  if (cur && commanded_ && *cur != *commanded_) {
+    const auto a = binn::dds::to_pose(shape_, *cur), b = binn::dds::to_pose(shape_, *commanded_);
+    if (std::hypot(pose_->x() - b.x(), pose_->y() - b.y()) <= std::hypot(pose_->x() - a.x(), pose_->y() - a.y()) + 1e-4 * res_) {
+      (*cur)[0] = (*commanded_)[0];
+      (*cur)[1] = (*commanded_)[1];
+    }
+  }
   return cur;
 }
 
@@ -501,7 +516,8 @@ lat::Cell MobileRobot::decide(lat::Cell cur, std::uint64_t tick) {
 // state fans out to every peer and tool). The state goes out when its status changes and every
 // state_every ticks: peers need only its footprint (their poses come from the world), and
 // writing it every tick to every peer cost half the 4-robot tick round trip (docs/performance.md).
-void MobileRobot::answer(const m::ClockTick& tick, std::chrono::steady_clock::time_point tick_in) {
+void MobileRobot::answer(const m::ClockTick& tick, std::chrono::steady_clock::time_point tick_in, const std::optional<lat::Cell>& cur,
+                         const lat::DynamicPlanner::Decision& d) {
   m::Command cmd;
   cmd.robot_id(id_);
   cmd.tick(tick.tick());
@@ -512,19 +528,9 @@ void MobileRobot::answer(const m::ClockTick& tick, std::chrono::steady_clock::ti
   st.footprint(binn::dds::to_wire(body_));
   st.status(m::ROBOT_IDLE);
   if (pose_) {
-    auto cur = binn::dds::to_cell(shape_, *pose_);
-    // Half-way between two cell centres the pose is as near the one it heads to as the one it
-    // left: it plans from the one it heads to, as the world drives it (Simulation::command).
-    if (cur && commanded_ && *cur != *commanded_) {
-      const auto a = binn::dds::to_pose(shape_, *cur), b = binn::dds::to_pose(shape_, *commanded_);
-      if (std::hypot(pose_->x() - b.x(), pose_->y() - b.y()) <= std::hypot(pose_->x() - a.x(), pose_->y() - a.y()) + 1e-4 * res_) {
-        (*cur)[0] = (*commanded_)[0];
-        (*cur)[1] = (*commanded_)[1];
-      }
-    }
     m::Pose2D next = *pose_;
     if (cur) {
-      const lat::Cell to = decide(*cur, tick.tick());
+      const lat::Cell to = decide(*cur, tick.tick(), d);
       commanded_ = to;
       next = binn::dds::to_pose(shape_, to);
       bool reached = false;
@@ -604,8 +610,12 @@ void MobileRobot::run_ticks() {
     update_cspace();
     planner_.apply_changes(cs_.take_changes(), cs_.blocked());
     planner_.set_targets(target_cells_);  // none present (left, or caught): no excitation
-    planner_.integrate(tick.dt(), sc_.step);  // time.step (0.01 s): sub-steps of a longer tick
-    answer(tick, tick_in);
+    // The planning cycle: integrated over the tick (time.step, 0.01 s: sub-steps of a longer
+    // tick), then the next move from its cell, checked against its motion rule (a coordinating
+    // robot's move is the coordination rule's: integrated only).
+    const auto cur = planning_cell();
+    const auto d = planner_.cycle(tick.dt(), sc_.step, team_.coordinating ? std::nullopt : cur, &rule_);
+    answer(tick, tick_in, cur, d);
     write_snapshot(tick.tick());
   }
 }

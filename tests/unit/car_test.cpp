@@ -110,6 +110,25 @@ TEST(Car, TheMotionRuleCatchesAPlannerThatIsNotACars) {
   const auto [car_broken, car_steps] = broken_moves(sc);
   ASSERT_GT(car_steps, 0);
   EXPECT_EQ(car_broken, 0);
+  EXPECT_EQ(run_scene(sc).broken_moves, 0) << "the scene driver's cycle checks the car's moves";
+  // The planning loop's cycle (DynamicPlanner::cycle, which binn-robot, the arm, the scene driver
+  // and the bench run) flags the plain planner's first non-primitive move, and integrates
+  // without deciding when there is no cell to plan from.
+  DynamicPlanner plain(s, sc.model, NeighbourhoodSpec{});
+  const Cell goal{30, 22, 6}, from{6, 6, 0};
+  plain.set_targets(std::span<const Cell>(&goal, 1));
+  const double before = plain.network().activity()[static_cast<std::size_t>(Indexer(s).index(goal))];
+  EXPECT_TRUE(plain.cycle(0.05, 0.01, std::nullopt, &rule).move.stay());
+  EXPECT_GT(plain.network().activity()[static_cast<std::size_t>(Indexer(s).index(goal))], before) << "integrated";
+  bool flagged = false;
+  for (int k = 0; k < 200 && !flagged; ++k) {
+    const auto d = plain.cycle(0.05, 0.01, from, &rule);
+    flagged = d.broke_rule;
+    if (!d.move.stay()) {
+      EXPECT_EQ(d.broke_rule, connecting_offset(s, rule, from, d.move.to) == nullptr);
+    }
+  }
+  EXPECT_TRUE(flagged) << "the plain lattice's move from (6, 6, 0) toward (30, 22) is no car primitive";
   // Staying, and a move off the lattice, are no primitive.
   EXPECT_EQ(connecting_offset(s, rule, {6, 6, 0}, {6, 6, 0}), nullptr);
   EXPECT_EQ(connecting_offset(s, rule, {-1, 6, 0}, {1, 6, 0}), nullptr);

@@ -78,6 +78,15 @@ void DynamicPlanner::integrate(double duration, double max_step) {
   }
 }
 
+DynamicPlanner::Decision DynamicPlanner::cycle(double dt, double max_step, const std::optional<Cell>& from, const Neighbourhood* rule) {
+  integrate(dt, max_step);
+  Decision d;
+  if (!from) return d;
+  d.move = next_move(*from);
+  d.broke_rule = rule && !d.move.stay() && !connecting_offset(net_.shape(), *rule, *from, d.move.to);
+  return d;
+}
+
 // --- Route ---------------------------------------------------------------------------------
 
 namespace {
@@ -298,6 +307,8 @@ SceneResult run_scene(const Scene& sc) {
   const Indexer ix(shape);
   DynamicPlanner planner = sc.car ? DynamicPlanner(shape, sc.model, Neighbourhood::car(shape, *sc.car))
                                   : DynamicPlanner(shape, sc.model, sc.neighbourhood);
+  // A car's motion rule, held apart from its planner's lattice (binn-robot's check).
+  const std::optional<Neighbourhood> rule = sc.car ? std::optional<Neighbourhood>(Neighbourhood::car(shape, *sc.car)) : std::nullopt;
   std::vector<std::uint8_t> fixed(shape.cells(), 0), now(shape.cells(), 0);
   for (const auto& c : sc.static_obstacles) fixed[ix.index(c)] = 1;
 
@@ -359,10 +370,14 @@ SceneResult run_scene(const Scene& sc) {
     planner.set_blocked(now);
     planner.set_targets(tcells);
 
-    // The robot moves every 1/v.
-    if (t + 1e-9 >= next_move) {
+    // The planning loop's cycle (binn-robot's): the lattice integrated over the step with the
+    // scene of now, then — the robot moves every 1/v — the next move.
+    const bool due = t + 1e-9 >= next_move;
+    const auto decision = planner.cycle(sc.dt, sc.dt, due ? std::optional<Cell>(robot) : std::nullopt, rule ? &*rule : nullptr);
+    if (due) {
       next_move += move_period;
-      const Move m = planner.next_move(robot);
+      const Move m = decision.broke_rule ? Move{robot, -1} : decision.move;
+      res.broken_moves += decision.broke_rule;
       if (!m.stay()) {
         res.length += planner.network().neighbourhood().offsets(robot[2])[m.offset].distance;
         robot = m.to;
@@ -394,7 +409,6 @@ SceneResult run_scene(const Scene& sc) {
     res.end_time = t;
     const bool done = sc.goal == Scene::Goal::All ? res.all_caught() : res.any_caught();
     if (sc.stop_when_done && done) break;
-    planner.integrate(sc.dt, sc.dt);
   }
   return res;
 }

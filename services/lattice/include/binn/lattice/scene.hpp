@@ -1,8 +1,9 @@
 #pragma once
 /// Dynamic planning: the loop a robot runs (integrate the lattice continuously, move one cell
 /// per 1/v time units), and a scripted-scene driver that moves targets and obstacles along
-/// routes for it. binn-robot calls DynamicPlanner with inputs from DDS; tests and `binn`
-/// call run_scene() with a Scene. No DDS, no physics.
+/// routes for it. binn-robot (mobile robots and arms) runs DynamicPlanner::cycle with inputs
+/// from DDS; the claim tests' run_scene() runs the same cycle on a Scene, and so does the bench.
+/// No DDS, no physics.
 
 #include <array>
 #include <cstdint>
@@ -37,6 +38,20 @@ class DynamicPlanner {
   void integrate(double duration, double max_step);
   /// The next cell for a robot at `at`: eq. (2.8) (or the model's variant).
   Move next_move(const Cell& at) const { return net_.next_move(at); }
+
+  /// What one cycle decided: the move, and whether it breaks the robot's motion rule.
+  struct Decision {
+    Move move;                ///< stay() when there was no cell to plan from
+    bool broke_rule{false};   ///< not one of the rule's moves: the robot must not make it
+  };
+  /// One cycle of the planning loop every robot runs — binn-robot's mobile and arm robots, the
+  /// scene driver run_scene() and the bench (issue 19). After the scene of now is in
+  /// (set_blocked or apply_changes, set_targets): the lattice integrated for `dt` in steps of
+  /// at most max_step, then the next move from `from` (eq. 2.8), checked against the robot's
+  /// motion rule `rule` (a car's primitives, held apart from the planner's own lattice, so that
+  /// a planner on the wrong lattice is caught; nullptr: not checked). No `from` (no pose yet):
+  /// integrated only.
+  Decision cycle(double dt, double max_step, const std::optional<Cell>& from, const Neighbourhood* rule = nullptr);
 
   const Network<double>& network() const { return net_; }
   Network<double>& network() { return net_; }
@@ -135,6 +150,7 @@ struct SceneResult {
   double end_time{0.0};
   double min_clearance{std::numeric_limits<double>::infinity()};  ///< min distance robot → obstacle cell
   std::vector<double> event_time;               ///< per event: when it fired (inf if never)
+  int broken_moves{0};                          ///< moves that broke the car's motion rule (not made)
   bool all_caught() const;
   bool any_caught() const;
   /// Mean clearance over the robot's points (the start and every move).
