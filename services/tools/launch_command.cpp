@@ -189,19 +189,14 @@ void prepare_run_folder(const std::string& dir, bool force) {
   fs::remove(probe, ec);
 }
 
-LaunchResult launch_scenario(const LaunchOptions& opts) {
-  const auto sc = world::load_scenario(opts.scenario);  // bad input: exit 2, nothing started
-  const std::string world_exe = service_executable("BINN_WORLD_EXE", "binn-world");  // missing: exit 3, nothing started
-  const std::string robot_exe = service_executable("BINN_ROBOT_EXE", "binn-robot");
-  LaunchOptions a = opts;
-  if (a.out.empty() && a.default_out) a.out = default_run_folder(sc.name);
-  if (!a.out.empty() && !a.out_prepared) prepare_run_folder(a.out, a.force);  // a bad folder: exit 2, nothing started
-  std::vector<std::string> common{"--domain", std::to_string(a.domain)};
-  if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
-  // DDS Security: --secure makes this run's credentials (its CA signs only this run's world,
-  // robots and observer); --security DIR takes a fleet's. Every identity the run needs is checked
-  // here, so that a bad folder stops the run before anything starts (exit 2).
-  std::optional<TempFolder> temp_security;
+namespace {
+
+// DDS Security: --secure makes this run's credentials (its CA signs only this run's world,
+// robots and observer); --security DIR takes a fleet's. Every identity the run needs is checked
+// here, so that a bad folder stops the run before anything starts (exit 2). Adds --security to
+// every process's arguments (`common`).
+void setup_security(LaunchOptions& a, const world::Scenario& sc, std::optional<TempFolder>& temp_security,
+                    std::vector<std::string>& common) {
   if (!a.secure) a.security = dds::security_dir(a.security);
   if (a.secure && !a.security.empty()) throw RunFolderError("--secure makes this run's credentials; --security DIR names a folder of them: give one");
   if (a.secure) {
@@ -217,6 +212,104 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
     if (a.view_port >= 0 || a.record) dds::check_credentials(a.security, dds::Identity::observer());
     common.insert(common.end(), {"--security", std::filesystem::absolute(a.security).string()});
   }
+}
+
+// --view (and --record): binn view (this executable) on the run's domain before anything else,
+// so that the page sees the run from its first tick; its URL once it listens.
+struct View {
+  pid_t pid{-1};
+  std::string url;
+};
+View start_view(const LaunchOptions& a, const std::vector<std::string>& common) {
+  View out;
+  if (a.record && a.out.empty()) throw RunFolderError("--record writes the run folder's recording.jsonl: give --out (or leave the default)");
+  if (a.view_port < 0 && !a.record) return out;
+  pid_t& view = out.pid;
+  std::string& view_url = out.url;
+  std::error_code ec;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  const std::string view_log = !a.out.empty() ? (std::filesystem::path(a.out) / "view.log").string()
+                                              : (std::filesystem::temp_directory_path() / ("binn-view-" + std::to_string(getpid()) + ".log")).string();
+  std::vector<std::string> v{self, "view", "--port", std::to_string(std::max(0, a.view_port))};
+  if (a.record) v.insert(v.end(), {"--record", (std::filesystem::path(a.out) / "recording.jsonl").string()});
+  v.insert(v.end(), common.begin(), common.end());
+  view = spawn(v, view_log);
+  for (int i = 0; i < 600 && view_url.empty(); ++i) {  // 60 s at most: it listens once its DDS readers exist
+    std::ifstream in(view_log);
+    std::string line;
+    while (std::getline(in, line))
+      if (const auto at = line.find("http://"); at != std::string::npos) view_url = line.substr(at, line.find(' ', at) - at);
+    int st = 0;
+    if (view_url.empty() && waitpid(view, &st, WNOHANG) == view) {
+      view = -1;
+      break;
+    }
+    if (view_url.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (view_url.empty()) {
+    std::vector<pid_t> v1{view};
+    stop_all(v1);
+    throw RunFolderError("--view: binn view did not start (its log: " + view_log + ")");
+  }
+  if (a.view_port >= 0) std::printf("binn launch: live view at %s (binn view on domain %d)\n", view_url.c_str(), a.domain);
+  if (a.record) std::printf("binn launch: recording every topic to %s\n", (std::filesystem::path(a.out) / "recording.jsonl").c_str());
+  std::fflush(stdout);
+  return out;
+}
+
+// Pictures of the run (the world wrote summary.json unless it failed before the end); a
+// failure turns a run that held into exit 3 (the run succeeded, its folder did not).
+void draw_pictures(const std::string& out, int& code) {
+  std::printf("binn launch: run folder %s\n", out.c_str());
+  if (!std::filesystem::exists(std::filesystem::path(out) / "summary.json")) return;
+  try {
+    const RunPictures p = render_run(out);
+    std::printf("binn launch: pictures: %s (and .svg), %zu landscape snapshot(s) landscape-*.png; redraw with binn render %s\n",
+                p.files[1].c_str(), p.files.size() - 2, out.c_str());
+  } catch (const std::exception& e) {
+    spdlog::error("launch: could not draw the run's pictures: {}", e.what());
+    if (held(code)) code = 3;
+  }
+}
+
+// The page keeps the run's last state a while (--view-linger); then binn view is stopped. The
+// recorder writes what arrived until SIGTERM, then flushes; its exit status says whether every
+// write held (exit 3 and the reason in view.log when not).
+void finish_view(const LaunchOptions& a, pid_t view, const std::string& view_url, int& code) {
+  if (a.view_port >= 0 && !g_interrupted && a.view_linger > 0) {
+    std::printf("binn launch: the run is over; the live view stays at %s for %.0f s (Ctrl-C ends it)\n", view_url.c_str(),
+                a.view_linger);
+    std::fflush(stdout);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.view_linger);
+    while (!g_interrupted && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // The recorder writes what arrived until SIGTERM, then flushes; its exit status says whether
+  // every write held (exit 3 and the reason in view.log when not).
+  std::vector<pid_t> v1{view};
+  std::vector<int> ended;
+  stop_all(v1, &ended);
+  const int st = ended[0];
+  if (a.record && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+    spdlog::error("launch: the recording {} is incomplete: binn view ended with {} (its log: {})",
+                  (std::filesystem::path(a.out) / "recording.jsonl").string(), how_it_ended(st),
+                  (std::filesystem::path(a.out) / "view.log").string());
+    if (held(code)) code = 3;
+  }
+}
+
+}  // namespace
+
+LaunchResult launch_scenario(const LaunchOptions& opts) {
+  const auto sc = world::load_scenario(opts.scenario);  // bad input: exit 2, nothing started
+  const std::string world_exe = service_executable("BINN_WORLD_EXE", "binn-world");  // missing: exit 3, nothing started
+  const std::string robot_exe = service_executable("BINN_ROBOT_EXE", "binn-robot");
+  LaunchOptions a = opts;
+  if (a.out.empty() && a.default_out) a.out = default_run_folder(sc.name);
+  if (!a.out.empty() && !a.out_prepared) prepare_run_folder(a.out, a.force);  // a bad folder: exit 2, nothing started
+  std::vector<std::string> common{"--domain", std::to_string(a.domain)};
+  if (!a.profile.empty()) common.insert(common.end(), {"--profile", a.profile});
+  std::optional<TempFolder> temp_security;
+  setup_security(a, sc, temp_security, common);
   std::vector<std::string> w{world_exe, a.scenario};
   w.insert(w.end(), common.begin(), common.end());
   if (!a.out.empty()) w.insert(w.end(), {"--out", a.out});
@@ -234,41 +327,9 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
   sa.sa_handler = on_interrupt;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  // --view: binn view (this executable) on the run's domain before anything else, so that the
-  // page sees the run from its first tick; its URL printed once it listens.
-  pid_t view = -1;
-  std::string view_url;
-  if (a.record && a.out.empty()) throw RunFolderError("--record writes the run folder's recording.jsonl: give --out (or leave the default)");
-  if (a.view_port >= 0 || a.record) {
-    std::error_code ec;
-    const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-    const std::string view_log = !a.out.empty() ? (std::filesystem::path(a.out) / "view.log").string()
-                                                : (std::filesystem::temp_directory_path() / ("binn-view-" + std::to_string(getpid()) + ".log")).string();
-    std::vector<std::string> v{self, "view", "--port", std::to_string(std::max(0, a.view_port))};
-    if (a.record) v.insert(v.end(), {"--record", (std::filesystem::path(a.out) / "recording.jsonl").string()});
-    v.insert(v.end(), common.begin(), common.end());
-    view = spawn(v, view_log);
-    for (int i = 0; i < 600 && view_url.empty(); ++i) {  // 60 s at most: it listens once its DDS readers exist
-      std::ifstream in(view_log);
-      std::string line;
-      while (std::getline(in, line))
-        if (const auto at = line.find("http://"); at != std::string::npos) view_url = line.substr(at, line.find(' ', at) - at);
-      int st = 0;
-      if (view_url.empty() && waitpid(view, &st, WNOHANG) == view) {
-        view = -1;
-        break;
-      }
-      if (view_url.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    if (view_url.empty()) {
-      std::vector<pid_t> v1{view};
-      stop_all(v1);
-      throw RunFolderError("--view: binn view did not start (its log: " + view_log + ")");
-    }
-    if (a.view_port >= 0) std::printf("binn launch: live view at %s (binn view on domain %d)\n", view_url.c_str(), a.domain);
-    if (a.record) std::printf("binn launch: recording every topic to %s\n", (std::filesystem::path(a.out) / "recording.jsonl").c_str());
-    std::fflush(stdout);
-  }
+  View started_view = start_view(a, common);
+  pid_t view = started_view.pid;
+  const std::string view_url = started_view.url;
   std::vector<pid_t> robots;
   std::vector<std::string> robot_of;  // robot_of[i]: the id of robots[i]
   const auto started = std::filesystem::file_time_type::clock::now();
@@ -388,20 +449,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
       if (held(code)) code = 3;
     }
   }
-  if (!a.out.empty() && a.pictures) {
-    std::printf("binn launch: run folder %s\n", a.out.c_str());
-    // Pictures of the run (the world wrote summary.json unless it failed before the end).
-    if (std::filesystem::exists(std::filesystem::path(a.out) / "summary.json")) {
-      try {
-        const RunPictures p = render_run(a.out);
-        std::printf("binn launch: pictures: %s (and .svg), %zu landscape snapshot(s) landscape-*.png; redraw with binn render %s\n",
-                    p.files[1].c_str(), p.files.size() - 2, a.out.c_str());
-      } catch (const std::exception& e) {
-        spdlog::error("launch: could not draw the run's pictures: {}", e.what());
-        if (held(code)) code = 3;  // the run succeeded, its folder did not
-      }
-    }
-  }
+  if (!a.out.empty() && a.pictures) draw_pictures(a.out, code);
   if (exited_after_end && held(code)) code = 3;
   if (!result.failed_after_end.empty())
     std::printf("binn launch: %zu robot process(es) failed after the run's end (see the log above); the verdict is the world's\n",
@@ -410,27 +458,7 @@ LaunchResult launch_scenario(const LaunchOptions& opts) {
                                    : code == world::kExitDeviation ? "success, with deviations from the thesis (the scenario's "
                                                                      "deviation: claims; summary.json: checks with status deviation)"
                                                                    : "FAILED");
-  if (view > 0) {  // the page keeps the run's last state a while
-    if (a.view_port >= 0 && !g_interrupted && a.view_linger > 0) {
-      std::printf("binn launch: the run is over; the live view stays at %s for %.0f s (Ctrl-C ends it)\n", view_url.c_str(),
-                  a.view_linger);
-      std::fflush(stdout);
-      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.view_linger);
-      while (!g_interrupted && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    // The recorder writes what arrived until SIGTERM, then flushes; its exit status says whether
-    // every write held (exit 3 and the reason in view.log when not).
-    std::vector<pid_t> v1{view};
-    std::vector<int> ended;
-    stop_all(v1, &ended);
-    const int st = ended[0];
-    if (a.record && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
-      spdlog::error("launch: the recording {} is incomplete: binn view ended with {} (its log: {})",
-                    (std::filesystem::path(a.out) / "recording.jsonl").string(), how_it_ended(st),
-                    (std::filesystem::path(a.out) / "view.log").string());
-      if (held(code)) code = 3;
-    }
-  }
+  if (view > 0) finish_view(a, view, view_url, code);
   result.code = code;
   return result;
 }
