@@ -264,11 +264,9 @@ void ArmRobot::rasterise() {
   }
 }
 
-// The reference walks the lattice path: at a cell, it takes the cycle's move from there (eq. 2.8);
-// between cells it goes on, unless the cell ahead became blocked (then it re-plans from the cell
-// it last reached, turning back at once).
+// The reference walks the lattice path: at a cell (or with the cell ahead blocked: run_ticks), it
+// takes the cycle's move from there (eq. 2.8); between cells it goes on.
 void ArmRobot::walk_reference(double dt, const lat::Move& mv) {
-  if (waypoint_ && occupancy_[static_cast<std::size_t>(lat::Indexer(js_).index(next_))]) waypoint_.reset();  // blocked ahead: re-plan now
   if (!waypoint_) {
     next_ = mv.stay() ? at_ : mv.to;
     if (!mv.stay())
@@ -372,9 +370,11 @@ void ArmRobot::run_ticks() {
     refresh_targets();
     io_.take_footprints(id_, footprints_);
     rasterise();
-    // The planning cycle: integrated over the tick, then the next move from the cell the
-    // reference reached (its joint lattice is its motion rule).
-    const auto d = planner_.cycle(dt, sc_.step, at_);
+    // The planning cycle: integrated over the tick, then — the reference at a cell, or the cell
+    // ahead blocked (re-plan from the cell it last reached, turning back at once) — the next move
+    // from the cell it reached (its joint lattice is its motion rule).
+    if (waypoint_ && occupancy_[static_cast<std::size_t>(lat::Indexer(js_).index(next_))]) waypoint_.reset();
+    const auto d = planner_.cycle(dt, sc_.step, waypoint_ ? std::nullopt : std::optional<lat::Cell>(at_));
     if (const auto it = poses_.find(id_); it != poses_.end() && it->second.joints().size() == 4) {
       const auto& j = it->second.joints();
       if (std::all_of(j.begin(), j.end(), [](double x) { return std::isfinite(x); })) std::copy(j.begin(), j.end(), measured_.begin());

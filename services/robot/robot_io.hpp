@@ -56,7 +56,6 @@ struct RobotTopics {
     binn::msg::ClockTick tick;  ///< What::Tick: the newest tick (older unread ones are skipped)
   };
   NextTick next_tick(const std::atomic<bool>& stop, const binn::msg::RobotState& hello, const std::string& id, int domain);
-  bool ticking_{false};  // a tick has come (hellos stop)
   /// From now on the world topics (map, targets, obstacles, clock, poses, summary) are taken
   /// from participant `world` only.
   void bind_world(const binn::dds::ParticipantKey& world);
@@ -66,6 +65,9 @@ struct RobotTopics {
   /// Peers' footprints from their states (not robot `id`'s own); a malformed one is dropped
   /// with one log line.
   void take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints);
+
+ private:
+  bool ticking_{false};  // a tick has come (next_tick: hellos stop)
 };
 
 /// binn-robot --run-id: the robot takes only the world whose map carries this run id.
