@@ -10,3 +10,8 @@ set_tests_properties(bench.lattice PROPERTIES LABELS bench)
 add_executable(binn_network_ab network_ab.cpp)
 target_link_libraries(binn_network_ab PRIVATE binn::lattice)
 binn_set_warnings(binn_network_ab)
+
+# Reach at any distance: the issue's full-size plans with and without the far field (minutes).
+add_executable(binn_reach reach.cpp)
+target_link_libraries(binn_reach PRIVATE binn::lattice)
+binn_set_warnings(binn_reach)

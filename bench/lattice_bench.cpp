@@ -56,6 +56,27 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
     ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// The far field's cost (ModelParams::far_field, docs/numerics.md "Reach at any distance"): the
+// dynamic step of BM_NeuronUpdates, the target at the centre, with it (1) and without (0), one
+// thread. Where the activity stays above τ_lo (double on these lattices) it only classifies the
+// cells; in float on 3-D lattices (A = 50: zero 43 cells out) it carries the far cells' logs.
+template <class T>
+void BM_FarField(benchmark::State& state) {
+  const Shape s = shape_of(static_cast<int>(state.range(0)));
+  ModelParams p;
+  if (s.axes() == 3) p.A = 50;
+  p.far_field = state.range(1) != 0;
+  Network<T> net(s, p);
+  net.set_threads(1, Network<T>::ThreadPolicy::Fixed);
+  net.set_target({s.size(0) / 2, s.size(1) / 2, 0}, true);
+  for (int i = 0; i < 200; ++i) net.step(0.01);  // the wave out to the lattice's edge
+  for (auto _ : state) net.step(0.01);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
+  state.SetLabel(s.describe() + (p.far_field ? ", far field" : ", thesis"));
+}
+BENCHMARK_TEMPLATE(BM_FarField, double)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"lattice", "far"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_FarField, float)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"lattice", "far"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 // The step kernel at each instruction-set level (docs/portability.md), same lattice, same run:
 // level 1 = x86-64 (what the portable build's other code runs at), 3 = x86-64-v3, 4 = x86-64-v4.
 template <class T>

@@ -7,6 +7,7 @@ add_executable(binn_unit_tests
   unit/neighbourhood_test.cpp
   unit/model_test.cpp
   unit/network_test.cpp
+  unit/far_field_test.cpp
   unit/planner_test.cpp
   unit/movingai_test.cpp
   unit/occupancy_map_test.cpp
@@ -40,7 +41,7 @@ gtest_discover_tests(binn_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # Portable by default (issue 16, docs/portability.md): the kernel tests at every lower
 # instruction-set level this CPU runs (the default run above uses the highest), no instruction
 # above x86-64 outside the dispatched kernels, and the executables on emulated older CPUs.
-set(BINN_KERNEL_SUITES "Shunting.*:Models.*:Network.*:Planner.*:CSpace.*:Holonomic.*:Car.*:Coordination.*:Isa.*")
+set(BINN_KERNEL_SUITES "Shunting.*:Models.*:Network.*:FarField.*:Planner.*:CSpace.*:Holonomic.*:Car.*:Coordination.*:Isa.*")
 foreach(level x86-64 x86-64-v3)
   add_test(NAME portable.kernels_at_${level}
            COMMAND ${CMAKE_COMMAND} -E env BINN_ISA=${level} $<TARGET_FILE:binn_unit_tests> --gtest_filter=${BINN_KERNEL_SUITES} --gtest_brief=1)

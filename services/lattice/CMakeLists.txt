@@ -5,6 +5,7 @@ add_library(binn_lattice
   src/model.cpp
   src/network.cpp
   src/network_masks.cpp
+  src/network_far.cpp
   src/rkf45.cpp
   src/planner.cpp
   src/dijkstra.cpp

@@ -96,7 +96,7 @@ std::string model_text(const lat::PlanOptions& o) {
       break;
     default: break;
   }
-  return t + extra;
+  return t + extra + (o.model.far_field ? "" : " far_field=off");
 }
 
 // A single plan's options with progress lines on stderr: once it has run `progress_after`
@@ -130,7 +130,8 @@ int run_single(const PlanArgs& a) {
   if (a.json_out) {
     json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
-           {"settled", r.settled}, {"start_activity", r.start_activity}, {"outcome", r.outcome},
+           {"settled", r.settled}, {"start_activity", r.start_activity},
+           {"start_log_activity", std::isfinite(r.start_log_activity) ? json(r.start_log_activity) : json(nullptr)}, {"outcome", r.outcome},
            {"min_clearance", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json(nullptr)},
            {"model", lat::to_string(a.opt.model.model)}};
     if (best.found) j["optimal"] = best.length;
@@ -149,9 +150,13 @@ int run_single(const PlanArgs& a) {
       std::printf("  clearance  %.3f cells (nearest obstacle cell along the path)\n", r.min_clearance);
     else
       std::printf("  clearance  no obstacle on the map\n");
-    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s), activity at start %.3g\n",
+    // Below the number type's range the far field carries the start's activity as a logarithm.
+    const std::string at_start = r.start_activity == 0.0 && std::isfinite(r.start_log_activity)
+                                     ? fmt::format("e^{:.1f} (far field)", r.start_log_activity)
+                                     : fmt::format("{:.3g}", r.start_activity);
+    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s), activity at start %s\n",
                 r.settled ? "settled" : "NOT settled", r.iterations, r.settle_ms, a.precision.c_str(),
-                model_text(a.opt).c_str(), r.start_activity);
+                model_text(a.opt).c_str(), at_start.c_str());
     std::printf("  total      %.1f ms\n", r.plan_ms);
     if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
   }
@@ -438,6 +443,9 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--r0", o.neighbourhood.r0, "receptive-field radius r0 in cells, eq. (2.6)")->capture_default_str();
   cmd->add_flag("--corner-cutting", o.neighbourhood.corner_cutting,
                 "allow diagonal moves (and connections) past a blocked side cell");
+  cmd->add_flag_callback("--no-far-field", [&o]() { o.model.far_field = false; },
+                         "the thesis' landscape as the number type holds it: no far field, so the activity underflows to 0 "
+                         "some hundreds (double) or tens (float) of cells from the target (docs/numerics.md)");
   cmd->add_flag("--allow-supercritical", o.model.allow_supercritical,
                 "accept a gain >= 1 (e.g. B*mu*sum(1/d)/A; activity saturates; for reproducing the thesis' failures)");
   cmd->add_option("--precision", pa.precision, "activity number type: double or float (see docs/numerics.md)")

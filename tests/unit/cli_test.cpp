@@ -318,6 +318,27 @@ TEST(Cli, HelpListsTheModelParameters) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
+// The far field (docs/numerics.md "Reach at any distance"): with A = 60 float's landscape is
+// zero ~15 cells out; binn plan still reaches and reports the start's activity as a logarithm.
+// --no-far-field gives the thesis' landscape back, and says why it stalls.
+TEST(Cli, FarFieldReachesWhereFloatUnderflowsAndNoFarFieldSaysWhy) {
+  const std::string q = "plan " + kData + "/arena.map --start 1,3 --goal 40,40 --precision float -A 60";
+  const Result far = run(q + " --json");
+  ASSERT_EQ(far.code, 0) << far.out;
+  const auto j = nlohmann::json::parse(far.std_out);
+  EXPECT_TRUE(j["reached"].get<bool>());
+  EXPECT_EQ(j["start_activity"].get<double>(), 0.0);
+  EXPECT_LT(j["start_log_activity"].get<double>(), -87.0);  // below float's smallest normal, e^-87
+  const Result text = run(q);
+  EXPECT_NE(text.out.find("(far field)"), std::string::npos) << text.out;
+  const Result off = run(q + " --no-far-field");
+  EXPECT_EQ(off.code, 1);
+  EXPECT_NE(off.out.find("the activity underflows in between (in float: --precision double reaches further); the far field"),
+            std::string::npos) << off.out;
+  EXPECT_NE(off.out.find("far_field=off"), std::string::npos) << off.out;
+  EXPECT_NE(run("plan --help").out.find("--no-far-field"), std::string::npos);
+}
+
 TEST(Cli, UnreachableGoalExitsOne) {
   const auto f = (std::filesystem::temp_directory_path() / "binn_cli_split.map").string();
   std::ofstream(f) << "type octile\nheight 3\nwidth 3\nmap\n.@.\n.@.\n.@.\n";

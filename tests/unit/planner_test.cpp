@@ -102,9 +102,10 @@ TEST(Planner, SamePathForSameInputAndAnyThreadCount) {
   EXPECT_EQ(a.path[1], (Cell{2, 4, 0}));
 }
 
-// Reach: the longest row of Boston_2_256.map.scen (343.3 cells). Double reaches it; float's
-// landscape underflows to exactly zero long before (docs/numerics.md).
-TEST(Planner, ReachesTheFarCornerOfBostonInDoubleButNotInFloat) {
+// Reach: the longest row of Boston_2_256.map.scen (343.3 cells). Double reaches it; so does
+// float, through its far field (ModelParams::far_field). Without it — the thesis' landscape as
+// float holds it — float's landscape underflows to exactly zero long before (docs/numerics.md).
+TEST(Planner, ReachesTheFarCornerOfBostonInDoubleAndInFloatButNotInFloatWithoutTheFarField) {
   const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
   const Shape s = Shape::grid2d(m.width, m.height);
   PlanOptions o;
@@ -113,6 +114,11 @@ TEST(Planner, ReachesTheFarCornerOfBostonInDoubleButNotInFloat) {
   EXPECT_TRUE(r.settled);
   EXPECT_LT(r.length / 343.33304443, 1.01);
   o.precision = Precision::Float;
+  const PlanResult far = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
+  ASSERT_TRUE(far.reached) << far.outcome;
+  EXPECT_TRUE(far.settled);
+  EXPECT_EQ(far.path, r.path);
+  o.model.far_field = false;
   const PlanResult f = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
   EXPECT_FALSE(f.reached);
   EXPECT_NE(f.outcome.find("activity is zero: the landscape reaches "), std::string::npos) << f.outcome;

@@ -499,6 +499,12 @@ TEST(Scenario, MapCoordinationAndTogetherErrorsNameTheirPlace) {
   EXPECT_EQ(ok.robots[0].model.clearance_cap, 4);
   f = write("m10.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {name: shunting-clearance, clearance_cap: 2.5}}\n");
   EXPECT_NE(error_of(f).find("model.clearance_cap = 2.5: expected a whole number of cells"), std::string::npos) << error_of(f);
+  // The far field: on unless a robot turns it off (docs/numerics.md "Reach at any distance").
+  EXPECT_TRUE(ok.robots[0].model.far_field);
+  f = write("m11.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {far_field: false}}\n");
+  EXPECT_FALSE(load_scenario(f).robots[0].model.far_field);
+  f = write("m12.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {far_field: sometimes}}\n");
+  EXPECT_NE(error_of(f).find("model.far_field = sometimes: expected true or false"), std::string::npos) << error_of(f);
 }
 
 // Who coordinates: point robots that fit a cell of their lattice, under pibt only.

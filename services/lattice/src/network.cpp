@@ -135,6 +135,7 @@ void NetworkCore<T>::init() {
         for (const auto& bc : o.between) between_flat_.back().push_back(pix_.offset(bc));
       }
   }
+  init_far();
 }
 
 template <class T>
@@ -250,32 +251,45 @@ std::size_t NetworkCore<T>::step(double h, double rel_tol) {
     t0 = std::chrono::steady_clock::now();
   }
   prepare_scratch();
-  std::size_t changed = 0;
+  // The far field's update reads the activity before this step, as the kernels do
+  // (network_far.cpp); its zones and sources follow the kernels' new values. Settling (steady,
+  // counted): the far field is a function of the near field's fixed point, so it waits — zones
+  // and all — until the kernels report no change, then settles by Gauss–Seidel sweeps (the same
+  // fixed point; sweeping every far cell at each of the kernels' iterations cost 7× their time).
+  const bool defer = far_ && steady && count && kernel_changed_ > 0;
+  far_steady_ = steady;
+  std::size_t changed = defer ? 0 : far_update(steady, h, rel_tol, count, far_deferred_);
+  far_deferred_ = defer;
+  std::size_t kernel = 0;
   switch (isa_) {  // the kernels of this network's instruction-set level (docs/portability.md)
 #if BINN_KERNELS_X86
     case Isa::V4:
-      changed = box_ ? step_box<kernel_v4::Tag>(steady, count, hh, tol) : step_models<kernel_v4::Tag>(steady, count, hh, tol);
+      kernel = box_ ? step_box<kernel_v4::Tag>(steady, count, hh, tol) : step_models<kernel_v4::Tag>(steady, count, hh, tol);
       break;
     case Isa::V3:
-      changed = box_ ? step_box<kernel_v3::Tag>(steady, count, hh, tol) : step_models<kernel_v3::Tag>(steady, count, hh, tol);
+      kernel = box_ ? step_box<kernel_v3::Tag>(steady, count, hh, tol) : step_models<kernel_v3::Tag>(steady, count, hh, tol);
       break;
 #endif
     default:
-      changed = box_ ? step_box<kernel_x86_64::Tag>(steady, count, hh, tol)
-                     : step_models<kernel_x86_64::Tag>(steady, count, hh, tol);
+      kernel = box_ ? step_box<kernel_x86_64::Tag>(steady, count, hh, tol)
+                    : step_models<kernel_x86_64::Tag>(steady, count, hh, tol);
   }
   if (choose) chooser_.took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (inplace_) {
     refresh_ghosts(xi_);
-    return changed;
+  } else {
+    refresh_ghosts(pos_next_);
+    pos_.swap(pos_next_);
+    if (has_neg_) {
+      refresh_ghosts(neg_next_);
+      neg_.swap(neg_next_);
+    }
   }
-  refresh_ghosts(pos_next_);
-  pos_.swap(pos_next_);
-  if (has_neg_) {
-    refresh_ghosts(neg_next_);
-    neg_.swap(neg_next_);
-  }
-  return changed;
+  kernel_changed_ = kernel;
+  if (far_ && steady && count && kernel > 0) return changed + kernel;  // the next step waits too
+  far_zones();
+  if (defer && (far_edge_cells_ > 0 || far_sources_)) ++changed;  // pending: the far field settles from the next step
+  return changed + kernel;
 }
 
 template <class T>
@@ -372,6 +386,7 @@ void NetworkCore<T>::rest(std::span<const Cell> cells) {
     const auto p = pix_.index(c);
     xi_[static_cast<std::size_t>(p)] = T(0);
     if (!inplace_) pos_[static_cast<std::size_t>(p)] = T(0);
+    far_forget(p);
   }
   refresh_ghosts(xi_);
   if (has_neg_) init_neg();
@@ -388,6 +403,7 @@ void NetworkCore<T>::set_activity(std::span<const double> xi) {
   }
   refresh_ghosts(inplace_ ? xi_ : pos_);
   if (has_neg_) init_neg();
+  far_forget_all();
 }
 
 template <class T>
@@ -395,6 +411,7 @@ void NetworkCore<T>::reset() {
   std::fill(xi_.begin(), xi_.end(), T(0));
   std::fill(pos_.begin(), pos_.end(), T(0));
   if (has_neg_) init_neg();
+  far_forget_all();
 }
 
 template <class T>
@@ -406,52 +423,55 @@ bool NetworkCore<T>::legal_move(const Cell& c, std::size_t k) const {
                        [&](const Cell& m) { return blocked_[pix_.index(m)] != 0; });
 }
 
+// Eq. (2.8) (descent, eq. 2.18, for the inhibitory variants: the magnitude sξ climbs either
+// way). Cells compare by activity as the kernels hold it; a far cell (the far field,
+// network_far.cpp) by the logarithm it carries, so the rule is unchanged wherever the activity
+// is representable.
 template <class T>
 Move NetworkCore<T>::next_move(const Cell& c) const {
   if (params_.model == Model::ShuntingClearance) return clearance_moves(c).front();
-  const bool down = descends(params_.model);                      // eq. (2.18)
   const bool weighted = params_.model == Model::MaxLateral;       // max_j w_ij ξ_j
   Move best{c, -1};
-  T best_v = T(0), best_score = T(0);
+  Rank best_v{}, best_score{};
   for (std::size_t k = 0; k < nb_.size(); ++k) {
     if (!legal_move(c, k)) continue;
     const Cell j = shifted(shape_, c, nb_.offsets(c[2])[k].delta);
-    const T v = xi_[pix_.index(j)];
-    const T score = down ? -v : (weighted ? w_[plane_base(c[2]) + k] * v : v);
-    if (best.offset < 0 || score > best_score) {  // strict: ties keep the earlier offset
+    const auto pj = pix_.index(j);
+    const Rank v = rank(pj, T(1));
+    const Rank score = weighted ? rank(pj, w_[plane_base(c[2]) + k]) : v;
+    if (best.offset < 0 || higher(score, best_score)) {  // strict: ties keep the earlier offset
       best = {j, static_cast<int>(k)};
       best_v = v;
       best_score = score;
     }
   }
-  const T here = xi_[pix_.index(c)];
-  if (best.offset < 0 || !(down ? best_v < here : best_v > here)) return {c, -1};  // eq. (2.8), stay
+  if (best.offset < 0 || !higher(best_v, rank(pix_.index(c), T(1)))) return {c, -1};  // eq. (2.8), stay
   return best;
 }
 
 template <class T>
 std::vector<Move> NetworkCore<T>::ranked_moves(const Cell& c) const {
   if (params_.model == Model::ShuntingClearance) return clearance_moves(c);
-  const bool down = descends(params_.model);
   const bool weighted = params_.model == Model::MaxLateral;
   struct Scored {
     Move m;
-    T score, v;  // next_move's score and the raw activity it compares with staying
+    Rank score, v;  // next_move's score and the raw activity it compares with staying
   };
   std::vector<Scored> moves;
   for (std::size_t k = 0; k < nb_.size(); ++k) {
     if (!legal_move(c, k)) continue;
     const Cell j = shifted(shape_, c, nb_.offsets(c[2])[k].delta);
-    const T v = xi_[pix_.index(j)];
-    moves.push_back({{j, static_cast<int>(k)}, down ? -v : (weighted ? w_[plane_base(c[2]) + k] * v : v), v});
+    const auto pj = pix_.index(j);
+    const Rank v = rank(pj, T(1));
+    moves.push_back({{j, static_cast<int>(k)}, weighted ? rank(pj, w_[plane_base(c[2]) + k]) : v, v});
   }
-  std::stable_sort(moves.begin(), moves.end(), [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  std::stable_sort(moves.begin(), moves.end(), [](const Scored& a, const Scored& b) { return higher(a.score, b.score); });
   // Staying goes before the first move that is not strictly better than it (eq. 2.8).
-  const T here = xi_[pix_.index(c)];
+  const Rank here = rank(pix_.index(c), T(1));
   std::vector<Move> out;
   bool stay_placed = false;
   for (const auto& s : moves) {
-    if (!stay_placed && !(down ? s.v < here : s.v > here)) {
+    if (!stay_placed && !higher(s.v, here)) {
       out.push_back({c, -1});
       stay_placed = true;
     }
@@ -520,26 +540,26 @@ void NetworkCore<T>::update_clearance() const {
 template <class T>
 std::vector<Move> NetworkCore<T>::clearance_moves(const Cell& c) const {
   if (clear_dirty_) update_clearance();
-  const T here = xi_[pix_.index(c)];
+  const Rank here = rank(pix_.index(c), T(1));
   struct Scored {
     Move m;
     double score;
-    T v;
+    Rank v;
   };
   std::vector<Scored> up, rest;
   for (std::size_t k = 0; k < nb_.size(); ++k) {
     if (!legal_move(c, k)) continue;
     const Cell j = shifted(shape_, c, nb_.offsets(c[2])[k].delta);
-    const T v = xi_[pix_.index(j)];
-    if (v > here) {
+    const Rank v = rank(pix_.index(j), T(1));
+    if (higher(v, here)) {
       const double room = std::min<double>(clear_[static_cast<std::size_t>(dix_.index(j))], params_.clearance_cap);
-      up.push_back({{j, static_cast<int>(k)}, std::log(static_cast<double>(v)) + params_.clearance_weight * room, v});
+      up.push_back({{j, static_cast<int>(k)}, v.l + params_.clearance_weight * room, v});  // v.l = ln ξ_j
     } else {
       rest.push_back({{j, static_cast<int>(k)}, 0.0, v});
     }
   }
   std::stable_sort(up.begin(), up.end(), [](const Scored& a, const Scored& b) { return a.score > b.score; });
-  std::stable_sort(rest.begin(), rest.end(), [](const Scored& a, const Scored& b) { return a.v > b.v; });
+  std::stable_sort(rest.begin(), rest.end(), [](const Scored& a, const Scored& b) { return higher(a.v, b.v); });
   std::vector<Move> out;
   for (const auto& s : up) out.push_back(s.m);
   out.push_back({c, -1});
@@ -592,6 +612,7 @@ template <class T> std::vector<double> Network<T>::activity() const { return cor
 template <class T> void Network<T>::set_activity(std::span<const double> xi) { core_->set_activity(xi); }
 template <class T> void Network<T>::reset() { core_->reset(); }
 template <class T> void Network<T>::rest(std::span<const Cell> cells) { core_->rest(cells); }
+template <class T> double Network<T>::log_activity(const Cell& c) const { return core_->log_activity(c); }
 template <class T> bool Network<T>::legal_move(const Cell& c, std::size_t k) const { return core_->legal_move(c, k); }
 template <class T> Move Network<T>::next_move(const Cell& c) const { return core_->next_move(c); }
 template <class T> std::vector<Move> Network<T>::ranked_moves(const Cell& c) const { return core_->ranked_moves(c); }

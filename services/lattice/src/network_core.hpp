@@ -51,6 +51,52 @@ class NetworkCore {
   void update_clearance() const;
   mutable std::vector<std::uint16_t> clear_;
   mutable bool clear_dirty_{true};
+  double log_activity(const Cell& c) const;
+
+  // --- the far field (binn's, ModelParams::far_field; src/network_far.cpp, docs/numerics.md
+  // "Reach at any distance"): below τ_lo the activity's magnitude is carried as its logarithm.
+  enum Zone : std::uint8_t { kZoneFar = 0, kZoneEdge = 1, kZoneNear = 2, kZoneNeg = 3, kZoneUnknown = 4 };
+  void init_far();
+  std::size_t far_update(bool steady, double h, double tol, bool count, bool all_rows);  // before the kernels
+  void far_zones();  // phase A, after them
+  void far_forget(std::int64_t p);  // its zone unknown: classified at the next step
+  void far_forget_all();
+  T far_signal(std::int64_t q) const;  // [sξ_q]^+ as the lateral sums read it (ghosts included)
+  double far_level(std::int64_t q) const;  // ℓ_q: ln [sξ_q]^+, the far value below τ_lo
+  bool far_legal(std::int64_t p, std::size_t pb, std::size_t k) const;
+  struct Rank {  // next-move comparison key: the magnitude sξ (times w for max-lateral) and its log
+    double l;
+    T v;
+    bool lin;  // compare v (both near: exactly today's rule); otherwise l
+  };
+  Rank rank(std::int64_t p, T w) const;
+  static bool higher(const Rank& a, const Rank& b) {
+    if (a.lin && b.lin) return a.v > b.v;
+    return a.l != b.l ? a.l > b.l : a.v > b.v;
+  }
+  bool far_{false};
+  T far_sign_{1};                  // s: 1 for the models that climb, −1 for those that descend (eq. 2.18)
+  T far_lo_{0}, far_hi_{0};        // τ_lo, τ_hi
+  double far_ls_{0}, far_lhc_{0}, far_l1ha_{0};  // ln(c/a); ln(h·c), ln(1 + h·a) of the step's h
+  double far_c_{1}, far_a_{1};     // the far-field update ξ' = (ξ + h·c·L)/(1 + h·a)
+  bool far_max_{false};            // max-lateral: L is a max
+  std::vector<double> ly_;         // padded: ln(sξ) of far cells, −∞ elsewhere
+  std::vector<std::uint8_t> zone_; // padded
+  std::vector<double> lnw_;        // ln w per flat offset
+  std::vector<std::int32_t> row_lo_, row_hi_, src_lo_, src_hi_;  // per padded row: x ranges
+  std::vector<std::int32_t> zone_lo_, zone_hi_;  // per padded row: x range (unpadded) of its far, edge or unknown cells
+  std::vector<std::pair<std::int64_t, double>> far_updates_;
+  std::vector<double> far_terms_;
+  std::uint64_t far_sweeps_{0};
+  std::size_t kernel_changed_{0};  // the kernels' count at the last step (settling: the far field waits)
+  bool far_deferred_{false};
+  bool far_steady_{true};  // this step settles (h = ∞)
+  bool far_sources_{true};  // the last far_zones() found a source in some row
+  std::size_t far_zone_passes_{0};
+  std::size_t far_edge_cells_{0};  // cells in [τ_lo, τ_hi) at the last far_zones(): the near field feeds a far one
+  std::uint64_t irr_version_{0}, far_irr_version_{~std::uint64_t{0}};
+  std::vector<std::int32_t> far_irr_;  // padded: index into irr_cell_ of an irregular cell, −1 otherwise
+  std::vector<std::int64_t> far_irr_set_;  // the cells far_irr_ marks
 
   // --- the kernels and their state (private to the engine: src/network.cpp, network_kernels.inc)
   void rebuild_irregular();

@@ -245,6 +245,7 @@ void NetworkCore<T>::rebuild_irregular() {
     }
     row_irr_.back() = static_cast<std::uint32_t>(irr_cell_.size());
     irregular_dirty_ = false;
+    ++irr_version_;  // the far field re-reads the list (network_far.cpp)
     return;
   }
   irr_cell_.clear();
@@ -287,6 +288,7 @@ void NetworkCore<T>::rebuild_irregular() {
     }
   row_irr_.back() = static_cast<std::uint32_t>(irr_cell_.size());
   irregular_dirty_ = false;
+  ++irr_version_;  // the far field re-reads the list (network_far.cpp)
 }
 
 

@@ -41,14 +41,20 @@ std::string unreached(const Network<T>& net, const Shape& shape, std::span<const
   if (!std::isfinite(here)) return "activity is zero: no way along the lattice connects it with the target";
   double reach = 0;
   for (std::size_t i = 0; i < dist.size(); ++i)
-    if (std::isfinite(dist[i]) && net.activity(ix.cell(static_cast<std::int64_t>(i))) > T(0)) reach = std::max(reach, dist[i]);
+    if (std::isfinite(dist[i]) && std::isfinite(net.log_activity(ix.cell(static_cast<std::int64_t>(i))))) reach = std::max(reach, dist[i]);
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(1);
   s << "activity is zero: the landscape reaches " << reach << " cells from the target along the lattice, and this cell is "
-    << here << " away; the activity underflows in between";
+    << here << " away; ";
+  if (net.params().far_field) {  // no underflow: the wave has not got here (one cell per iteration)
+    s << "settling stopped before the activity spread this far (--max-iterations)";
+    return s.str();
+  }
+  s << "the activity underflows in between";
   if constexpr (std::is_same_v<T, float>) s << " (in float: --precision double reaches further)";
   else s << " (a model that decays less per cell reaches further: docs/models.md)";
+  s << "; the far field (the default, docs/numerics.md) reaches at any distance";
   return s.str();
 }
 
@@ -82,6 +88,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   }
   r.settle_ms = ms_since(t0);
   r.start_activity = static_cast<double>(net.activity(start));
+  r.start_log_activity = net.log_activity(start);
   Cell at = start;
   r.path.push_back(at);
   const std::size_t max_steps = shape.cells();
@@ -100,7 +107,8 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     r.outcome = "step limit at " + cell_text(shape, at);
   else
     r.outcome = "stalled at " + cell_text(shape, at) +
-                (net.activity(at) != T(0) ? " (no better legal neighbour)" : " (" + unreached(net, shape, blocked, goal, at) + ")");
+                (net.activity(at) != T(0) || std::isfinite(net.log_activity(at)) ? " (no better legal neighbour)"
+                                                                                   : " (" + unreached(net, shape, blocked, goal, at) + ")");
   r.min_clearance = std::numeric_limits<double>::infinity();
   if (!r.path.empty()) {
     const auto dist = clearances(shape, blocked);  // linear in the map (clearance() per cell was cubic on open maps)

@@ -751,7 +751,7 @@ void Sections::robot_targets(const YAML::Node& r, ScenarioRobot& sr) const {
 
 void Sections::model(const YAML::Node& m, ScenarioRobot& sr) const {
   c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "clearance_weight", "clearance_cap",
-                                  "allow_supercritical", "freed"});
+                                  "allow_supercritical", "freed", "far_field"});
   try {
     if (m["freed"]) {
       const auto f = c.text(m["freed"], "model.freed");
@@ -774,6 +774,7 @@ void Sections::model(const YAML::Node& m, ScenarioRobot& sr) const {
       sr.model.clearance_cap = static_cast<int>(cap);
     }
     if (m["allow_supercritical"]) sr.model.allow_supercritical = c.boolean(m["allow_supercritical"], "model.allow_supercritical");
+    if (m["far_field"]) sr.model.far_field = c.boolean(m["far_field"], "model.far_field");
     sr.model.validate();
   } catch (const lattice::ParameterError& e) {
     c.fail(m, std::string("robot '") + sr.id + "': " + e.what());

@@ -78,6 +78,13 @@ struct ModelParams {
   /// Accept a super-critical gain >= 1 (the activity saturates to a plateau and the gradient
   /// no longer points at the target; the thesis' A = 2 example does this on purpose).
   bool allow_supercritical{false};
+  /// Reach at any distance (binn's, docs/numerics.md "Reach at any distance"): where the
+  /// activity is too small for the number type (below 1e-280 in double, 1e-30 in float) the
+  /// network carries its logarithm, so the landscape stays ordered however far the target is
+  /// and a robot anywhere in the lattice climbs it. Above that nothing changes. false: the
+  /// thesis' landscape as the number type holds it, which underflows to exactly 0 some
+  /// hundreds of cells (double) or tens of cells (float) from the target.
+  bool far_field{true};
 
   /// Checks each field the model uses. @throws ParameterError naming the field and its range.
   void validate() const;

@@ -91,6 +91,10 @@ class Network {
   // --- state --------------------------------------------------------------------------
   T activity(const Cell& c) const;
   std::vector<double> activity() const;            ///< dense snapshot
+  /// ln of c's activity in the model's direction (ln ξ; ln(−ξ) for the inhibitory variants),
+  /// carried below the number type's range by the far field (ModelParams::far_field); −∞ where
+  /// the activity is zero or of the other sign. What next_move() compares.
+  double log_activity(const Cell& c) const;
   void set_activity(std::span<const double> xi);    ///< dense; values are clamped to [−D, B]
   void reset();                                     ///< all activity to zero
   /// Puts cells at the resting level ξ = 0 (a cell just freed of an obstacle: binn's

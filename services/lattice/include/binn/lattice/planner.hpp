@@ -48,6 +48,9 @@ struct PlanResult {
   int iterations{0};          ///< steady-state iterations until settled
   bool settled{false};
   double start_activity{0.0}; ///< ξ at the start once settled: how far above underflow the query is
+  /// ln of the start's activity (Network::log_activity): below the number type's range the far
+  /// field still carries it; −∞ where the activity is zero.
+  double start_log_activity{0.0};
   double min_clearance{0.0};  ///< distance from the path to the nearest obstacle cell (inf: none)
   double mean_clearance{0.0}; ///< the path's cells' distance to the nearest obstacle cell, averaged (inf: none)
   double settle_ms{0.0};      ///< wall time to settle the landscape

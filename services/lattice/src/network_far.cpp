@@ -1,0 +1,362 @@
+// The far field of binn::lattice::Network (binn's, ModelParams::far_field; docs/numerics.md
+// "Reach at any distance"): where the activity is too small for the number type, its magnitude
+// is carried as a logarithm, so the landscape stays ordered however far the target is.
+//
+// Far from a target, with no external input and no inhibition, every model's update is
+// (eq. 2.7, 2.17, 2.23, 2.28, 3.4, 3.11, 2.33 and max-lateral, linearised at ξ ≈ 0; the kernels'
+// linearly-implicit step, network_kernels.inc)
+//   m' = (m + h·c·L) / (1 + h·a),   L = Σ_j w_ij [m_j]^+  (max-lateral: max_j w_ij [m_j]^+),
+// with m = s·ξ the activity in the model's direction (s = −1 for the inhibitory variants, whose
+// target is a valley) and c, a the model's constants (shunting: c = B, a = A). In logs,
+// y = ln m, that is
+//   y' = lse(y, ln(h·c) + Λ) − ln(1 + h·a),   Λ = lse_j(ln w_ij + y_j)   (steady: y = ln(c/a) + Λ),
+// which cannot underflow. The kernels stay as they are: after each step, the cells whose
+// magnitude is below τ_lo (far above the smallest normal, so the kernels' values are exact down
+// to it) take this update from their neighbours' logs (ln of the kernels' value above τ_lo);
+// above τ_lo nothing changes, so the thesis' landscape and transient are untouched wherever they
+// are representable. Jacobi like the kernels: a wave still spreads one cell per step.
+//
+// Work: only the rows within reach of a change (a far cell that changed by more than
+// kPropagate, a cell that changed zone, or a cell of the edge band [τ_lo, τ_hi) whose kernel
+// value feeds far cells); a row with no far or edge cell costs one vectorisable scan.
+#include "network_core.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+#include <cmath>
+#include <limits>
+
+#include "binn/lattice/error.hpp"
+
+namespace binn::lattice {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPropagate = 1e-9;  // a far change below this (relative) does not wake its neighbours
+
+template <class T>
+struct FarBounds;
+template <>
+struct FarBounds<float> {  // smallest normal 1.2e-38
+  static constexpr float lo = 1e-30f, hi = 1e-18f;
+};
+template <>
+struct FarBounds<double> {  // smallest normal 2.2e-308
+  static constexpr double lo = 1e-280, hi = 1e-268;
+};
+
+// e^x for −708 <= x <= 0, relative error < 1e-14: x = k ln 2 + r, |r| <= ln 2 / 2, a
+// degree-11 Taylor polynomial in r, 2^k from the exponent bits. Branch-free, so the loop over a
+// cell's connections vectorises (std::exp per connection was two thirds of the far update).
+inline double exp_nonpositive(double x) {
+  constexpr double kRound = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
+  const double k = (x * 1.4426950408889634 + kRound) - kRound;
+  const double r = (x - k * 0.693145751953125) - k * 1.4286068203094173e-06;  // ln 2 in two parts
+  double p = 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  // 2^k: k + 1023 in the low bits of 2^52 + k + 1023, shifted into the exponent field (no
+  // double-to-integer conversion, which SSE2 has no packed form of).
+  const auto e = std::bit_cast<std::uint64_t>(k + (1023.0 + 4503599627370496.0)) << 52;
+  return p * std::bit_cast<double>(e);
+}
+
+int size_or_1(const Shape& s, int a) { return a < s.axes() ? s.size(a) : 1; }
+bool periodic(const Shape& s, int a) { return a < s.axes() && s.axis(a).periodic; }
+
+}  // namespace
+
+template <class T>
+void NetworkCore<T>::init_far() {
+  far_sign_ = descends(params_.model) ? T(-1) : T(1);
+  far_ = params_.far_field;
+  if (!far_) return;
+  far_lo_ = FarBounds<T>::lo;
+  far_hi_ = FarBounds<T>::hi;
+  const ModelParams& P = params_;
+  switch (dynamics_of(P.model)) {  // c and a of m' = (m + h·c·L)/(1 + h·a) at ξ ≈ 0, no input
+    case Model::Shunting: far_c_ = P.B, far_a_ = P.A; break;             // eq. (2.7)
+    case Model::ShuntingInhibitory: far_c_ = P.D, far_a_ = P.A; break;   // eq. (2.17), m = −ξ
+    case Model::Additive:                                                 // eq. (2.23)
+    case Model::AdditiveInhibitory:                                       // eq. (2.28), m = −ξ
+    case Model::SafetyAdditive: far_c_ = 1.0, far_a_ = P.A; break;        // eq. (3.11), no inhibition
+    case Model::Safety: far_c_ = P.B, far_a_ = P.A; break;                // eq. (3.4), no inhibition
+    case Model::Glasius:                                                  // eq. (2.33), g = γu near 0
+    case Model::GlasiusContinuous: far_c_ = P.gamma, far_a_ = 1.0; break;
+    case Model::MaxLateral: far_c_ = P.A, far_a_ = P.A, far_max_ = true; break;
+    default: throw ParameterError("far field: no far-field update for this model");
+  }
+  far_ls_ = std::log(far_c_ / far_a_);
+  lnw_.clear();
+  for (int z = 0; z < nb_.planes(); ++z)
+    for (const auto& o : nb_.offsets(z)) lnw_.push_back(std::log(connection_weight(P, o.distance)));
+  ly_.assign(pix_.total(), -kInf);
+  zone_.assign(pix_.total(), kZoneFar);  // ξ = 0 everywhere: far, with no value yet
+  const std::size_t rows = static_cast<std::size_t>(pix_.extent(1)) * pix_.extent(2);
+  row_lo_.assign(rows, INT_MAX);
+  row_hi_.assign(rows, INT_MIN);
+  src_lo_.assign(rows, INT_MAX);
+  src_hi_.assign(rows, INT_MIN);
+  zone_lo_.assign(rows, 0);  // every cell starts far (ξ = 0)
+  zone_hi_.assign(rows, size_or_1(shape_, 0) - 1);
+}
+
+template <class T>
+void NetworkCore<T>::far_forget_all() {
+  if (!far_) return;
+  std::fill(zone_.begin(), zone_.end(), kZoneUnknown);
+  std::fill(zone_lo_.begin(), zone_lo_.end(), 0);
+  std::fill(zone_hi_.begin(), zone_hi_.end(), size_or_1(shape_, 0) - 1);
+}
+
+template <class T>
+void NetworkCore<T>::far_forget(std::int64_t p) {
+  if (!far_) return;
+  zone_[static_cast<std::size_t>(p)] = kZoneUnknown;
+  const Cell c = pix_.cell(p);
+  const std::size_t R = static_cast<std::size_t>(c[1] + pix_.pad(1)) + static_cast<std::size_t>(pix_.extent(1)) * (c[2] + pix_.pad(2));
+  zone_lo_[R] = std::min(zone_lo_[R], c[0]), zone_hi_[R] = std::max(zone_hi_[R], c[0]);
+}
+
+template <class T>
+T NetworkCore<T>::far_signal(std::int64_t q) const {
+  const auto i = static_cast<std::size_t>(q);
+  if (inplace_) return std::max(xi_[i], T(0));
+  return far_sign_ > T(0) ? pos_[i] : neg_[i];
+}
+
+template <class T>
+double NetworkCore<T>::far_level(std::int64_t q) const {
+  const T s = far_signal(q);
+  return s >= far_lo_ ? std::log(static_cast<double>(s)) : ly_[static_cast<std::size_t>(q)];
+}
+
+template <class T>
+bool NetworkCore<T>::far_legal(std::int64_t p, std::size_t pb, std::size_t k) const {
+  return use_masks_ ? fast_legal(p, pb, k) : connection_legal(p, k);
+}
+
+template <class T>
+std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool count, bool all_rows) {
+  if (!far_ || (!far_sources_ && !all_rows)) return 0;  // nothing changed near a far cell
+  if (!steady) {
+    far_lhc_ = std::log(h * far_c_);
+    far_l1ha_ = std::log1p(h * far_a_);
+  }
+  const int nx = size_or_1(shape_, 0), ny = size_or_1(shape_, 1), nz = size_or_1(shape_, 2);
+  const int pad0 = pix_.pad(0), ey = pix_.extent(1);
+  const auto row_of = [&](int y, int z) { return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(ey) * (z + pix_.pad(2)); };
+  const auto row_start = [&](int y, int z) { return pix_.index({0, y, z}) - pad0; };  // + padded x
+  // The far cells within reach of a source (far_zones()) take the log-form update. Jacobi, as
+  // the kernels: it runs before them, so every read is of the values before this step, and
+  // its own updates are applied after the pass.
+  const auto reach = nb_.reach();
+  const int rx = reach[0], ry = shape_.axes() > 1 ? reach[1] : 0, rz = shape_.axes() > 2 ? reach[2] : 0;
+  if (far_irr_version_ != irr_version_ || far_irr_.empty()) {  // the cells with a masked connection
+    if (far_irr_.empty()) far_irr_.assign(pix_.total(), -1);
+    for (const auto q : far_irr_set_) far_irr_[static_cast<std::size_t>(q)] = -1;
+    far_irr_set_.assign(irr_cell_.begin(), irr_cell_.end());
+    for (std::size_t i = 0; i < far_irr_set_.size(); ++i) far_irr_[static_cast<std::size_t>(far_irr_set_[i])] = static_cast<std::int32_t>(i);
+    far_irr_version_ = irr_version_;
+  }
+  const std::size_t K = nb_.size();
+  if (far_terms_.size() < K) far_terms_.resize(K);
+  double* t = far_terms_.data();
+  far_updates_.clear();
+  std::fill(row_lo_.begin(), row_lo_.end(), INT_MAX);
+  std::fill(row_hi_.begin(), row_hi_.end(), INT_MIN);
+  std::size_t changed = 0;
+  // Steady (the fixed point only, no transient to keep): Gauss–Seidel, in place, rows and cells
+  // in alternating order, each change widening the range at once. Finite h: Jacobi.
+  const bool gs = steady;
+  const bool fwd = !gs || (far_sweeps_++ % 2 == 0);
+  const int rows = ny * nz;
+  for (int ri = 0; ri < rows; ++ri) {
+      const int r = fwd ? ri : rows - 1 - ri, z = r / ny, y = r % ny;
+      int alo = INT_MAX, ahi = INT_MIN;
+      for (int dz = -rz; dz <= rz; ++dz) {
+        int z2 = z + dz;
+        if (z2 < 0 || z2 >= nz) {
+          if (!periodic(shape_, 2)) continue;
+          z2 = (z2 % nz + nz) % nz;
+        }
+        for (int dy = -ry; dy <= ry; ++dy) {
+          int y2 = y + dy;
+          if (y2 < 0 || y2 >= ny) {
+            if (!periodic(shape_, 1)) continue;
+            y2 = (y2 % ny + ny) % ny;
+          }
+          const std::size_t R2 = row_of(y2, z2);
+          alo = std::min(alo, src_lo_[R2]), ahi = std::max(ahi, src_hi_[R2]);
+          if (gs) alo = std::min(alo, row_lo_[R2]), ahi = std::max(ahi, row_hi_[R2]);  // this sweep's
+        }
+      }
+      if (all_rows) alo = pad0, ahi = pad0 + nx - 1;  // after waiting: everything may have moved
+      if (alo > ahi) continue;
+      if (periodic(shape_, 0)) alo = pad0, ahi = pad0 + nx - 1;
+      else alo = std::max(pad0, alo - rx), ahi = std::min(pad0 + nx - 1, ahi + rx);
+      const std::int64_t rs = row_start(y, z);
+      const std::size_t pb = plane_base(z), R = row_of(y, z);
+      const int xmin = pad0, xmax = pad0 + nx - 1;
+      for (int px = fwd ? alo : ahi; fwd ? px <= ahi : px >= alo; px += fwd ? 1 : -1) {
+        const std::int64_t p = rs + px;
+        const auto pu = static_cast<std::size_t>(p);
+        if (zone_[pu] != kZoneFar || input_[pu] != T(0)) continue;
+        double m = -kInf;
+        if (far_irr_[pu] < 0) {  // every connection legal
+          for (std::size_t k = 0; k < K; ++k) {
+            t[k] = lnw_[pb + k] + far_level(p + off_[pb + k]);
+            m = std::max(m, t[k]);
+          }
+        } else {
+          for (std::size_t k = 0; k < K; ++k) {
+            t[k] = far_legal(p, pb, k) ? lnw_[pb + k] + far_level(p + off_[pb + k]) : -kInf;
+            m = std::max(m, t[k]);
+          }
+        }
+        double L = m;  // max-lateral: the max itself
+        if (m > -kInf && !far_max_) {
+          for (std::size_t k = 0; k < K; ++k) t[k] = std::max(t[k] - m, -708.0);  // e^−708 ≈ 0: no term is −∞
+          for (std::size_t k = 0; k < K; ++k) t[k] = exp_nonpositive(t[k]);  // vectorised
+          double sum = 0;
+          for (std::size_t k = 0; k < K; ++k) sum += t[k];
+          L = m + std::log(sum);
+        }
+        const double yo = ly_[pu];
+        double yn;
+        if (steady) {
+          yn = far_ls_ + L;
+        } else {
+          const double u = far_lhc_ + L, mx = std::max(yo, u);
+          yn = mx > -kInf ? mx + std::log1p(std::exp(std::min(yo, u) - mx)) - far_l1ha_ : -kInf;
+        }
+        const bool fo = yo > -kInf, fn = yn > -kInf;
+        const double d = fo != fn ? kInf : (fn ? std::abs(yn - yo) : 0.0);
+        if (d == 0.0) continue;
+        if (gs) ly_[pu] = yn;
+        else far_updates_.push_back({p, yn});
+        if (count && d > tol) ++changed;
+        if (d > kPropagate) {
+          row_lo_[R] = std::min(row_lo_[R], px), row_hi_[R] = std::max(row_hi_[R], px);
+          if (gs && fwd) ahi = std::max(ahi, std::min(xmax, px + rx));
+          if (gs && !fwd) alo = std::min(alo, std::max(xmin, px - rx));
+        }
+      }
+    }
+  for (const auto& [p, y] : far_updates_) ly_[static_cast<std::size_t>(p)] = y;
+  if (gs || !far_updates_.empty()) refresh_ghosts(ly_);
+  return changed;
+}
+
+template <class T>
+void NetworkCore<T>::far_zones() {
+  if (!far_) return;
+  const int nx = size_or_1(shape_, 0), ny = size_or_1(shape_, 1), nz = size_or_1(shape_, 2);
+  const int pad0 = pix_.pad(0), ey = pix_.extent(1);
+  const auto row_of = [&](int y, int z) { return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(ey) * (z + pix_.pad(2)); };
+  const auto row_start = [&](int y, int z) { return pix_.index({0, y, z}) - pad0; };  // + padded x
+  const T s = far_sign_, lo = far_lo_, hi = far_hi_;
+
+  // Each cell's zone from its new value; the next update's sources: zone changes, the edge
+  // band, and the far changes of the update just made. Per row, only the cells that can be far
+  // or edge are classified: the whole row when a cell is below τ_hi in magnitude now (one
+  // vectorised scan), else those that were far, edge or unknown at the last pass
+  // (zone_lo_/zone_hi_); any other cell is near or negative either way (zone_ may then be stale
+  // between those two, which nothing reads).
+  far_edge_cells_ = 0;
+  far_sources_ = false;
+  ++far_zone_passes_;
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t R = row_of(y, z);
+      const std::int64_t rs = row_start(y, z) + pad0;
+      int slo = row_lo_[R], shi = row_hi_[R];
+      const T* xv = xi_.data() + rs;
+      // A row with no far or edge cell is rescanned every 8th step at finite h (staggered): a
+      // cell falls at most a factor (1 + h·a) per step, so it is seen long before it crosses
+      // τ_hi/τ_lo = 1e12; settling (steady) scans every row every step.
+      if (!far_steady_ && zone_lo_[R] > zone_hi_[R] && (R + far_zone_passes_) % 8 != 0) {
+        src_lo_[R] = slo, src_hi_[R] = shi;
+        far_sources_ = far_sources_ || slo <= shi;
+        continue;
+      }
+      // The smallest non-zero |ξ| (vectorised): below τ_hi, the row may hold far or edge cells. A
+      // cell at exactly 0 is far (with or without a value) or behaves as one (a stale zone: its
+      // ℓ is −∞ either way) until its kernels' value leaves 0, which this scan sees.
+      T mn = std::numeric_limits<T>::max();
+#pragma omp simd reduction(min : mn)
+      for (int x = 0; x < nx; ++x) {
+        const T a = std::abs(xv[x]);
+        mn = std::min(mn, a > T(0) ? a : std::numeric_limits<T>::max());
+      }
+      const int llo = mn < hi ? 0 : INT_MAX, lhi = mn < hi ? nx - 1 : INT_MIN;
+      const int clo = std::min(llo, zone_lo_[R]), chi = std::max(lhi, zone_hi_[R]);
+      int zlo = INT_MAX, zhi = INT_MIN;
+      const std::int8_t* in = sign_.data() + rs;
+      for (int x = std::max(clo, 0); x <= std::min(chi, nx - 1); ++x) {
+        const std::size_t p = static_cast<std::size_t>(rs + x);
+        const T v = s * xv[x];
+        const std::uint8_t zn = (v < T(0) || (in[x] != 0 && v < lo)) ? kZoneNeg : v < lo ? kZoneFar : v < hi ? kZoneEdge : kZoneNear;
+        // Rows are classified again while they hold a far or an edge cell (a far cell at 0 may
+        // jump above τ_hi in one step, out of the scan's sight).
+        if (zn == kZoneEdge || zn == kZoneFar) zlo = std::min(zlo, x), zhi = std::max(zhi, x);
+        if (zn == kZoneEdge) slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0), ++far_edge_cells_;
+        if (zn == zone_[p]) continue;
+        ly_[p] = zn == kZoneFar && v > T(0) ? std::log(static_cast<double>(v)) : -kInf;
+        zone_[p] = zn;
+        slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0);
+      }
+      zone_lo_[R] = zlo, zone_hi_[R] = zhi;
+      src_lo_[R] = slo, src_hi_[R] = shi;
+      far_sources_ = far_sources_ || slo <= shi;
+    }
+}
+
+template <class T>
+typename NetworkCore<T>::Rank NetworkCore<T>::rank(std::int64_t p, T w) const {
+  const auto i = static_cast<std::size_t>(p);
+  const T v = far_sign_ * xi_[i] * w;
+  // A far cell by its log — unless the kernels hold it again (a far cell at 0 that jumped above
+  // τ_lo in one step and was not yet classified).
+  if (far_ && zone_[i] == kZoneFar && ly_[i] > -kInf && std::abs(xi_[i]) < far_lo_)
+    return {ly_[i] + std::log(static_cast<double>(w)), v, false};
+  return {v > T(0) ? std::log(static_cast<double>(v)) : -kInf, v, true};
+}
+
+template <class T>
+double NetworkCore<T>::log_activity(const Cell& c) const {
+  return rank(pix_.index(c), T(1)).l;
+}
+
+template void NetworkCore<float>::init_far();
+template void NetworkCore<float>::far_forget_all();
+template void NetworkCore<float>::far_forget(std::int64_t);
+template float NetworkCore<float>::far_signal(std::int64_t) const;
+template double NetworkCore<float>::far_level(std::int64_t) const;
+template bool NetworkCore<float>::far_legal(std::int64_t, std::size_t, std::size_t) const;
+template std::size_t NetworkCore<float>::far_update(bool, double, double, bool, bool);
+template void NetworkCore<float>::far_zones();
+template NetworkCore<float>::Rank NetworkCore<float>::rank(std::int64_t, float) const;
+template double NetworkCore<float>::log_activity(const Cell&) const;
+template void NetworkCore<double>::init_far();
+template void NetworkCore<double>::far_forget_all();
+template void NetworkCore<double>::far_forget(std::int64_t);
+template double NetworkCore<double>::far_signal(std::int64_t) const;
+template double NetworkCore<double>::far_level(std::int64_t) const;
+template bool NetworkCore<double>::far_legal(std::int64_t, std::size_t, std::size_t) const;
+template std::size_t NetworkCore<double>::far_update(bool, double, double, bool, bool);
+template void NetworkCore<double>::far_zones();
+template NetworkCore<double>::Rank NetworkCore<double>::rank(std::int64_t, double) const;
+template double NetworkCore<double>::log_activity(const Cell&) const;
+
+}  // namespace binn::lattice
