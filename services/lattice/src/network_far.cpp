@@ -10,15 +10,19 @@
 // target is a valley) and c, a the model's constants (shunting: c = B, a = A). In logs,
 // y = ln m, that is
 //   y' = lse(y, ln(h·c) + Λ) − ln(1 + h·a),   Λ = lse_j(ln w_ij + y_j)   (steady: y = ln(c/a) + Λ),
-// which cannot underflow. The kernels stay as they are: after each step, the cells whose
-// magnitude is below τ_lo (far above the smallest normal, so the kernels' values are exact down
-// to it) take this update from their neighbours' logs (ln of the kernels' value above τ_lo);
-// above τ_lo nothing changes, so the thesis' landscape and transient are untouched wherever they
-// are representable. Jacobi like the kernels: a wave still spreads one cell per step.
+// which cannot underflow. The kernels stay as they are: after each step every cell is classified
+// by the kernels' new value (far_zones: near, edge [τ_lo, τ_hi), far below τ_lo, negative); at
+// the next step, before the kernels, the far cells take this update from their neighbours' logs
+// (ln of the kernels' value above τ_lo; far_update). τ_lo is far above the smallest normal, so
+// the kernels' values are exact down to it; above it nothing changes, so the thesis' landscape
+// and transient are untouched wherever they are representable. Finite h: Jacobi like the
+// kernels, so a wave still spreads one cell per step. Settling (h = ∞): the far field waits for
+// the kernels' fixed point (Network::step), then Gauss–Seidel in alternating order.
 //
 // Work: only the rows within reach of a change (a far cell that changed by more than
-// kPropagate, a cell that changed zone, or a cell of the edge band [τ_lo, τ_hi) whose kernel
-// value feeds far cells); a row with no far or edge cell costs one vectorisable scan.
+// kPropagate, a cell that changed zone, or a cell of the edge band, whose kernel value feeds
+// far cells); a row with no far or edge cell costs one vectorised scan (at finite h every 8th
+// step).
 #include "network_core.hpp"
 
 #include <algorithm>
@@ -182,77 +186,77 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
   const bool fwd = !gs || (far_sweeps_++ % 2 == 0);
   const int rows = ny * nz;
   for (int ri = 0; ri < rows; ++ri) {
-      const int r = fwd ? ri : rows - 1 - ri, z = r / ny, y = r % ny;
-      int alo = INT_MAX, ahi = INT_MIN;
-      for (int dz = -rz; dz <= rz; ++dz) {
-        int z2 = z + dz;
-        if (z2 < 0 || z2 >= nz) {
-          if (!periodic(shape_, 2)) continue;
-          z2 = (z2 % nz + nz) % nz;
-        }
-        for (int dy = -ry; dy <= ry; ++dy) {
-          int y2 = y + dy;
-          if (y2 < 0 || y2 >= ny) {
-            if (!periodic(shape_, 1)) continue;
-            y2 = (y2 % ny + ny) % ny;
-          }
-          const std::size_t R2 = row_of(y2, z2);
-          alo = std::min(alo, src_lo_[R2]), ahi = std::max(ahi, src_hi_[R2]);
-          if (gs) alo = std::min(alo, row_lo_[R2]), ahi = std::max(ahi, row_hi_[R2]);  // this sweep's
-        }
+    const int r = fwd ? ri : rows - 1 - ri, z = r / ny, y = r % ny;
+    int alo = INT_MAX, ahi = INT_MIN;
+    for (int dz = -rz; dz <= rz; ++dz) {
+      int z2 = z + dz;
+      if (z2 < 0 || z2 >= nz) {
+        if (!periodic(shape_, 2)) continue;
+        z2 = (z2 % nz + nz) % nz;
       }
-      if (all_rows) alo = pad0, ahi = pad0 + nx - 1;  // after waiting: everything may have moved
-      if (alo > ahi) continue;
-      if (periodic(shape_, 0)) alo = pad0, ahi = pad0 + nx - 1;
-      else alo = std::max(pad0, alo - rx), ahi = std::min(pad0 + nx - 1, ahi + rx);
-      const std::int64_t rs = row_start(y, z);
-      const std::size_t pb = plane_base(z), R = row_of(y, z);
-      const int xmin = pad0, xmax = pad0 + nx - 1;
-      for (int px = fwd ? alo : ahi; fwd ? px <= ahi : px >= alo; px += fwd ? 1 : -1) {
-        const std::int64_t p = rs + px;
-        const auto pu = static_cast<std::size_t>(p);
-        if (zone_[pu] != kZoneFar || input_[pu] != T(0)) continue;
-        double m = -kInf;
-        if (far_irr_[pu] < 0) {  // every connection legal
-          for (std::size_t k = 0; k < K; ++k) {
-            t[k] = lnw_[pb + k] + far_level(p + off_[pb + k]);
-            m = std::max(m, t[k]);
-          }
-        } else {
-          for (std::size_t k = 0; k < K; ++k) {
-            t[k] = far_legal(p, pb, k) ? lnw_[pb + k] + far_level(p + off_[pb + k]) : -kInf;
-            m = std::max(m, t[k]);
-          }
+      for (int dy = -ry; dy <= ry; ++dy) {
+        int y2 = y + dy;
+        if (y2 < 0 || y2 >= ny) {
+          if (!periodic(shape_, 1)) continue;
+          y2 = (y2 % ny + ny) % ny;
         }
-        double L = m;  // max-lateral: the max itself
-        if (m > -kInf && !far_max_) {
-          for (std::size_t k = 0; k < K; ++k) t[k] = std::max(t[k] - m, -708.0);  // e^−708 ≈ 0: no term is −∞
-          for (std::size_t k = 0; k < K; ++k) t[k] = exp_nonpositive(t[k]);  // vectorised
-          double sum = 0;
-          for (std::size_t k = 0; k < K; ++k) sum += t[k];
-          L = m + std::log(sum);
-        }
-        const double yo = ly_[pu];
-        double yn;
-        if (steady) {
-          yn = far_ls_ + L;
-        } else {
-          const double u = far_lhc_ + L, mx = std::max(yo, u);
-          yn = mx > -kInf ? mx + std::log1p(std::exp(std::min(yo, u) - mx)) - far_l1ha_ : -kInf;
-        }
-        const bool fo = yo > -kInf, fn = yn > -kInf;
-        const double d = fo != fn ? kInf : (fn ? std::abs(yn - yo) : 0.0);
-        if (d == 0.0) continue;
-        if (gs) ly_[pu] = yn;
-        else far_updates_.push_back({p, yn});
-        if (count && d > tol) ++changed;
-        if (d > kPropagate) {
-          row_lo_[R] = std::min(row_lo_[R], px), row_hi_[R] = std::max(row_hi_[R], px);
-          if (gs && fwd) ahi = std::max(ahi, std::min(xmax, px + rx));
-          if (gs && !fwd) alo = std::min(alo, std::max(xmin, px - rx));
-        }
+        const std::size_t R2 = row_of(y2, z2);
+        alo = std::min(alo, src_lo_[R2]), ahi = std::max(ahi, src_hi_[R2]);
+        if (gs) alo = std::min(alo, row_lo_[R2]), ahi = std::max(ahi, row_hi_[R2]);  // this sweep's
       }
     }
+    if (all_rows) alo = pad0, ahi = pad0 + nx - 1;  // after waiting: everything may have moved
+    if (alo > ahi) continue;
+    if (periodic(shape_, 0)) alo = pad0, ahi = pad0 + nx - 1;
+    else alo = std::max(pad0, alo - rx), ahi = std::min(pad0 + nx - 1, ahi + rx);
+    const std::int64_t rs = row_start(y, z);
+    const std::size_t pb = plane_base(z), R = row_of(y, z);
+    const int xmin = pad0, xmax = pad0 + nx - 1;
+    for (int px = fwd ? alo : ahi; fwd ? px <= ahi : px >= alo; px += fwd ? 1 : -1) {
+      const std::int64_t p = rs + px;
+      const auto pu = static_cast<std::size_t>(p);
+      if (zone_[pu] != kZoneFar || input_[pu] != T(0)) continue;
+      double m = -kInf;
+      if (far_irr_[pu] < 0) {  // every connection legal
+        for (std::size_t k = 0; k < K; ++k) {
+          t[k] = lnw_[pb + k] + far_level(p + off_[pb + k]);
+          m = std::max(m, t[k]);
+        }
+      } else {
+        for (std::size_t k = 0; k < K; ++k) {
+          t[k] = far_legal(p, pb, k) ? lnw_[pb + k] + far_level(p + off_[pb + k]) : -kInf;
+          m = std::max(m, t[k]);
+        }
+      }
+      double L = m;  // max-lateral: the max itself
+      if (m > -kInf && !far_max_) {
+        for (std::size_t k = 0; k < K; ++k) t[k] = std::max(t[k] - m, -708.0);  // e^−708 ≈ 0: no term is −∞
+        for (std::size_t k = 0; k < K; ++k) t[k] = exp_nonpositive(t[k]);  // vectorised
+        double sum = 0;
+        for (std::size_t k = 0; k < K; ++k) sum += t[k];
+        L = m + std::log(sum);
+      }
+      const double yo = ly_[pu];
+      double yn;
+      if (steady) {
+        yn = far_ls_ + L;
+      } else {
+        const double u = far_lhc_ + L, mx = std::max(yo, u);
+        yn = mx > -kInf ? mx + std::log1p(std::exp(std::min(yo, u) - mx)) - far_l1ha_ : -kInf;
+      }
+      const bool fo = yo > -kInf, fn = yn > -kInf;
+      const double d = fo != fn ? kInf : (fn ? std::abs(yn - yo) : 0.0);
+      if (d == 0.0) continue;
+      if (gs) ly_[pu] = yn;
+      else far_updates_.push_back({p, yn});
+      if (count && d > tol) ++changed;
+      if (d > kPropagate) {
+        row_lo_[R] = std::min(row_lo_[R], px), row_hi_[R] = std::max(row_hi_[R], px);
+        if (gs && fwd) ahi = std::max(ahi, std::min(xmax, px + rx));
+        if (gs && !fwd) alo = std::min(alo, std::max(xmin, px - rx));
+      }
+    }
+  }
   for (const auto& [p, y] : far_updates_) ly_[static_cast<std::size_t>(p)] = y;
   if (gs || !far_updates_.empty()) refresh_ghosts(ly_);
   return changed;

@@ -71,7 +71,9 @@ class Network {
   /// activity eq. (2.7) is linear in ξ_i, and the linearly-implicit (backward-Euler in ξ_i)
   /// update is a convex combination of ξ_i and its equilibrium, so ξ stays in [−D, B] for
   /// every h > 0. h = kSteadyStep jumps to the equilibrium (fixed-point iteration).
-  /// @returns the number of neurons whose activity changed by more than rel_tol·|ξ| (0 if rel_tol < 0).
+  /// @returns the number of neurons whose activity changed by more than rel_tol·|ξ| (0 if rel_tol < 0),
+  /// the far field's cells included (ModelParams::far_field; settling, it waits for the kernels'
+  /// fixed point and counts itself as one change pending until it has run).
   std::size_t step(double h, double rel_tol = -1.0);
   /// Number of OpenMP threads step() may use (>= 1). Adaptive (the default): each step runs
   /// with one thread or with n, whichever took less time lately (ThreadChooser; the result is
@@ -108,6 +110,8 @@ class Network {
   bool legal_move(const Cell& c, std::size_t k) const;
   /// Next-move rule, eq. (2.8): the legal neighbour of highest activity; ties go to the
   /// first in Neighbourhood order; stay when no legal neighbour is higher than c itself.
+  /// Activities compare as the kernels hold them; where either is in the far field, by
+  /// log_activity().
   /// Inhibitory variants descend instead, eq. (2.18). Max-lateral takes the neighbour whose
   /// connection delivers the strongest input, max_j w_ij ξ_j (docs/models.md), if it is higher.
   /// Shunting-clearance takes, of the higher neighbours, the one with the most ln ξ_j plus
