@@ -61,6 +61,9 @@ class NetworkCore {
   void far_zones();  // phase A, after them
   void far_forget(std::int64_t p);  // its zone unknown: classified at the next step
   void far_forget_all();
+  std::size_t far_row(int y, int z) const {  // the padded row of cells (·, y, z): index of the per-row ranges
+    return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(pix_.extent(1)) * (z + pix_.pad(2));
+  }
   T far_signal(std::int64_t q) const;  // [sξ_q]^+ as the lateral sums read it (ghosts included)
   double far_level(std::int64_t q) const;  // ℓ_q: ln [sξ_q]^+, the far value below τ_lo
   bool far_legal(std::int64_t p, std::size_t pb, std::size_t k) const;

@@ -128,7 +128,7 @@ void NetworkCore<T>::far_forget(std::int64_t p) {
   if (!far_) return;
   zone_[static_cast<std::size_t>(p)] = kZoneUnknown;
   const Cell c = pix_.cell(p);
-  const std::size_t R = static_cast<std::size_t>(c[1] + pix_.pad(1)) + static_cast<std::size_t>(pix_.extent(1)) * (c[2] + pix_.pad(2));
+  const std::size_t R = far_row(c[1], c[2]);
   zone_lo_[R] = std::min(zone_lo_[R], c[0]), zone_hi_[R] = std::max(zone_hi_[R], c[0]);
 }
 
@@ -158,8 +158,8 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
     far_l1ha_ = std::log1p(h * far_a_);
   }
   const int nx = size_or_1(shape_, 0), ny = size_or_1(shape_, 1), nz = size_or_1(shape_, 2);
-  const int pad0 = pix_.pad(0), ey = pix_.extent(1);
-  const auto row_of = [&](int y, int z) { return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(ey) * (z + pix_.pad(2)); };
+  const int pad0 = pix_.pad(0);
+  const auto row_of = [&](int y, int z) { return far_row(y, z); };
   const auto row_start = [&](int y, int z) { return pix_.index({0, y, z}) - pad0; };  // + padded x
   // The far cells within reach of a source (far_zones()) take the log-form update. Jacobi, as
   // the kernels: it runs before them, so every read is of the values before this step, and
@@ -266,8 +266,8 @@ template <class T>
 void NetworkCore<T>::far_zones() {
   if (!far_) return;
   const int nx = size_or_1(shape_, 0), ny = size_or_1(shape_, 1), nz = size_or_1(shape_, 2);
-  const int pad0 = pix_.pad(0), ey = pix_.extent(1);
-  const auto row_of = [&](int y, int z) { return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(ey) * (z + pix_.pad(2)); };
+  const int pad0 = pix_.pad(0);
+  const auto row_of = [&](int y, int z) { return far_row(y, z); };
   const auto row_start = [&](int y, int z) { return pix_.index({0, y, z}) - pad0; };  // + padded x
   const T s = far_sign_, lo = far_lo_, hi = far_hi_;
 
