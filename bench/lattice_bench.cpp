@@ -36,25 +36,31 @@ void BM_NeuronUpdates(benchmark::State& state) {
   ModelParams p;
   if (s.axes() == 3) p.A = 50;  // sub-critical with 26 neighbours
   Network<T> net(s, p);
-  const bool fixed = state.range(2) != 0;
-  net.set_threads(static_cast<int>(state.range(1)), fixed ? Network<T>::ThreadPolicy::Fixed : Network<T>::ThreadPolicy::Adaptive);
+  using Policy = typename Network<T>::ThreadPolicy;
+  const Policy policy = state.range(2) == 1 ? Policy::Fixed : state.range(2) == 2 ? Policy::Timed : Policy::Adaptive;
+  const bool fixed = policy == Policy::Fixed;
+  net.set_threads(static_cast<int>(state.range(1)), policy);
   Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
   net.set_target(goal, true);
   for (int i = 0; i < 5; ++i) net.step(0.01);
   for (auto _ : state) net.step(0.01);  // the dynamic (finite-h) update
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.cells()));
   state.SetLabel(s.describe() + ", " + std::to_string(net.neighbourhood().size()) + " neighbours");
-  if (net.threads() > 1 && !fixed)
-    state.counters["one_thread_share"] = static_cast<double>(net.thread_chooser().steps_with_one()) /
-        static_cast<double>(net.thread_chooser().steps_with_one() + net.thread_chooser().steps_with_all());
+  if (net.threads() > 1 && !fixed) {
+    const auto& c = net.thread_chooser();
+    const double steps = static_cast<double>(c.steps_with_one() + c.steps_with_all());
+    state.counters["one_thread_share"] = static_cast<double>(c.steps_with_one()) / steps;
+    if (policy == Policy::Adaptive) state.counters["held_share"] = static_cast<double>(c.steps_held()) / steps;
+  }
 }
-// fixed: 0 the default adaptive thread policy (one thread or all, whichever is faster lately),
-// 1 always the threads asked for (the policy before session 14).
+// policy: 0 the default adaptive thread policy (one thread or all, whichever is faster lately,
+// one while the computer's load leaves no second core), 1 always the threads asked for (the
+// policy before session 14), 2 by the times alone (session 14's adaptive policy).
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->Args({0, 2, 1})->Args({1, 2, 1})->Args({2, 2, 1})
-    ->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgsProduct({{0, 1, 2}, {2}, {1, 2}})
+    ->ArgNames({"lattice", "threads", "policy"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "fixed"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "policy"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // The far field's cost (ModelParams::far_field, docs/numerics.md "Reach at any distance"): the
 // dynamic step of BM_NeuronUpdates, the target at the centre, with it (1) and without (0), one
@@ -126,6 +132,7 @@ void BM_BostonPlan(benchmark::State& state) {
   const auto& m = boston();
   PlanOptions o;
   o.threads = static_cast<int>(state.range(0));
+  o.thread_policy = state.range(1) ? binn::lattice::NetworkThreadPolicy::Timed : binn::lattice::NetworkThreadPolicy::Adaptive;
   int iterations = 0;
   for (auto _ : state) {
     const auto r = plan(Shape::grid2d(m.width, m.height), m.blocked, {254, 4, 0}, {74, 247, 0}, o);
@@ -134,7 +141,8 @@ void BM_BostonPlan(benchmark::State& state) {
   }
   state.counters["settle_iterations"] = iterations;
 }
-BENCHMARK(BM_BostonPlan)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+// timed: 1 the thread policy by the times alone (session 14's), 0 the default.
+BENCHMARK(BM_BostonPlan)->Args({1, 0})->Args({2, 0})->Args({2, 1})->ArgNames({"threads", "timed"})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_BostonDijkstra(benchmark::State& state) {
   const auto& m = boston();
@@ -225,6 +233,36 @@ struct CycleScene {
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// A static settle on 90 x 90 x 24 (A = 50, 26 neighbours) against Dijkstra on the same
+// lattice and move graph (issue 21 target 1, 3-D): the planner scene's C-space occupancy at
+// its start, from (10, 10, 0) to the goal; plan() (settle and path, one thread) and
+// dijkstra() side by side in each iteration. ratio = p50 plan / p50 Dijkstra.
+void BM_Settle3DAgainstDijkstra(benchmark::State& state) {
+  CycleScene sc(90, 5, 1);
+  sc.planner.apply_changes(sc.cs.take_changes(), sc.cs.blocked());
+  PlanOptions o;
+  o.model = CycleScene::params();
+  const Cell start{10, 10, 0};
+  std::vector<double> plan_ms, dijkstra_ms;
+  int iterations = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    const auto r = plan(sc.s, sc.planner.blocked(), start, sc.goal, o);
+    plan_ms.push_back(ms_since(t0));
+    iterations = r.iterations;
+    t0 = std::chrono::steady_clock::now();
+    const auto d = dijkstra(sc.s, sc.planner.blocked(), start, sc.goal);
+    dijkstra_ms.push_back(ms_since(t0));
+    benchmark::DoNotOptimize(d.length);
+  }
+  const double p = binn::lattice::percentile(plan_ms, 0.5), d = binn::lattice::percentile(dijkstra_ms, 0.5);
+  state.counters["plan_p50_ms"] = p;
+  state.counters["dijkstra_p50_ms"] = d;
+  state.counters["ratio"] = p / d;
+  state.counters["settle_iterations"] = iterations;
+}
+BENCHMARK(BM_Settle3DAgainstDijkstra)->Iterations(5)->Unit(benchmark::kMillisecond);
 
 // One robot's planner cycle per tick (issue 5 target: <= 1 ms p99) on 60 x 60 x 24, the
 // scene's moves included.

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "binn/lattice/error.hpp"
@@ -242,27 +246,30 @@ TEST(Network, FloatAndDoubleAgreeNearTheTarget) {
   for (int x = 10; x < 20; ++x) EXPECT_NEAR(nf.activity({x, 25, 0}), nd.activity({x, 25, 0}), 1e-5 * nd.activity({x, 25, 0}));
 }
 
-// Any thread count and either thread policy give the same landscape bit for bit: the adaptive
+// Any thread count and any thread policy give the same landscape bit for bit: the timed
 // policy, which switches between one thread and all (here at least twice each: it starts by
-// timing two steps of each), too.
+// timing two steps of each), too, and the adaptive one (which the load may hold to one thread:
+// ctest -j2 runs another test beside this one).
 TEST(Network, ThreadsGiveBitIdenticalLandscapes) {
   const Shape s({Axis{40, 1.0, false}, Axis{30, 1.0, false}, Axis{12, 0.52, true}});
   std::vector<std::vector<double>> out;
   using Policy = Network<double>::ThreadPolicy;
-  for (const auto& [t, policy] : {std::pair{1, Policy::Fixed}, std::pair{2, Policy::Fixed}, std::pair{2, Policy::Adaptive}}) {
+  for (const auto& [t, policy] : {std::pair{1, Policy::Fixed}, std::pair{2, Policy::Fixed}, std::pair{2, Policy::Timed},
+                                 std::pair{2, Policy::Adaptive}}) {
     Network<double> net(s, cube_params());
     net.set_threads(t, policy);
     net.set_obstacles(random_occupancy(s, 0.1, 23));
     net.set_target({20, 15, 6}, true);
     for (int i = 0; i < 50; ++i) net.step(0.05);
     out.push_back(net.activity());
-    if (policy == Policy::Adaptive) {
+    if (policy == Policy::Timed) {
       EXPECT_GE(net.thread_chooser().steps_with_one(), 2u);
       EXPECT_GE(net.thread_chooser().steps_with_all(), 2u);
     }
   }
   EXPECT_EQ(out[0], out[1]);
   EXPECT_EQ(out[0], out[2]);
+  EXPECT_EQ(out[0], out[3]);
 }
 
 // The adaptive policy on made-up step times (issue 21, "threads never hurt"): it runs the
@@ -300,6 +307,75 @@ TEST(ThreadChooser, RunsTheFasterChoiceAndNoticesAChange) {
   EXPECT_EQ(one.next(), 1);
 }
 
+// The load (issue 21, "threads never hurt"): while the other runnable threads leave no core
+// free for a second thread, one thread runs and no retry of two is made, whatever the times;
+// once a core comes free two threads run again at once (they were faster before).
+TEST(ThreadChooser, IsHeldToOneThreadWhileTheOtherCoresAreBusy) {
+  auto run = [](ThreadChooser& c, int steps, double one, double all, int others, int cores) {
+    for (int i = 0; i < steps; ++i) {
+      if (i % 20 == 0) c.load(others, cores);  // a sample about every millisecond
+      c.took(c.next() == 1 ? one : all);
+    }
+  };
+  ThreadChooser c(2);
+  run(c, 2000, 0.05e-3, 0.03e-3, 0, 2);  // alone: two threads faster
+  EXPECT_GE(c.steps_with_all(), 1990u);
+  EXPECT_EQ(c.steps_held(), 0u);
+  const auto all = c.steps_with_all();
+  c.load(1, 2);
+  c.load(2, 2);
+  c.load(1, 2);
+  c.load(3, 2);  // one busy process (and transient ones): the fewest of four samples is 1
+  run(c, 20000, 0.05e-3, 4e-3, 1, 2);
+  EXPECT_EQ(c.steps_with_all(), all) << "no retry while held";
+  EXPECT_EQ(c.steps_held(), 20000u);
+  c.load(0, 2);  // one quiet sample lifts the hold
+  EXPECT_EQ(c.allowed(), 2);
+  run(c, 100, 0.05e-3, 0.03e-3, 0, 2);
+  EXPECT_GE(c.steps_with_all(), all + 99);
+  // Four threads on eight cores with five busy: three run; one busy sample among quiet ones
+  // holds nothing.
+  ThreadChooser four(4);
+  four.load(5, 8);
+  EXPECT_EQ(four.allowed(), 3);
+  four.load(0, 8);
+  four.load(7, 8);
+  EXPECT_EQ(four.allowed(), 4);
+  ThreadChooser held(2);
+  held.load(1, 2);
+  run(held, 100, 0.05e-3, 0.03e-3, 1, 2);
+  EXPECT_EQ(held.steps_with_all(), 0u) << "held from the first step: not even the seeding runs two";
+  // Samples that say nothing (no /proc/loadavg) change nothing.
+  ThreadChooser blind(2);
+  blind.load(-1, 2);
+  EXPECT_EQ(blind.allowed(), 2);
+}
+
+TEST(ThreadChooser, ReadsTheBusyTimeOfProcStat) {
+  EXPECT_EQ(parse_proc_stat_busy("cpu  5144318 47392 513089 2623521 6791 0 73663 57563 0 0"),
+            5144318 + 47392 + 513089 + 0 + 73663 + 57563);
+  EXPECT_EQ(parse_proc_stat_busy("cpu  1 2 3 4 5 6 7 8"), 1 + 2 + 3 + 6 + 7 + 8);
+  EXPECT_EQ(parse_proc_stat_busy("cpu0 1 2 3 4 5 6 7 8"), -1) << "one CPU's line, not the total";
+  EXPECT_EQ(parse_proc_stat_busy("cpu  1 2 3 4 5 6 7"), -1) << "no steal field";
+  EXPECT_EQ(parse_proc_stat_busy("cpu  1 2 x 4 5 6 7 8"), -1);
+  EXPECT_EQ(parse_proc_stat_busy("cpu  1 2 -3 4 5 6 7 8"), -1);
+  EXPECT_EQ(parse_proc_stat_busy(""), -1);
+  // This computer: unknown until a window has passed, then a count of cores (−1 only where
+  // /proc/stat does not describe this process's cores).
+  const bool whole = usable_cores() == static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)) && std::ifstream("/proc/stat");
+  busy_other_cores();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(60)) {
+  }  // busy here: this process's own time is not counted as the others'
+  const int busy = busy_other_cores();
+  if (whole) {
+    EXPECT_GE(busy, 0);
+    EXPECT_LE(busy, usable_cores());
+  } else {
+    EXPECT_EQ(busy, -1);
+  }
+}
+
 TEST(Network, RejectsBadArguments) {
   Network<double> net(Shape::grid2d(4, 4), ModelParams{});
   EXPECT_THROW(net.step(0.0), ParameterError);
@@ -307,6 +383,54 @@ TEST(Network, RejectsBadArguments) {
   EXPECT_THROW(net.set_threads(0), ParameterError);
   EXPECT_THROW(net.set_target({4, 0, 0}, true), ParameterError);
   EXPECT_THROW(net.set_obstacles(std::vector<std::uint8_t>(15, 0)), ParameterError);
+}
+
+// Settling a 2-D lattice updates only the columns next to the last step's changes (issue 21
+// target 1): the landscape is the full Jacobi step's bit for bit after every step, with one
+// thread and two, and far fewer neurons are updated. Then, once nothing changes any more (no
+// neuron updated at all), an obstacle and a second target: both are seen at once. The
+// untracked reference is the same step without a change count.
+TEST(Network, SettlingUpdatesOnlyNextToChangesAndGivesTheSameLandscapeBitForBit) {
+  const Shape s = Shape::grid2d(120, 90);
+  for (const int threads : {1, 2}) {
+    Network<double> tracked(s, ModelParams{}), full(s, ModelParams{});
+    tracked.set_threads(threads, Network<double>::ThreadPolicy::Fixed);
+    for (auto* n : {&tracked, &full}) {
+      n->set_obstacles(random_occupancy(s, 0.2, 41));
+      n->set_obstacle({60, 45, 0}, false);
+      n->set_target({60, 45, 0}, true);
+    }
+    int steps = 0, settled_at = 0;
+    auto step = [&] {
+      ++steps;
+      const std::size_t changing = tracked.step(kSteadyStep, 1e-6);
+      full.step(kSteadyStep);
+      EXPECT_EQ(tracked.activity(), full.activity()) << "step " << steps << ", " << threads << " thread(s)";
+      return changing;
+    };
+    while (step() > 0 && steps < 2000) {
+    }
+    settled_at = steps;
+    EXPECT_GT(settled_at, 100);
+    EXPECT_LT(settled_at, 2000);
+    const double all = static_cast<double>(steps) * static_cast<double>(s.cells());
+    EXPECT_EQ(static_cast<double>(full.neuron_updates()), all);
+    EXPECT_LT(static_cast<double>(tracked.neuron_updates()), 0.85 * all) << "only next to the changes (measured: 0.73)";
+    for (std::uint64_t before = 0; before != tracked.neuron_updates() && steps < 6000;) {
+      before = tracked.neuron_updates();
+      step();
+    }
+    ASSERT_LT(steps, 6000) << "every neuron at its fixed point bit for bit";
+    for (auto* n : {&tracked, &full}) {
+      n->set_obstacle({30, 20, 0}, true);
+      n->set_obstacle({100, 70, 0}, false);
+      n->set_target({100, 70, 0}, true);
+    }
+    EXPECT_GT(step(), 0u) << "the new inputs are seen at the first step";
+    while (step() > 0 && steps < 8000) {
+    }
+    if (HasFailure()) return;
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #if (defined(__AVX512F__) && defined(__AVX512VL__)) || defined(__BMI2__)
 #include <immintrin.h>
@@ -148,8 +149,11 @@ void NetworkCore<T>::set_threads(int n, ThreadPolicy policy) {
   if (n < 1 || n > 1024) throw ParameterError("threads = " + std::to_string(n) + ": must be in [1, 1024]");
   threads_ = n;
   active_threads_ = n;
-  adaptive_ = policy == ThreadPolicy::Adaptive;
+  adaptive_ = policy != ThreadPolicy::Fixed;
+  by_load_ = policy == ThreadPolicy::Adaptive;
+  cores_ = usable_cores();
   chooser_ = ThreadChooser(n);
+  sampled_ = {};
 }
 
 template <class T>
@@ -195,6 +199,7 @@ void NetworkCore<T>::set_input(std::int64_t p) {
   const std::int8_t sign = target_[p] ? 1 : (blocked_[p] ? -1 : 0);
   input_[p] = T(sign) * T(params_.E);
   sign_[p] = sign;
+  act_valid_ = false;
 }
 
 template <class T>
@@ -247,8 +252,13 @@ std::size_t NetworkCore<T>::step(double h, double rel_tol) {
   const bool choose = adaptive_ && threads_ > 1;
   std::chrono::steady_clock::time_point t0;
   if (choose) {
-    active_threads_ = chooser_.next();
     t0 = std::chrono::steady_clock::now();
+    if (by_load_ && t0 - sampled_ >= std::chrono::milliseconds(1)) {
+      chooser_.load(busy_other_cores(), cores_);  // the computer's load (this process's own work not counted)
+      sampled_ = t0;
+      t0 = std::chrono::steady_clock::now();  // the sample is not the step's time
+    }
+    active_threads_ = chooser_.next();
   }
   prepare_scratch();
   // The far field's update reads the activity before this step, as the kernels do
@@ -260,6 +270,14 @@ std::size_t NetworkCore<T>::step(double h, double rel_tol) {
   far_steady_ = steady;
   std::size_t changed = defer ? 0 : far_update(steady, h, rel_tol, count, far_deferred_);
   far_deferred_ = defer;
+  // Settling a 2-D box lattice: only the columns next to the last step's changes (the same
+  // values bit for bit, network_core.hpp act_lo_).
+  track_ = steady && count && box_ && !inplace_ && shape_.axes() == 2 && !shape_.axis(0).periodic &&
+           !shape_.axis(1).periodic;
+  if (track_ && act_lo_.size() != static_cast<std::size_t>(shape_.size(1))) {
+    for (auto* v : {&act_lo_, &act_hi_, &act_next_lo_, &act_next_hi_}) v->assign(static_cast<std::size_t>(shape_.size(1)), 0);
+    act_valid_ = false;
+  }
   std::size_t kernel = 0;
   switch (isa_) {  // the kernels of this network's instruction-set level (docs/portability.md)
 #if BINN_KERNELS_X86
@@ -274,6 +292,14 @@ std::size_t NetworkCore<T>::step(double h, double rel_tol) {
       kernel = box_ ? step_box<kernel_x86_64::Tag>(steady, count, hh, tol)
                     : step_models<kernel_x86_64::Tag>(steady, count, hh, tol);
   }
+  if (track_) {
+    act_lo_.swap(act_next_lo_);
+    act_hi_.swap(act_next_hi_);
+    for (auto& sc : scratch_) updates_ += static_cast<std::uint64_t>(std::exchange(sc.tracked, 0));
+  } else {
+    updates_ += dix_.total();
+  }
+  act_valid_ = track_;
   if (choose) chooser_.took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (inplace_) {
     refresh_ghosts(xi_);
@@ -390,6 +416,7 @@ void NetworkCore<T>::rest(std::span<const Cell> cells) {
   }
   refresh_ghosts(xi_);
   if (has_neg_) init_neg();
+  act_valid_ = false;
 }
 
 template <class T>
@@ -404,6 +431,7 @@ void NetworkCore<T>::set_activity(std::span<const double> xi) {
   refresh_ghosts(inplace_ ? xi_ : pos_);
   if (has_neg_) init_neg();
   far_forget_all();
+  act_valid_ = false;
 }
 
 template <class T>
@@ -412,6 +440,7 @@ void NetworkCore<T>::reset() {
   std::fill(pos_.begin(), pos_.end(), T(0));
   if (has_neg_) init_neg();
   far_forget_all();
+  act_valid_ = false;
 }
 
 template <class T>
@@ -601,6 +630,7 @@ template <class T> bool Network<T>::target(const Cell& c) const { return core_->
 template <class T> std::size_t Network<T>::step(double h, double rel_tol) { return core_->step(h, rel_tol); }
 template <class T> void Network<T>::set_threads(int n, ThreadPolicy policy) { core_->set_threads(n, policy); }
 template <class T> int Network<T>::threads() const { return core_->threads(); }
+template <class T> std::uint64_t Network<T>::neuron_updates() const { return core_->neuron_updates(); }
 template <class T> Isa Network<T>::isa() const { return core_->isa(); }
 template <class T> const ThreadChooser& Network<T>::thread_chooser() const { return core_->thread_chooser(); }
 template <class T>

@@ -6,6 +6,7 @@
 // instantiation per instruction-set level); Network<T> forwards to it.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -36,6 +37,7 @@ class NetworkCore {
   int threads() const { return threads_; }
   Isa isa() const { return isa_; }
   const ThreadChooser& thread_chooser() const { return chooser_; }
+  std::uint64_t neuron_updates() const { return updates_; }
   void derivative(std::span<const double> xi, std::span<double> dxi) const;
   T activity(const Cell& c) const { return xi_[pix_.index(c)]; }
   std::vector<double> activity() const;
@@ -92,6 +94,14 @@ class NetworkCore {
   std::vector<double> far_terms_;
   std::uint64_t far_sweeps_{0};
   std::size_t kernel_changed_{0};  // the kernels' count at the last step (settling: the far field waits)
+  // Settling on a 2-D box lattice (step_box, docs/performance.md "Time to a settled landscape"):
+  // per row, the columns whose [ξ]^+ changed at the last step (lo > hi: none). A neuron whose
+  // inputs did not change keeps its value bit for bit, so the next step updates only the
+  // columns next to a change; the buffer being written then already holds the others' values.
+  std::vector<int> act_lo_, act_hi_, act_next_lo_, act_next_hi_;
+  bool act_valid_{false};  // false: every column of every row (after any other write)
+  bool track_{false};      // this step is tracked
+  std::uint64_t updates_{0};  // neuron updates by the kernels so far (Network::neuron_updates)
   bool far_deferred_{false};
   bool far_steady_{true};  // this step settles (h = ∞)
   bool far_sources_{true};  // the last far_zones() found a source in some row
@@ -171,9 +181,13 @@ class NetworkCore {
   int threads_{1};
   int active_threads_{1};  // this step's threads: threads_, or 1 when the chooser says so
   bool adaptive_{true};
+  bool by_load_{true};  // the adaptive policy also samples the computer's load
+  int cores_{1};        // usable_cores() when the threads were set
+  std::chrono::steady_clock::time_point sampled_{};  // the last load sample
   ThreadChooser chooser_{1};
   struct Scratch {
     std::vector<T> v, l, acc, p;
+    std::int64_t tracked{0};  // neurons the tracked settle updated this step (this thread's rows)
   };
   std::vector<Scratch> scratch_;  // per thread: step_box's planes and chunk, step_models' rows
   // Box neighbourhood (all 3^F − 1 offsets, |d_a| <= 1): the separable kernel applies.

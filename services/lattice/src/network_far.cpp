@@ -277,53 +277,89 @@ void NetworkCore<T>::far_zones() {
   // vectorised scan), else those that were far, edge or unknown at the last pass
   // (zone_lo_/zone_hi_); any other cell is near or negative either way (zone_ may then be stale
   // between those two, which nothing reads).
-  far_edge_cells_ = 0;
-  far_sources_ = false;
   ++far_zone_passes_;
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y) {
-      const std::size_t R = row_of(y, z);
-      const std::int64_t rs = row_start(y, z) + pad0;
-      int slo = row_lo_[R], shi = row_hi_[R];
-      const T* xv = xi_.data() + rs;
-      // A row with no far or edge cell is rescanned every 8th step at finite h (staggered): a
-      // cell falls at most a factor (1 + h·a) per step, so it is seen long before it crosses
-      // τ_hi/τ_lo = 1e12; settling (steady) scans every row every step.
-      if (!far_steady_ && zone_lo_[R] > zone_hi_[R] && (R + far_zone_passes_) % 8 != 0) {
-        src_lo_[R] = slo, src_hi_[R] = shi;
-        far_sources_ = far_sources_ || slo <= shi;
-        continue;
-      }
-      // The smallest non-zero |ξ| (vectorised): below τ_hi, the row may hold far or edge cells. A
-      // cell at exactly 0 is far (with or without a value) or behaves as one (a stale zone: its
-      // ℓ is −∞ either way) until its kernels' value leaves 0, which this scan sees.
-      T mn = std::numeric_limits<T>::max();
-#pragma omp simd reduction(min : mn)
-      for (int x = 0; x < nx; ++x) {
-        const T a = std::abs(xv[x]);
-        mn = std::min(mn, a > T(0) ? a : std::numeric_limits<T>::max());
-      }
-      const int llo = mn < hi ? 0 : INT_MAX, lhi = mn < hi ? nx - 1 : INT_MIN;
-      const int clo = std::min(llo, zone_lo_[R]), chi = std::max(lhi, zone_hi_[R]);
-      int zlo = INT_MAX, zhi = INT_MIN;
-      const std::int8_t* in = sign_.data() + rs;
-      for (int x = std::max(clo, 0); x <= std::min(chi, nx - 1); ++x) {
-        const std::size_t p = static_cast<std::size_t>(rs + x);
-        const T v = s * xv[x];
-        const std::uint8_t zn = (v < T(0) || (in[x] != 0 && v < lo)) ? kZoneNeg : v < lo ? kZoneFar : v < hi ? kZoneEdge : kZoneNear;
-        // Rows are classified again while they hold a far or an edge cell (a far cell at 0 may
-        // jump above τ_hi in one step, out of the scan's sight).
-        if (zn == kZoneEdge || zn == kZoneFar) zlo = std::min(zlo, x), zhi = std::max(zhi, x);
-        if (zn == kZoneEdge) slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0), ++far_edge_cells_;
-        if (zn == zone_[p]) continue;
-        ly_[p] = zn == kZoneFar && v > T(0) ? std::log(static_cast<double>(v)) : -kInf;
-        zone_[p] = zn;
-        slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0);
-      }
-      zone_lo_[R] = zlo, zone_hi_[R] = zhi;
+  // Rows are independent here (each writes its own cells and ranges): with the step's threads.
+  const auto zone_row = [&](int y, int z, std::size_t& edge_cells, bool& sources) {
+    const std::size_t R = row_of(y, z);
+    const std::int64_t rs = row_start(y, z) + pad0;
+    int slo = row_lo_[R], shi = row_hi_[R];
+    const T* xv = xi_.data() + rs;
+    // A row with no far or edge cell is rescanned every 8th step at finite h (staggered): a
+    // cell falls at most a factor (1 + h·a) per step, so it is seen long before it crosses
+    // τ_hi/τ_lo = 1e12; settling (steady) scans every row every step.
+    if (!far_steady_ && zone_lo_[R] > zone_hi_[R] && (R + far_zone_passes_) % 8 != 0) {
       src_lo_[R] = slo, src_hi_[R] = shi;
-      far_sources_ = far_sources_ || slo <= shi;
+      sources = sources || slo <= shi;
+      return;
     }
+    // The smallest non-zero |ξ| (vectorised): below τ_hi, the row may hold far or edge cells. A
+    // cell at exactly 0 is far (with or without a value) or behaves as one (a stale zone: its
+    // ℓ is −∞ either way) until its kernels' value leaves 0, which this scan sees.
+    T mn = std::numeric_limits<T>::max();
+#pragma omp simd reduction(min : mn)
+    for (int x = 0; x < nx; ++x) {
+      const T a = std::abs(xv[x]);
+      mn = std::min(mn, a > T(0) ? a : std::numeric_limits<T>::max());
+    }
+    const int llo = mn < hi ? 0 : INT_MAX, lhi = mn < hi ? nx - 1 : INT_MIN;
+    const int clo = std::min(llo, zone_lo_[R]), chi = std::max(lhi, zone_hi_[R]);
+    int zlo = INT_MAX, zhi = INT_MIN;
+    const std::int8_t* in = sign_.data() + rs;
+    const int xa = std::max(clo, 0), xb = std::min(chi, nx - 1);
+    {  // Vectorised first: the zones' ranges and whether any cell changes zone. The cell-by-cell
+       // pass below (which sets a changed cell's ℓ) runs only then: in a row the wave has not
+       // reached (every cell far at 0) never — it was most of a 3-D step's time there.
+      const std::uint8_t* zr = zone_.data() + rs;
+      int flo = INT_MAX, fhi = INT_MIN, elo = INT_MAX, ehi = INT_MIN, edges = 0, moved = 0;
+#pragma omp simd reduction(min : flo, elo) reduction(max : fhi, ehi) reduction(+ : edges, moved)
+      for (int x = xa; x <= xb; ++x) {
+        const T v = s * xv[x];
+        const int neg = (v < T(0)) | ((in[x] != 0) & (v < lo));
+        const int below = v < lo, edge = (1 - neg) & (1 - below) & (v < hi), far = (1 - neg) & below;
+        const int zn = neg ? kZoneNeg : far ? kZoneFar : edge ? kZoneEdge : kZoneNear;
+        flo = std::min(flo, (far | edge) ? x : INT_MAX), fhi = std::max(fhi, (far | edge) ? x : INT_MIN);
+        elo = std::min(elo, edge ? x : INT_MAX), ehi = std::max(ehi, edge ? x : INT_MIN);
+        edges += edge;
+        moved += zn != zr[x];
+      }
+      if (moved == 0) {
+        if (edges > 0) slo = std::min(slo, elo + pad0), shi = std::max(shi, ehi + pad0);
+        edge_cells += static_cast<std::size_t>(edges);
+        zone_lo_[R] = flo, zone_hi_[R] = fhi;
+        src_lo_[R] = slo, src_hi_[R] = shi;
+        sources = sources || slo <= shi;
+        return;
+      }
+    }
+    for (int x = xa; x <= xb; ++x) {
+      const std::size_t p = static_cast<std::size_t>(rs + x);
+      const T v = s * xv[x];
+      const std::uint8_t zn = (v < T(0) || (in[x] != 0 && v < lo)) ? kZoneNeg : v < lo ? kZoneFar : v < hi ? kZoneEdge : kZoneNear;
+      // Rows are classified again while they hold a far or an edge cell (a far cell at 0 may
+      // jump above τ_hi in one step, out of the scan's sight).
+      if (zn == kZoneEdge || zn == kZoneFar) zlo = std::min(zlo, x), zhi = std::max(zhi, x);
+      if (zn == kZoneEdge) slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0), ++edge_cells;
+      if (zn == zone_[p]) continue;
+      ly_[p] = zn == kZoneFar && v > T(0) ? std::log(static_cast<double>(v)) : -kInf;
+      zone_[p] = zn;
+      slo = std::min(slo, x + pad0), shi = std::max(shi, x + pad0);
+    }
+    zone_lo_[R] = zlo, zone_hi_[R] = zhi;
+    src_lo_[R] = slo, src_hi_[R] = shi;
+    sources = sources || slo <= shi;
+
+  };
+  const int rows = ny * nz;
+  std::size_t edges = 0;
+  bool sources = false;
+  if (active_threads_ <= 1) {
+    for (int r = 0; r < rows; ++r) zone_row(r % ny, r / ny, edges, sources);
+  } else {
+#pragma omp parallel for num_threads(active_threads_) schedule(static) reduction(+ : edges) reduction(|| : sources)
+    for (int r = 0; r < rows; ++r) zone_row(r % ny, r / ny, edges, sources);
+  }
+  far_edge_cells_ = edges;
+  far_sources_ = sources;
 }
 
 template <class T>

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -491,6 +492,54 @@ std::size_t NetworkCore<T>::step_box_share(bool steady, bool count, T h, T tol, 
       const T* __restrict lz = has_z ? lbuf.data() + (zp % 2) * plane : nullptr;
       const T* __restrict vmz = has_z ? vbuf.data() + ((zp + 2) % 3) * plane : nullptr;
       const T* __restrict vpz = has_z ? vbuf.data() + (z + 1 < zb ? (zp + 1) % 3 : 3) * plane : nullptr;
+      if (!has_z && track_) {  // settling: row by row, the columns next to the last step's changes
+        const T* __restrict p = pz;
+        sc.tracked = 0;
+        for (int y = ya; y < yb; ++y) {
+          int a = 0, b = n0 - 1;
+          if (act_valid_) {
+            a = INT_MAX, b = INT_MIN;
+            for (int y2 = std::max(0, y - 1); y2 <= std::min(n1 - 1, y + 1); ++y2)
+              a = std::min(a, act_lo_[static_cast<std::size_t>(y2)]), b = std::max(b, act_hi_[static_cast<std::size_t>(y2)]);
+            if (a <= b) a = std::max(0, a - 1), b = std::min(n0 - 1, b + 1);
+          }
+          auto& lo_out = act_next_lo_[static_cast<std::size_t>(y)];
+          auto& hi_out = act_next_hi_[static_cast<std::size_t>(y)];
+          lo_out = INT_MAX, hi_out = INT_MIN;
+          if (a > b) continue;
+          const std::int64_t base = (y + 1) * s1 + 1 + a, fl = b - a + 1;
+          sc.tracked += fl;
+          const T* __restrict q = p + base;
+          const auto lateral = [=](std::int64_t i) {
+            return wx * (q[i - 1] + q[i + 1]) + wy * (q[i - s1] + q[i + s1]) +
+                   wxy * ((q[i - s1 - 1] + q[i - s1 + 1]) + (q[i + s1 - 1] + q[i + s1 + 1]));
+          };
+          const std::uint32_t e0 = row_irr_[static_cast<std::size_t>(y)], e1 = row_irr_[static_cast<std::size_t>(y) + 1];
+          bool masked = false;
+          for (auto e = e0; e < e1 && !masked; ++e) masked = irr_cell_[e] >= base && irr_cell_[e] < base + fl;
+          if (!masked) {
+            changed += static_cast<std::int64_t>(update<Level>(steady, count, base, fl, lateral, h, tol));
+          } else {
+            T* __restrict acc_row = acc.data();
+#pragma omp simd
+            for (std::int64_t i = 0; i < fl; ++i) acc_row[i] = lateral(i);
+            for (auto e = e0; e < e1; ++e)
+              if (irr_cell_[e] >= base && irr_cell_[e] < base + fl) acc_row[irr_cell_[e] - base] = masked_lateral<Level>(e);
+            changed += static_cast<std::int64_t>(
+                update<Level>(steady, count, base, fl, [acc_row](std::int64_t i) { return acc_row[i]; }, h, tol));
+          }
+          const T* __restrict pn = pos_next_.data() + base;
+          const T* __restrict po = pos_.data() + base;
+          int clo = INT_MAX, chi = INT_MIN;
+#pragma omp simd reduction(min : clo) reduction(max : chi)
+          for (int i = 0; i < static_cast<int>(fl); ++i) {
+            const bool d = pn[i] != po[i];
+            clo = std::min(clo, d ? i : INT_MAX), chi = std::max(chi, d ? i : INT_MIN);
+          }
+          if (clo <= chi) lo_out = a + clo, hi_out = a + chi;
+        }
+        continue;
+      }
       // Chunks of rows: a chunk without masked connections fuses the lateral sum into the
       // update; the others write it to a buffer, patch the masked cells, then update.
       for (int cy = ya; cy < yb; cy += chunk_rows) {

@@ -68,7 +68,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   const auto t0 = std::chrono::steady_clock::now();
   Network<T> net = opt.car ? Network<T>(shape, opt.model, Neighbourhood::car(shape, *opt.car))
                           : Network<T>(shape, opt.model, opt.neighbourhood);
-  net.set_threads(opt.threads);
+  net.set_threads(opt.threads, opt.thread_policy);
   net.set_obstacles(blocked);
   net.set_target(goal, true);
   PlanResult r;

@@ -1,10 +1,17 @@
 #include "binn/lattice/threads.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
 #include <thread>
 
 #if defined(__linux__)
 #include <sched.h>
+#include <time.h>
+#include <unistd.h>
 #endif
 
 namespace binn::lattice {
@@ -29,9 +36,107 @@ ThreadChoice cap_threads(int requested) {
   return c;
 }
 
+std::int64_t parse_proc_stat_busy(const std::string& line) {
+  std::istringstream in(line);
+  std::string name;
+  if (!(in >> name) || name != "cpu") return -1;
+  std::int64_t f[8];  // user nice system idle iowait irq softirq steal
+  for (auto& v : f) {
+    if (!(in >> v) || v < 0) return -1;
+  }
+  return f[0] + f[1] + f[2] + f[5] + f[6] + f[7];
+}
+
+#if defined(__linux__)
+namespace {
+
+// The process-wide estimate behind busy_other_cores().
+struct LoadMonitor {
+  static constexpr double kWindow = 0.05;  // seconds
+  std::mutex mutex;
+  std::atomic<int> estimate{-1};
+  bool started{false};
+  double wall{0}, busy{0}, own{0};  // at the window's start, seconds
+  double tick{0};
+  bool usable{true};
+
+  static double seconds(clockid_t clock) {
+    timespec ts{};
+    clock_gettime(clock, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  double busy_now() const {  // −1: unreadable
+    std::FILE* f = std::fopen("/proc/stat", "re");
+    if (f == nullptr) return -1;
+    char buf[256];
+    const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+    std::fclose(f);
+    const std::string text(buf, n);
+    const auto ticks = parse_proc_stat_busy(text.substr(0, text.find('\n')));
+    return ticks < 0 ? -1 : static_cast<double>(ticks) * tick;
+  }
+  int get() {
+    if (!usable) return -1;
+    const double now = seconds(CLOCK_MONOTONIC);
+    if (started && now - wall < kWindow) return estimate.load(std::memory_order_relaxed);
+    std::unique_lock lock(mutex, std::try_to_lock);
+    if (!lock.owns_lock()) return estimate.load(std::memory_order_relaxed);  // another caller refreshes it
+    if (!started) {
+      const long hz = sysconf(_SC_CLK_TCK);
+      usable = hz > 0 && sysconf(_SC_NPROCESSORS_ONLN) == usable_cores();
+      tick = usable ? 1.0 / static_cast<double>(hz) : 0;
+    }
+    const double b = usable ? busy_now() : -1;
+    if (b < 0) {
+      usable = false;
+      estimate.store(-1, std::memory_order_relaxed);
+      return -1;
+    }
+    const double o = seconds(CLOCK_PROCESS_CPUTIME_ID);
+    if (started && now > wall) {
+      const double cores = std::max(0.0, (b - busy) - (o - own)) / (now - wall);
+      estimate.store(static_cast<int>(std::floor(cores + 0.4)), std::memory_order_relaxed);
+    }
+    started = true;
+    wall = now;
+    busy = b;
+    own = o;
+    return estimate.load(std::memory_order_relaxed);
+  }
+};
+
+}  // namespace
+#endif
+
+int busy_other_cores() {
+#if defined(__linux__)
+  static LoadMonitor monitor;
+  return monitor.get();
+#else
+  return -1;
+#endif
+}
+
+void ThreadChooser::load(int others, int cores) {
+  if (threads_ <= 1 || others < 0) return;
+  samples_[sampled_++ % kLoadSamples] = others;
+  const int n = std::min(sampled_, kLoadSamples);
+  const int fewest = *std::min_element(samples_, samples_ + n);
+  const int was = allowed_;
+  allowed_ = std::clamp(cores - fewest, 1, threads_);
+  if (was <= 1 && allowed_ > 1 && seen_[0] >= 2 && seen_[1] >= 2 && best_ == 0) {
+    since_ = interval_ = kFirstProbe;  // cores came free: retry the threads at the next step
+  }
+}
+
 int ThreadChooser::next() {
   if (threads_ <= 1) return 1;
   probing_ = false;
+  held_last_ = allowed_ <= 1;
+  if (held_last_) {  // no core free for a second thread: one, and no retry
+    last_ = 0;
+    return 1;
+  }
   if (seen_[0] < 2 || seen_[1] < 2) {  // two steps of each first, alternately
     last_ = seen_[1] <= seen_[0] ? 1 : 0;
   } else if (++since_ >= interval_) {
@@ -41,13 +146,18 @@ int ThreadChooser::next() {
   } else {
     last_ = best_;
   }
-  return last_ ? threads_ : 1;
+  return last_ ? allowed_ : 1;
 }
 
 void ThreadChooser::took(double seconds) {
   if (threads_ <= 1) return;
   const int i = last_;
   ++runs_[i];
+  if (held_last_) {  // held by the load: one thread's mean follows, nothing is compared
+    ++held_;
+    mean_[0] = seen_[0] ? 0.75 * mean_[0] + 0.25 * seconds : seconds;
+    return;
+  }
   mean_[i] = seen_[i] ? 0.75 * mean_[i] + 0.25 * seconds : seconds;
   ++seen_[i];
   if (seen_[0] < 2 || seen_[1] < 2) return;

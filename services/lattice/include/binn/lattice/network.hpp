@@ -27,9 +27,6 @@ struct Move {
 /// equilibrium of each neuron for its current inputs (a contraction when the gain is < 1).
 inline constexpr double kSteadyStep = std::numeric_limits<double>::infinity();
 
-/// How Network::step() chooses its threads (Network::ThreadPolicy).
-enum class NetworkThreadPolicy { Adaptive, Fixed };
-
 template <class T>
 class NetworkCore;  // the engine: src/network_core.hpp, internal to binn::lattice
 
@@ -76,13 +73,19 @@ class Network {
   /// fixed point and counts itself as one change pending until it has run).
   std::size_t step(double h, double rel_tol = -1.0);
   /// Number of OpenMP threads step() may use (>= 1). Adaptive (the default): each step runs
-  /// with one thread or with n, whichever took less time lately (ThreadChooser; the result is
-  /// the same either way). Fixed: always n.
+  /// with one thread or with n, whichever took less time lately, and with one while the
+  /// computer's other runnable threads leave no second core free (ThreadChooser, sampled
+  /// from /proc/loadavg about every millisecond; the result is the same either way). Timed:
+  /// by the times alone (where the load count misleads). Fixed: always n.
   using ThreadPolicy = NetworkThreadPolicy;
   void set_threads(int n, ThreadPolicy policy = ThreadPolicy::Adaptive);
   int threads() const;
   /// The instruction-set level of this network's kernels (isa_in_use() when it was made).
   Isa isa() const;
+  /// Neurons the kernels have updated so far (cells per step; fewer when settling a 2-D lattice
+  /// with the 8-neighbourhood: only the columns next to the last step's changes, the same
+  /// values bit for bit — a neuron whose inputs did not change keeps its value).
+  std::uint64_t neuron_updates() const;
   /// The adaptive policy's record (steps run with one thread, with all).
   const ThreadChooser& thread_chooser() const;
 

@@ -12,6 +12,7 @@
 
 #include "binn/lattice/neighbourhood.hpp"
 #include "binn/lattice/model.hpp"
+#include "binn/lattice/threads.hpp"
 
 namespace binn::lattice {
 
@@ -32,6 +33,7 @@ struct PlanOptions {
   /// Iteration cap; 0 = 20 × (sum of the lattice's sizes) + 100.
   int max_iterations{0};
   int threads{1};
+  NetworkThreadPolicy thread_policy{NetworkThreadPolicy::Adaptive};  ///< Network::set_threads' policy
   /// Called after every steady-state iteration: the iteration (1, 2, …), the cap, and how
   /// many neurons still changed by more than the tolerance (0: settled). For progress reports.
   std::function<void(int iteration, int cap, std::size_t changing)> on_iteration;
