@@ -200,6 +200,7 @@ void NetworkCore<T>::set_input(std::int64_t p) {
   input_[p] = T(sign) * T(params_.E);
   sign_[p] = sign;
   act_valid_ = false;
+  far_touch(p);
 }
 
 template <class T>

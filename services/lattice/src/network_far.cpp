@@ -113,6 +113,10 @@ void NetworkCore<T>::init_far() {
   src_hi_.assign(rows, INT_MIN);
   zone_lo_.assign(rows, 0);  // every cell starts far (ξ = 0)
   zone_hi_.assign(rows, size_or_1(shape_, 0) - 1);
+  far_quiet_.assign(rows, 0);
+  far_quiet_prev_.assign(rows, 0);
+  far_touch_.assign(rows, 1);
+  quiet_rows_ = !has_neg_;
 }
 
 template <class T>
@@ -121,6 +125,7 @@ void NetworkCore<T>::far_forget_all() {
   std::fill(zone_.begin(), zone_.end(), kZoneUnknown);
   std::fill(zone_lo_.begin(), zone_lo_.end(), 0);
   std::fill(zone_hi_.begin(), zone_hi_.end(), size_or_1(shape_, 0) - 1);
+  std::fill(far_touch_.begin(), far_touch_.end(), 1);
 }
 
 template <class T>
@@ -130,6 +135,14 @@ void NetworkCore<T>::far_forget(std::int64_t p) {
   const Cell c = pix_.cell(p);
   const std::size_t R = far_row(c[1], c[2]);
   zone_lo_[R] = std::min(zone_lo_[R], c[0]), zone_hi_[R] = std::max(zone_hi_[R], c[0]);
+  far_touch_[R] = 1;
+}
+
+template <class T>
+void NetworkCore<T>::far_touch(std::int64_t p) {
+  if (!far_ || far_touch_.empty()) return;
+  const Cell c = pix_.cell(p);
+  far_touch_[far_row(c[1], c[2])] = 1;
 }
 
 template <class T>
@@ -278,12 +291,42 @@ void NetworkCore<T>::far_zones() {
   // (zone_lo_/zone_hi_); any other cell is near or negative either way (zone_ may then be stale
   // between those two, which nothing reads).
   ++far_zone_passes_;
+  far_quiet_prev_.swap(far_quiet_);
+  const auto reach = nb_.reach();
+  const int ry = shape_.axes() > 1 ? reach[1] : 0, rz = shape_.axes() > 2 ? reach[2] : 0;
+  // Every row within reach of row (y, z) quiet at the last pass: no activity can have come in.
+  const auto calm = [&](int y, int z) {
+    for (int dz = -rz; dz <= rz; ++dz) {
+      int z2 = z + dz;
+      if (z2 < 0 || z2 >= nz) {
+        if (!periodic(shape_, 2)) continue;
+        z2 = (z2 % nz + nz) % nz;
+      }
+      for (int dy = -ry; dy <= ry; ++dy) {
+        int y2 = y + dy;
+        if (y2 < 0 || y2 >= ny) {
+          if (!periodic(shape_, 1)) continue;
+          y2 = (y2 % ny + ny) % ny;
+        }
+        if (!far_quiet_prev_[row_of(y2, z2)]) return false;
+      }
+    }
+    return true;
+  };
   // Rows are independent here (each writes its own cells and ranges): with the step's threads.
   const auto zone_row = [&](int y, int z, std::size_t& edge_cells, bool& sources) {
     const std::size_t R = row_of(y, z);
     const std::int64_t rs = row_start(y, z) + pad0;
     int slo = row_lo_[R], shi = row_hi_[R];
     const T* xv = xi_.data() + rs;
+    far_quiet_[R] = 0;
+    // A quiet row (below) whose neighbour rows were all quiet too: nothing can have reached it
+    // since — not even a value to scan for.
+    if (quiet_rows_ && !far_steady_ && !far_touch_[R] && slo > shi && calm(y, z)) {
+      far_quiet_[R] = 1;
+      src_lo_[R] = slo, src_hi_[R] = shi;
+      return;
+    }
     // A row with no far or edge cell is rescanned every 8th step at finite h (staggered): a
     // cell falls at most a factor (1 + h·a) per step, so it is seen long before it crosses
     // τ_hi/τ_lo = 1e12; settling (steady) scans every row every step.
@@ -295,12 +338,27 @@ void NetworkCore<T>::far_zones() {
     // The smallest non-zero |ξ| (vectorised): below τ_hi, the row may hold far or edge cells. A
     // cell at exactly 0 is far (with or without a value) or behaves as one (a stale zone: its
     // ℓ is −∞ either way) until its kernels' value leaves 0, which this scan sees.
-    T mn = std::numeric_limits<T>::max();
-#pragma omp simd reduction(min : mn)
+    T mn = std::numeric_limits<T>::max(), mx = T(0);
+#pragma omp simd reduction(min : mn) reduction(max : mx)
     for (int x = 0; x < nx; ++x) {
       const T a = std::abs(xv[x]);
       mn = std::min(mn, a > T(0) ? a : std::numeric_limits<T>::max());
+      mx = std::max(mx, s * xv[x]);
     }
+    // A quiet row — no activity in the model's direction, no value below τ_hi, now and at its
+    // last pass, no far change, no input changed: no zone can have changed (a cell leaves 0
+    // only towards an active neighbour's sign, which it then has itself; one reaches 0 only
+    // through values below τ_hi). Finite h, models whose activity cannot turn against the
+    // input's sign without an input (no inhibitory spread): the rows the wave has not reached
+    // cost this scan only.
+    const bool quiet = mx <= T(0) && !(mn < hi);
+    if (quiet_rows_ && !far_steady_ && quiet && far_quiet_prev_[R] && !far_touch_[R] && slo > shi) {
+      far_quiet_[R] = 1;
+      src_lo_[R] = slo, src_hi_[R] = shi;
+      return;
+    }
+    far_quiet_[R] = quiet ? 1 : 0;
+    far_touch_[R] = 0;
     const int llo = mn < hi ? 0 : INT_MAX, lhi = mn < hi ? nx - 1 : INT_MIN;
     const int clo = std::min(llo, zone_lo_[R]), chi = std::max(lhi, zone_hi_[R]);
     int zlo = INT_MAX, zhi = INT_MIN;
@@ -381,6 +439,7 @@ double NetworkCore<T>::log_activity(const Cell& c) const {
 template void NetworkCore<float>::init_far();
 template void NetworkCore<float>::far_forget_all();
 template void NetworkCore<float>::far_forget(std::int64_t);
+template void NetworkCore<float>::far_touch(std::int64_t);
 template float NetworkCore<float>::far_signal(std::int64_t) const;
 template double NetworkCore<float>::far_level(std::int64_t) const;
 template bool NetworkCore<float>::far_legal(std::int64_t, std::size_t, std::size_t) const;
@@ -391,6 +450,7 @@ template double NetworkCore<float>::log_activity(const Cell&) const;
 template void NetworkCore<double>::init_far();
 template void NetworkCore<double>::far_forget_all();
 template void NetworkCore<double>::far_forget(std::int64_t);
+template void NetworkCore<double>::far_touch(std::int64_t);
 template double NetworkCore<double>::far_signal(std::int64_t) const;
 template double NetworkCore<double>::far_level(std::int64_t) const;
 template bool NetworkCore<double>::far_legal(std::int64_t, std::size_t, std::size_t) const;
