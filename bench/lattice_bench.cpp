@@ -62,6 +62,43 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, double)
 BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
     ->ArgsProduct({{0, 1, 2}, {1, 2}, {0}})->ArgNames({"lattice", "threads", "policy"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// Two threads against one in the same run, step by step (issue 21 target 2): two networks on
+// the same lattice, one with one thread, one with two under `policy` (0 adaptive, 1 fixed, 2
+// timed), stepped alternately and timed apart, so a competing process or the VM's drift meets
+// both alike. speedup = one thread's time / two threads' time (target: >= 0.9 with one busy
+// process beside it, >= 1.6 alone on 200x200x72).
+void BM_TwoThreadsAgainstOne(benchmark::State& state) {
+  const Shape s = shape_of(static_cast<int>(state.range(0)));
+  ModelParams p;
+  if (s.axes() == 3) p.A = 50;
+  using Policy = Network<double>::ThreadPolicy;
+  const Policy policy = state.range(1) == 1 ? Policy::Fixed : state.range(1) == 2 ? Policy::Timed : Policy::Adaptive;
+  Network<double> one(s, p), two(s, p);
+  one.set_threads(1, Policy::Fixed);
+  two.set_threads(2, policy);
+  const Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
+  for (auto* n : {&one, &two}) {
+    n->set_target(goal, true);
+    for (int i = 0; i < 5; ++i) n->step(0.01);
+  }
+  double t_one = 0, t_two = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    one.step(0.01);
+    auto t1 = std::chrono::steady_clock::now();
+    two.step(0.01);
+    auto t2 = std::chrono::steady_clock::now();
+    t_one += std::chrono::duration<double>(t1 - t0).count();
+    t_two += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["speedup"] = t_one / t_two;
+  const auto& c = two.thread_chooser();
+  if (policy != Policy::Fixed)
+    state.counters["one_thread_share"] = static_cast<double>(c.steps_with_one()) / static_cast<double>(c.steps_with_one() + c.steps_with_all());
+  state.SetLabel(s.describe());
+}
+BENCHMARK(BM_TwoThreadsAgainstOne)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->ArgNames({"lattice", "policy"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 // The far field's cost (ModelParams::far_field, docs/numerics.md "Reach at any distance"): the
 // dynamic step of BM_NeuronUpdates, the target at the centre, with it (1) and without (0), one
 // thread. Where the activity stays above τ_lo (double on these lattices) it only classifies the
@@ -143,6 +180,28 @@ void BM_BostonPlan(benchmark::State& state) {
 }
 // timed: 1 the thread policy by the times alone (session 14's), 0 the default.
 BENCHMARK(BM_BostonPlan)->Args({1, 0})->Args({2, 0})->Args({2, 1})->ArgNames({"threads", "timed"})->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The same for Boston_2_256's plan (settle and path): one thread, then two under `policy`,
+// alternately; speedup as above (target >= 1.6 alone, >= 0.9 beside a busy process).
+void BM_BostonPlanTwoThreadsAgainstOne(benchmark::State& state) {
+  const auto& m = boston();
+  using Policy = binn::lattice::NetworkThreadPolicy;
+  PlanOptions one, two;
+  two.threads = 2;
+  two.thread_policy = state.range(0) == 1 ? Policy::Fixed : state.range(0) == 2 ? Policy::Timed : Policy::Adaptive;
+  double t_one = 0, t_two = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(Shape::grid2d(m.width, m.height), m.blocked, {254, 4, 0}, {74, 247, 0}, one).length);
+    auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(plan(Shape::grid2d(m.width, m.height), m.blocked, {254, 4, 0}, {74, 247, 0}, two).length);
+    auto t2 = std::chrono::steady_clock::now();
+    t_one += std::chrono::duration<double>(t1 - t0).count();
+    t_two += std::chrono::duration<double>(t2 - t1).count();
+  }
+  state.counters["speedup"] = t_one / t_two;
+}
+BENCHMARK(BM_BostonPlanTwoThreadsAgainstOne)->Arg(0)->Arg(1)->Arg(2)->ArgName("policy")->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_BostonDijkstra(benchmark::State& state) {
   const auto& m = boston();

@@ -303,6 +303,17 @@ TEST(ThreadChooser, RunsTheFasterChoiceAndNoticesAChange) {
     run(c, 5000, 0.05e-3, 4e-3);
     EXPECT_LE(c.steps_with_all() - before, ThreadChooser::kFirstProbe + 12) << "switched to one thread soon";
   }
+  {  // alone, two threads faster — but their first step after one thread's is slower (the
+     // other thread wakes up): a retry of several steps sees it
+    ThreadChooser c(2);
+    int previous = 1;
+    for (int i = 0; i < 10000; ++i) {
+      const int n = c.next();
+      c.took(n == 1 ? 0.05e-3 : previous == 1 ? 0.08e-3 : 0.03e-3);
+      previous = n;
+    }
+    EXPECT_GE(c.steps_with_all(), 9800u);
+  }
   ThreadChooser one(1);
   EXPECT_EQ(one.next(), 1);
 }
@@ -319,7 +330,7 @@ TEST(ThreadChooser, IsHeldToOneThreadWhileTheOtherCoresAreBusy) {
   };
   ThreadChooser c(2);
   run(c, 2000, 0.05e-3, 0.03e-3, 0, 2);  // alone: two threads faster
-  EXPECT_GE(c.steps_with_all(), 1990u);
+  EXPECT_GE(c.steps_with_all(), 1970u) << "five retries of one thread, four steps each";
   EXPECT_EQ(c.steps_held(), 0u);
   const auto all = c.steps_with_all();
   c.load(1, 2);
@@ -332,7 +343,7 @@ TEST(ThreadChooser, IsHeldToOneThreadWhileTheOtherCoresAreBusy) {
   c.load(0, 2);  // one quiet sample lifts the hold
   EXPECT_EQ(c.allowed(), 2);
   run(c, 100, 0.05e-3, 0.03e-3, 0, 2);
-  EXPECT_GE(c.steps_with_all(), all + 99);
+  EXPECT_GE(c.steps_with_all(), all + 96);
   // Four threads on eight cores with five busy: three run; one busy sample among quiet ones
   // holds nothing.
   ThreadChooser four(4);

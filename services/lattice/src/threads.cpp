@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -139,9 +140,14 @@ int ThreadChooser::next() {
   }
   if (seen_[0] < 2 || seen_[1] < 2) {  // two steps of each first, alternately
     last_ = seen_[1] <= seen_[0] ? 1 : 0;
+  } else if (probe_left_ > 0) {  // the retry goes on
+    last_ = 1 - best_;
+    probing_ = true;
   } else if (++since_ >= interval_) {
     last_ = 1 - best_;
     probing_ = true;
+    probe_left_ = kProbeSteps;
+    probe_min_ = std::numeric_limits<double>::infinity();
     since_ = 0;
   } else {
     last_ = best_;
@@ -167,9 +173,15 @@ void ThreadChooser::took(double seconds) {
     return;
   }
   if (probing_) {
-    if (seconds < 0.9 * mean_[best_]) {  // the other choice is faster now
+    // A retry runs kProbeSteps steps and is judged by its fastest: its first step may wake the
+    // other threads (tens of microseconds). One far slower step (a stalled thread: a time
+    // slice) ends it at once.
+    probe_min_ = std::min(probe_min_, seconds);
+    probe_left_ = seconds > 3 * mean_[best_] ? 0 : probe_left_ - 1;
+    if (probe_left_ > 0) return;
+    if (probe_min_ < 0.9 * mean_[best_]) {  // the other choice is faster now
       best_ = i;
-      mean_[i] = seconds;
+      mean_[i] = probe_min_;
       interval_ = kFirstProbe;
     } else {
       interval_ = std::min(2 * interval_, kLastProbe);

@@ -37,7 +37,9 @@ int busy_other_cores();
 /// lately: threads share a step's work and meet at its barriers, so a thread that the OS has
 /// taken off its core (another busy process) stalls the others for up to a time slice; then
 /// one thread is faster (docs/performance.md "threads"). The faster choice runs, the other is
-/// retried now and then: after kFirstProbe steps, twice as long after each retry that loses
+/// retried now and then, for kProbeSteps steps judged by the fastest (the first may wake the
+/// other threads; one step over 3 × the running mean, a stalled thread, ends the retry at once):
+/// after kFirstProbe steps, twice as long after each retry that loses
 /// (up to kLastProbe: a losing retry can cost a time slice), again after kFirstProbe once the
 /// running choice has become twice as slow as when it was last compared (the other process
 /// started or ended). A retry must be 10 % faster to switch. Which one runs does not change the
@@ -52,6 +54,7 @@ int busy_other_cores();
 class ThreadChooser {
  public:
   static constexpr std::uint64_t kFirstProbe = 64, kLastProbe = 8192;
+  static constexpr int kProbeSteps = 4;  ///< steps of one retry (judged by the fastest)
   static constexpr int kLoadSamples = 4;
   explicit ThreadChooser(int threads = 1) : threads_(threads), allowed_(threads) {}
   int threads() const { return threads_; }
@@ -78,6 +81,8 @@ class ThreadChooser {
   int last_{1};          // the choice of the step being timed (0: one thread, 1: all)
   bool probing_{false};  // that step retries the other choice
   int best_{1};
+  int probe_left_{0};     // steps left in the retry under way
+  double probe_min_{0};   // its fastest step so far
   std::uint64_t since_{0}, interval_{kFirstProbe};
   double compared_{0};  // the running choice's mean when it was last compared
   int allowed_;
