@@ -78,6 +78,29 @@ inline double exp_nonpositive(double x) {
 int size_or_1(const Shape& s, int a) { return a < s.axes() ? s.size(a) : 1; }
 bool periodic(const Shape& s, int a) { return a < s.axes() && s.axis(a).periodic; }
 
+// f(y2, z2) for every row within ry rows and rz planes of row (y, z), periodic axes wrapped,
+// until one returns false (then false).
+template <class F>
+bool each_row_within(const Shape& s, int y, int z, int ry, int rz, F&& f) {
+  const int ny = size_or_1(s, 1), nz = size_or_1(s, 2);
+  for (int dz = -rz; dz <= rz; ++dz) {
+    int z2 = z + dz;
+    if (z2 < 0 || z2 >= nz) {
+      if (!periodic(s, 2)) continue;
+      z2 = (z2 % nz + nz) % nz;
+    }
+    for (int dy = -ry; dy <= ry; ++dy) {
+      int y2 = y + dy;
+      if (y2 < 0 || y2 >= ny) {
+        if (!periodic(s, 1)) continue;
+        y2 = (y2 % ny + ny) % ny;
+      }
+      if (!f(y2, z2)) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 template <class T>
@@ -201,23 +224,12 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
   for (int ri = 0; ri < rows; ++ri) {
     const int r = fwd ? ri : rows - 1 - ri, z = r / ny, y = r % ny;
     int alo = INT_MAX, ahi = INT_MIN;
-    for (int dz = -rz; dz <= rz; ++dz) {
-      int z2 = z + dz;
-      if (z2 < 0 || z2 >= nz) {
-        if (!periodic(shape_, 2)) continue;
-        z2 = (z2 % nz + nz) % nz;
-      }
-      for (int dy = -ry; dy <= ry; ++dy) {
-        int y2 = y + dy;
-        if (y2 < 0 || y2 >= ny) {
-          if (!periodic(shape_, 1)) continue;
-          y2 = (y2 % ny + ny) % ny;
-        }
-        const std::size_t R2 = row_of(y2, z2);
-        alo = std::min(alo, src_lo_[R2]), ahi = std::max(ahi, src_hi_[R2]);
-        if (gs) alo = std::min(alo, row_lo_[R2]), ahi = std::max(ahi, row_hi_[R2]);  // this sweep's
-      }
-    }
+    each_row_within(shape_, y, z, ry, rz, [&](int y2, int z2) {
+      const std::size_t R2 = row_of(y2, z2);
+      alo = std::min(alo, src_lo_[R2]), ahi = std::max(ahi, src_hi_[R2]);
+      if (gs) alo = std::min(alo, row_lo_[R2]), ahi = std::max(ahi, row_hi_[R2]);  // this sweep's
+      return true;
+    });
     if (all_rows) alo = pad0, ahi = pad0 + nx - 1;  // after waiting: everything may have moved
     if (alo > ahi) continue;
     if (periodic(shape_, 0)) alo = pad0, ahi = pad0 + nx - 1;
@@ -296,22 +308,7 @@ void NetworkCore<T>::far_zones() {
   const int ry = shape_.axes() > 1 ? reach[1] : 0, rz = shape_.axes() > 2 ? reach[2] : 0;
   // Every row within reach of row (y, z) quiet at the last pass: no activity can have come in.
   const auto calm = [&](int y, int z) {
-    for (int dz = -rz; dz <= rz; ++dz) {
-      int z2 = z + dz;
-      if (z2 < 0 || z2 >= nz) {
-        if (!periodic(shape_, 2)) continue;
-        z2 = (z2 % nz + nz) % nz;
-      }
-      for (int dy = -ry; dy <= ry; ++dy) {
-        int y2 = y + dy;
-        if (y2 < 0 || y2 >= ny) {
-          if (!periodic(shape_, 1)) continue;
-          y2 = (y2 % ny + ny) % ny;
-        }
-        if (!far_quiet_prev_[row_of(y2, z2)]) return false;
-      }
-    }
-    return true;
+    return each_row_within(shape_, y, z, ry, rz, [&](int y2, int z2) { return far_quiet_prev_[row_of(y2, z2)] != 0; });
   };
   // Rows are independent here (each writes its own cells and ranges): with the step's threads.
   const auto zone_row = [&](int y, int z, std::size_t& edge_cells, bool& sources) {
