@@ -166,6 +166,7 @@ void NetworkCore<T>::set_obstacles(std::span<const std::uint8_t> blocked) {
     blocked_[p] = blocked[i] ? 1 : 0;
     set_input(p);
   }
+  far_touch_all();
   irregular_dirty_ = true;
   full_masks_ = true;
   dirty_.clear();
@@ -179,6 +180,7 @@ void NetworkCore<T>::set_obstacle(const Cell& c, bool b) {
   if ((blocked_[p] != 0) == b) return;
   blocked_[p] = b ? 1 : 0;
   set_input(p);
+  far_touch(p);
   irregular_dirty_ = true;
   clear_dirty_ = true;
   if (use_masks_ && !full_masks_) dirty_.push_back(c);
@@ -190,6 +192,7 @@ void NetworkCore<T>::set_target(const Cell& c, bool t) {
   const auto p = pix_.index(c);
   target_[p] = t ? 1 : 0;
   set_input(p);
+  far_touch(p);
 }
 
 // eq. (2.4): I = E at a target, −E at an obstacle, 0 elsewhere; the box kernels read its
@@ -200,7 +203,6 @@ void NetworkCore<T>::set_input(std::int64_t p) {
   input_[p] = T(sign) * T(params_.E);
   sign_[p] = sign;
   act_valid_ = false;
-  far_touch(p);
 }
 
 template <class T>

@@ -63,6 +63,7 @@ class NetworkCore {
   void far_zones();  // phase A, after them
   void far_forget(std::int64_t p);  // its zone unknown: classified at the next step
   void far_touch(std::int64_t p);   // its input changed: its row is classified at the next step
+  void far_touch_all();
   void far_forget_all();
   std::size_t far_row(int y, int z) const {  // the padded row of cells (·, y, z): index of the per-row ranges
     return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(pix_.extent(1)) * (z + pix_.pad(2));
@@ -91,7 +92,9 @@ class NetworkCore {
   std::vector<double> lnw_;        // ln w per flat offset
   std::vector<std::int32_t> row_lo_, row_hi_, src_lo_, src_hi_;  // per padded row: x ranges
   std::vector<std::int32_t> zone_lo_, zone_hi_;  // per padded row: x range (unpadded) of its far, edge or unknown cells
-  std::vector<std::uint8_t> far_quiet_, far_quiet_prev_, far_touch_;  // per padded row: quiet at this / the last pass; an input or zone reset since
+  // Per padded row: quiet (no activity in the model's direction, nothing below τ_hi) at this
+  // pass and at the last; an input changed or a zone reset since its last classification.
+  std::vector<std::uint8_t> far_quiet_, far_quiet_prev_, far_touch_;
   bool quiet_rows_{false};  // quiet rows may be skipped (no inhibitory spread)
   std::vector<std::pair<std::int64_t, double>> far_updates_;
   std::vector<double> far_terms_;

@@ -162,6 +162,11 @@ void NetworkCore<T>::far_forget(std::int64_t p) {
 }
 
 template <class T>
+void NetworkCore<T>::far_touch_all() {
+  std::fill(far_touch_.begin(), far_touch_.end(), 1);
+}
+
+template <class T>
 void NetworkCore<T>::far_touch(std::int64_t p) {
   if (!far_ || far_touch_.empty()) return;
   const Cell c = pix_.cell(p);
@@ -437,6 +442,7 @@ template void NetworkCore<float>::init_far();
 template void NetworkCore<float>::far_forget_all();
 template void NetworkCore<float>::far_forget(std::int64_t);
 template void NetworkCore<float>::far_touch(std::int64_t);
+template void NetworkCore<float>::far_touch_all();
 template float NetworkCore<float>::far_signal(std::int64_t) const;
 template double NetworkCore<float>::far_level(std::int64_t) const;
 template bool NetworkCore<float>::far_legal(std::int64_t, std::size_t, std::size_t) const;
@@ -448,6 +454,7 @@ template void NetworkCore<double>::init_far();
 template void NetworkCore<double>::far_forget_all();
 template void NetworkCore<double>::far_forget(std::int64_t);
 template void NetworkCore<double>::far_touch(std::int64_t);
+template void NetworkCore<double>::far_touch_all();
 template double NetworkCore<double>::far_signal(std::int64_t) const;
 template double NetworkCore<double>::far_level(std::int64_t) const;
 template bool NetworkCore<double>::far_legal(std::int64_t, std::size_t, std::size_t) const;

@@ -54,8 +54,9 @@ namespace {
 // The process-wide estimate behind busy_other_cores().
 struct LoadMonitor {
   static constexpr double kWindow = 0.05;  // seconds
-  std::mutex mutex;
+  std::mutex mutex;  // guards what follows `due`
   std::atomic<int> estimate{-1};
+  std::atomic<double> due{0};  // the monotonic time from which the estimate is old
   bool started{false};
   double wall{0}, busy{0}, own{0};  // at the window's start, seconds
   double tick{0};
@@ -77,11 +78,11 @@ struct LoadMonitor {
     return ticks < 0 ? -1 : static_cast<double>(ticks) * tick;
   }
   int get() {
-    if (!usable) return -1;
     const double now = seconds(CLOCK_MONOTONIC);
-    if (started && now - wall < kWindow) return estimate.load(std::memory_order_relaxed);
+    if (now < due.load(std::memory_order_relaxed)) return estimate.load(std::memory_order_relaxed);
     std::unique_lock lock(mutex, std::try_to_lock);
     if (!lock.owns_lock()) return estimate.load(std::memory_order_relaxed);  // another caller refreshes it
+    if (!usable) return -1;
     if (!started) {
       const long hz = sysconf(_SC_CLK_TCK);
       usable = hz > 0 && sysconf(_SC_NPROCESSORS_ONLN) == usable_cores();
@@ -91,6 +92,7 @@ struct LoadMonitor {
     if (b < 0) {
       usable = false;
       estimate.store(-1, std::memory_order_relaxed);
+      due.store(std::numeric_limits<double>::infinity(), std::memory_order_relaxed);  // never again
       return -1;
     }
     const double o = seconds(CLOCK_PROCESS_CPUTIME_ID);
@@ -102,6 +104,7 @@ struct LoadMonitor {
     wall = now;
     busy = b;
     own = o;
+    due.store(now + kWindow, std::memory_order_relaxed);
     return estimate.load(std::memory_order_relaxed);
   }
 };

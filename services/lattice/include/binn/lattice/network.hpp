@@ -73,10 +73,10 @@ class Network {
   /// fixed point and counts itself as one change pending until it has run).
   std::size_t step(double h, double rel_tol = -1.0);
   /// Number of OpenMP threads step() may use (>= 1). Adaptive (the default): each step runs
-  /// with one thread or with n, whichever took less time lately, and with one while the
-  /// computer's other runnable threads leave no second core free (ThreadChooser, sampled
-  /// from /proc/loadavg about every millisecond; the result is the same either way). Timed:
-  /// by the times alone (where the load count misleads). Fixed: always n.
+  /// with one thread or with n, whichever took less time lately, and with one while other
+  /// work keeps the other cores busy (ThreadChooser; busy_other_cores(), from /proc/stat less
+  /// this process's own CPU time, about every millisecond; the result is the same either way).
+  /// Timed: by the times alone (where that load misleads). Fixed: always n.
   using ThreadPolicy = NetworkThreadPolicy;
   void set_threads(int n, ThreadPolicy policy = ThreadPolicy::Adaptive);
   int threads() const;

@@ -47,10 +47,10 @@ int busy_other_cores();
 ///
 /// The computer's load, where load() is fed (Network::ThreadPolicy::Adaptive, about every
 /// millisecond, from busy_other_cores()): while the fewest busy cores among the last
-/// kLoadSamples samples leave fewer than two cores free, next() runs one thread and retries nothing — a retry would
-/// meet a stalled thread at the barrier, and cost a time slice for a step of microseconds;
-/// with c cores free (c < threads) the multi-threaded choice uses c. When cores come free
-/// again the many-thread choice is retried at once.
+/// kLoadSamples samples leave fewer than two cores free, next() runs one thread and retries
+/// nothing — a retry would meet a stalled thread at the barrier, and cost a time slice for a
+/// step of microseconds; with c cores free (c < threads) the multi-threaded choice uses c.
+/// When cores come free again the many-thread choice is retried at once.
 class ThreadChooser {
  public:
   static constexpr std::uint64_t kFirstProbe = 64, kLastProbe = 8192;
