@@ -137,6 +137,40 @@ TEST(FarField, TheTransientMatchesDoubleStepByStep) {
   }
 }
 
+// The far update at a finite h runs its rows on the step's threads (Jacobi: every read is of
+// the values before the pass): one thread and two give the same far field bit for bit, step
+// by step, in 2-D and in 3-D (float, where most of the landscape is far).
+TEST(FarField, TwoThreadsGiveTheSameFarFieldAsOne) {
+  const Shape flat = Shape::grid2d(160, 40);
+  const Shape cube({Axis{40, 1.0, false}, Axis{40, 1.0, false}, Axis{12, 0.5236, true}});
+  for (const Shape& s : {flat, cube}) {
+    ModelParams p;
+    if (s.axes() == 3) p.A = 50;
+    Network<float> one(s, p), two(s, p);
+    one.set_threads(1, Network<float>::ThreadPolicy::Fixed);
+    two.set_threads(2, Network<float>::ThreadPolicy::Fixed);
+    const Cell target{0, 20, 0};
+    const auto blocked = sparse_map(s, target);
+    for (auto* n : {&one, &two}) {
+      n->set_obstacles(blocked);
+      n->set_target(target, true);
+    }
+    const Indexer ix(s);
+    int far = 0;
+    for (int step = 1; step <= 90; ++step) {
+      one.step(0.05, -1.0);
+      two.step(0.05, -1.0);
+      if (step % 15 != 0) continue;
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(s.cells()); ++i) {
+        const Cell c = ix.cell(i);
+        ASSERT_EQ(one.log_activity(c), two.log_activity(c)) << s.describe() << " step " << step << " cell " << i;
+        if (std::isfinite(one.log_activity(c)) && std::abs(one.activity(c)) < 1e-30f) ++far;
+      }
+    }
+    EXPECT_GT(far, 1000) << s.describe() << ": the far field was in play";
+  }
+}
+
 // The thesis' landscape stays reachable: without the far field, float is exactly zero where
 // double is not, and the robot does not move there.
 TEST(FarField, OffKeepsTheThesisLandscapeThatUnderflows) {

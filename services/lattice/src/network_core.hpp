@@ -96,8 +96,11 @@ class NetworkCore {
   // pass and at the last; an input changed or a zone reset since its last classification.
   std::vector<std::uint8_t> far_quiet_, far_quiet_prev_, far_touch_;
   bool quiet_rows_{false};  // quiet rows may be skipped (no inhibitory spread)
-  std::vector<std::pair<std::int64_t, double>> far_updates_;
-  std::vector<double> far_terms_;
+  struct FarWork {  // per thread of the far update: its Jacobi updates, a cell's terms
+    std::vector<std::pair<std::int64_t, double>> updates;
+    std::vector<double> terms;
+  };
+  std::vector<FarWork> far_work_;
   std::uint64_t far_sweeps_{0};
   std::size_t kernel_changed_{0};  // the kernels' count at the last step (settling: the far field waits)
   // Settling on a 2-D box lattice (step_box, docs/performance.md "Time to a settled landscape"):

@@ -25,6 +25,8 @@
 // step).
 #include "network_core.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <climits>
@@ -215,18 +217,25 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
     far_irr_version_ = irr_version_;
   }
   const std::size_t K = nb_.size();
-  if (far_terms_.size() < K) far_terms_.resize(K);
-  double* t = far_terms_.data();
-  far_updates_.clear();
-  std::fill(row_lo_.begin(), row_lo_.end(), INT_MAX);
-  std::fill(row_hi_.begin(), row_hi_.end(), INT_MIN);
-  std::size_t changed = 0;
   // Steady (the fixed point only, no transient to keep): Gauss–Seidel, in place, rows and cells
-  // in alternating order, each change widening the range at once. Finite h: Jacobi.
+  // in alternating order, each change widening the range at once, one thread. Finite h: Jacobi,
+  // rows on the step's threads (each reads the values before the pass and writes its own row's
+  // range and its own list of updates: the same result for any thread count).
   const bool gs = steady;
   const bool fwd = !gs || (far_sweeps_++ % 2 == 0);
   const int rows = ny * nz;
-  for (int ri = 0; ri < rows; ++ri) {
+  const int nt = gs ? 1 : std::max(1, std::min(active_threads_, rows));
+  if (far_work_.size() < static_cast<std::size_t>(nt)) far_work_.resize(static_cast<std::size_t>(nt));
+  for (int i = 0; i < nt; ++i) {
+    auto& w = far_work_[static_cast<std::size_t>(i)];
+    if (w.terms.size() < K) w.terms.resize(K);
+    w.updates.clear();
+  }
+  std::fill(row_lo_.begin(), row_lo_.end(), INT_MAX);
+  std::fill(row_hi_.begin(), row_hi_.end(), INT_MIN);
+  const auto row_pass = [&](int ri, FarWork& w) -> std::size_t {
+    std::size_t changed = 0;
+    double* t = w.terms.data();
     const int r = fwd ? ri : rows - 1 - ri, z = r / ny, y = r % ny;
     int alo = INT_MAX, ahi = INT_MIN;
     each_row_within(shape_, y, z, ry, rz, [&](int y2, int z2) {
@@ -236,7 +245,7 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
       return true;
     });
     if (all_rows) alo = pad0, ahi = pad0 + nx - 1;  // after waiting: everything may have moved
-    if (alo > ahi) continue;
+    if (alo > ahi) return changed;
     if (periodic(shape_, 0)) alo = pad0, ahi = pad0 + nx - 1;
     else alo = std::max(pad0, alo - rx), ahi = std::min(pad0 + nx - 1, ahi + rx);
     const std::int64_t rs = row_start(y, z);
@@ -278,7 +287,7 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
       const double d = fo != fn ? kInf : (fn ? std::abs(yn - yo) : 0.0);
       if (d == 0.0) continue;
       if (gs) ly_[pu] = yn;
-      else far_updates_.push_back({p, yn});
+      else w.updates.push_back({p, yn});
       if (count && d > tol) ++changed;
       if (d > kPropagate) {
         row_lo_[R] = std::min(row_lo_[R], px), row_hi_[R] = std::max(row_hi_[R], px);
@@ -286,9 +295,22 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
         if (gs && !fwd) alo = std::min(alo, std::max(xmin, px - rx));
       }
     }
+    return changed;
+  };
+  std::size_t changed = 0;
+  if (nt == 1) {
+    for (int ri = 0; ri < rows; ++ri) changed += row_pass(ri, far_work_[0]);
+  } else {
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 16) reduction(+ : changed)
+    for (int ri = 0; ri < rows; ++ri) changed += row_pass(ri, far_work_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
-  for (const auto& [p, y] : far_updates_) ly_[static_cast<std::size_t>(p)] = y;
-  if (gs || !far_updates_.empty()) refresh_ghosts(ly_);
+  bool updated = false;
+  for (int i = 0; i < nt; ++i)
+    for (const auto& [p, y] : far_work_[static_cast<std::size_t>(i)].updates) {
+      ly_[static_cast<std::size_t>(p)] = y;
+      updated = true;
+    }
+  if (gs || updated) refresh_ghosts(ly_);
   return changed;
 }
 
