@@ -68,6 +68,10 @@ class NetworkCore {
   std::size_t far_row(int y, int z) const {  // the padded row of cells (·, y, z): index of the per-row ranges
     return static_cast<std::size_t>(y + pix_.pad(1)) + static_cast<std::size_t>(pix_.extent(1)) * (z + pix_.pad(2));
   }
+  std::size_t far_row(std::int64_t p) const {  // the padded row of padded cell p (far_row(y, z) of its y, z)
+    return static_cast<std::size_t>(p / pix_.stride(1));
+  }
+
   T far_signal(std::int64_t q) const;  // [sξ_q]^+ as the lateral sums read it (ghosts included)
   double far_level(std::int64_t q) const;  // ℓ_q: ln [sξ_q]^+, the far value below τ_lo
   bool far_legal(std::int64_t p, std::size_t pb, std::size_t k) const;

@@ -157,9 +157,9 @@ template <class T>
 void NetworkCore<T>::far_forget(std::int64_t p) {
   if (!far_) return;
   zone_[static_cast<std::size_t>(p)] = kZoneUnknown;
-  const Cell c = pix_.cell(p);
-  const std::size_t R = far_row(c[1], c[2]);
-  zone_lo_[R] = std::min(zone_lo_[R], c[0]), zone_hi_[R] = std::max(zone_hi_[R], c[0]);
+  const std::size_t R = far_row(p);
+  const int x = static_cast<int>(p % pix_.stride(1)) - pix_.pad(0);
+  zone_lo_[R] = std::min(zone_lo_[R], x), zone_hi_[R] = std::max(zone_hi_[R], x);
   far_touch_[R] = 1;
 }
 
@@ -171,8 +171,7 @@ void NetworkCore<T>::far_touch_all() {
 template <class T>
 void NetworkCore<T>::far_touch(std::int64_t p) {
   if (!far_ || far_touch_.empty()) return;
-  const Cell c = pix_.cell(p);
-  far_touch_[far_row(c[1], c[2])] = 1;
+  far_touch_[far_row(p)] = 1;
 }
 
 template <class T>
