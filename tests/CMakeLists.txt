@@ -170,9 +170,9 @@ foreach(mode live launch replay)
   set_tests_properties(view.browser.${mode} PROPERTIES LABELS "dds;browser" TIMEOUT 300)
   math(EXPR binn_scenario_domain "${binn_scenario_domain} + 1")
 endforeach()
-# Every test's number within the 115 that tests/test_domain.cmake and test_domain.hpp allow;
-# 114 and 115 are C++ tests' (Robustness.RobotsEndWhenTheirWorldDies' arm,
-# Robustness.ACarCommandedOffItsMotionPrimitivesFailsTheRun).
+# Every test's number within the 116 that tests/test_domain.cmake and test_domain.hpp allow;
+# 114 to 116 are C++ tests' (Robustness.RobotsEndWhenTheirWorldDies' arm,
+# Robustness.ACarCommandedOffItsMotionPrimitivesFailsTheRun, Robustness.AWorldThatFallsBehindSlipsItsSchedule).
 if(binn_scenario_domain GREATER 114)
   message(FATAL_ERROR "tests/CMakeLists.txt: numbers 50 to ${binn_scenario_domain} needed, 50 to 113 available (tests/test_domain.cmake)")
 endif()

@@ -389,7 +389,7 @@ void ArmRobot::run_ticks() {
 }
 
 int ArmRobot::finish() {
-  spdlog::info("robot {}: {} ticks answered", id_, ticks_);
+  spdlog::info("robot {}: {} ticks answered, {} skipped", id_, ticks_, io_.skipped_ticks());
   if (log_.is_open() && !log_.close()) log_failed(log_.error());
   if (summary_seen_ || !stop_) io_.state.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(stop_ ? 1.0 : 2.0));
   return write_failed_ || world_left_ ? 3 : 0;

@@ -625,8 +625,8 @@ int MobileRobot::finish() {
     spdlog::info("robot {}: coordination: pushed aside in {} decision(s), {} move(s) vetoed by the safety pass", id_,
                  pushed_ticks_, vetoes_);
   if (!answer_ms_.empty())
-    spdlog::info("robot {}: {} ticks answered; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id_, answer_ms_.size(),
-                 lat::percentile(answer_ms_, 0.5), lat::percentile(answer_ms_, 0.99));
+    spdlog::info("robot {}: {} ticks answered, {} skipped; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id_,
+                 answer_ms_.size(), io_.skipped_ticks(), lat::percentile(answer_ms_, 0.5), lat::percentile(answer_ms_, 0.99));
   if (broken_moves_ > 0)
     spdlog::error("robot {}: {} planned move(s) broke its motion rule and were not commanded (a planner fault)", id_, broken_moves_);
   if (last_state_ && !state_written_) io_.state.write(*last_state_);  // the final state, always
@@ -641,7 +641,7 @@ int MobileRobot::finish() {
 
 int run_mobile(const binn::scenario::Scenario& sc, const std::string& id, const MobileOptions& o) {
   const Team team(sc, id);
-  RobotTopics io(o.domain, o.profile, binn::dds::one_of("robot_id", team.pose_ids), intent_heartbeat_for(team.members.size()),
+  RobotTopics io(o.domain, o.profile, binn::dds::robot_id_in(team.pose_ids), intent_heartbeat_for(team.members.size()),
                  binn::dds::lease_for(sc.robots.size()));
   const auto map = io.wait_for_map(binn::service::stop_requested(), id);
   if (!map) return 0;

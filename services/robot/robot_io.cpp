@@ -124,7 +124,11 @@ RobotTopics::NextTick RobotTopics::next_tick(const std::atomic<bool>& stop, cons
     }
     ticking_ = true;
     const auto ticks = clock.take();
-    if (!ticks.empty()) return {What::Tick, ticks.back()};
+    if (ticks.empty()) continue;
+    const std::uint64_t k = ticks.back().tick();
+    if (last_tick_ && k > *last_tick_ + 1) skipped_ += k - *last_tick_ - 1;
+    last_tick_ = k;
+    return {What::Tick, ticks.back()};
   }
   return {What::Stopped, {}};
 }

@@ -17,7 +17,7 @@ namespace binn::robot {
 
 /// The readers and writers of one robot, on one participant from the profile (empty: the default).
 struct RobotTopics {
-  /// peer_filter: which robots' poses and states to read (binn::dds::one_of on robot_id;
+  /// peer_filter: which robots' poses and states to read (binn::dds::robot_id_in;
   /// empty: all).
   /// intent_heartbeat: the intent writer's heartbeat period (intent_heartbeat_for).
   /// lease: the participant lease at least (binn::dds::lease_for the run's robots; 0: the profile's).
@@ -56,6 +56,9 @@ struct RobotTopics {
     binn::msg::ClockTick tick;  ///< What::Tick: the newest tick (older unread ones are skipped)
   };
   NextTick next_tick(const std::atomic<bool>& stop, const std::string& id, int domain);
+  /// Ticks the world published that next_tick skipped (a newer one was in: the robot had fallen
+  /// behind a real-time world and answers the newest).
+  std::uint64_t skipped_ticks() const { return skipped_; }
   /// From now on the world topics (map, targets, obstacles, clock, poses, summary) are taken
   /// from participant `world` only.
   void bind_world(const binn::dds::ParticipantKey& world);
@@ -68,6 +71,8 @@ struct RobotTopics {
 
  private:
   bool ticking_{false};  // a tick has come (next_tick: from then on, no clock writer is the world gone)
+  std::optional<std::uint64_t> last_tick_;
+  std::uint64_t skipped_{0};
 };
 
 /// binn-robot --run-id: the robot takes only the world whose map carries this run id.

@@ -317,6 +317,8 @@ TEST(DdsRoundTrip, KeyedTopicsTakeManyInstances) {
 
 // A coordinating robot reads only its own pose (and those of the robots it treats as
 // obstacles): a content-filtered reader on robot_id. Every other sample stays with the writer.
+// Two filters: DDS-SQL (one_of) and binn's own class (robot_id_in, what robots use: no
+// DynamicData, no exceptions per evaluation in Fast DDS 2.9), which takes any robot id.
 TEST(DdsRoundTrip, FilteredReaderTakesOnlyTheRobotsItNames) {
   EXPECT_TRUE(one_of("robot_id", {}).expression.empty()) << "no names: every sample";
   const Filter two = one_of("robot_id", {"a2", "b 7"});
@@ -324,33 +326,52 @@ TEST(DdsRoundTrip, FilteredReaderTakesOnlyTheRobotsItNames) {
   EXPECT_EQ(two.parameters, (std::vector<std::string>{"'a2'", "'b 7'"}));
   EXPECT_TRUE(one_of("robot_id", {"it's"}).expression.empty()) << "a quote cannot be a DDS-SQL string: every sample";
   EXPECT_TRUE(one_of("robot_id", std::vector<std::string>(101, "a")).expression.empty()) << "over 100 parameters";
+  EXPECT_TRUE(robot_id_in({}).expression.empty()) << "no names: every sample";
+  EXPECT_EQ(robot_id_in({"a2", "it's"}).filter_class, binn::dds::kRobotIdFilter);
 
   Participant world(test_domain(18));
   Writer<binn::msg::RobotPose> w(world, "binn/world/robot_pose");
+  Writer<binn::msg::RobotState> ws(world, "binn/robot/state");
   Participant robot(test_domain(18));
   Reader<binn::msg::RobotPose> mine(robot, "binn/world/robot_pose", false, one_of("robot_id", {"a2", "b 7"}));
+  Reader<binn::msg::RobotPose> cheap(robot, "binn/world/robot_pose", false, robot_id_in({"a2", "it's"}));
+  Reader<binn::msg::RobotState> states(robot, "binn/robot/state", false, robot_id_in({"a3"}));
   Reader<binn::msg::RobotPose> all(robot, "binn/world/robot_pose");
-  ASSERT_TRUE(w.wait_for_readers(2, kMatch));
-  for (const char* id : {"a1", "a2", "a3", "b 7", "a20"}) {
+  ASSERT_TRUE(w.wait_for_readers(3, kMatch));
+  ASSERT_TRUE(ws.wait_for_readers(1, kMatch));
+  const std::vector<const char*> ids{"a1", "a2", "a3", "b 7", "a20", "it's"};
+  for (const char* id : ids) {
     binn::msg::RobotPose q;
     q.robot_id(id);
     q.tick(5);
     ASSERT_NO_THROW(w.write(q)) << id;
   }
-  std::multiset<std::string> got_mine, got_all;
+  for (const char* id : ids) {
+    binn::msg::RobotState st;
+    st.robot_id(id);
+    ASSERT_NO_THROW(ws.write(st)) << id;
+  }
+  std::multiset<std::string> got_mine, got_cheap, got_states, got_all;
   const auto end = std::chrono::steady_clock::now() + kMatch;
-  while (got_all.size() < 5 && std::chrono::steady_clock::now() < end) {
+  while (got_all.size() < ids.size() && std::chrono::steady_clock::now() < end) {
     all.wait(100ms);
     for (const auto& q : all.take()) got_all.insert(q.robot_id());
   }
-  ASSERT_EQ(got_all.size(), 5u);
+  ASSERT_EQ(got_all.size(), ids.size());
   // Reliable, sent before the last sample the unfiltered reader got: whatever passes is in.
   ASSERT_TRUE(binn::dds::wait_until([&] {
     for (const auto& q : mine.take()) got_mine.insert(q.robot_id());
-    return got_mine.size() >= 2;
+    for (const auto& q : cheap.take()) got_cheap.insert(q.robot_id());
+    for (const auto& st : states.take()) got_states.insert(st.robot_id());
+    return got_mine.size() >= 2 && got_cheap.size() >= 2 && got_states.size() >= 1;
   }, kMatch));
+  ASSERT_TRUE(ws.get()->wait_for_acknowledgments(binn::dds::Duration(5.0)) == binn::dds::RETCODE_OK_);
   for (const auto& q : mine.take()) got_mine.insert(q.robot_id());
+  for (const auto& q : cheap.take()) got_cheap.insert(q.robot_id());
+  for (const auto& st : states.take()) got_states.insert(st.robot_id());
   EXPECT_EQ(got_mine, (std::multiset<std::string>{"a2", "b 7"}));
+  EXPECT_EQ(got_cheap, (std::multiset<std::string>{"a2", "it's"}));
+  EXPECT_EQ(got_states, (std::multiset<std::string>{"a3"}));
 }
 
 // The writer half of BetweenProcesses, run as a fresh process (exec of this binary), so no

@@ -1,4 +1,4 @@
-// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 6, 7, 30, 31, 33, 36, 40-43, 47; test_domain.hpp):
+// Robustness of the distributed service (issue 5, item 7), with real processes (test numbers 6, 7, 30, 31, 33, 36, 40-43, 47, 114-116; test_domain.hpp):
 // a robot killed with SIGKILL mid-run is reported lost by the world within 2x the state
 // writer's liveliness lease, the world goes on without waiting for it, its peer keeps
 // avoiding the body it left, and the robot restarted with the same id rejoins from the
@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "binn/dds/convert.hpp"
@@ -464,6 +465,40 @@ TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
   EXPECT_EQ(lossy.at("trajectories"), clean.at("trajectories")) << "the same joint decisions, tick by tick";
   const std::string log = slurp(out / "lossy.log");
   EXPECT_EQ(log.find("no intent from peer"), std::string::npos) << "no intent was given up on";
+}
+
+// Issue 21, target 4: a real-time world that falls behind its schedule (here stopped for 1.5 s
+// with SIGSTOP, as a starved or stalled host would) slips its schedule instead of publishing
+// the missed ticks back to back with no time left to answer them. Before, every one of those
+// 60 ticks (1.5 s at 2x the wall clock, 50 ms ticks) was late and its commands dropped — with
+// 24 robots on two cores the world never caught up and no robot ever moved. Now the robots
+// answer each tick in its own window: the stop costs one slipped tick and no late one, and the
+// summary says how far the schedule slipped.
+TEST(Robustness, AWorldThatFallsBehindSlipsItsSchedule) {
+  const int domain = test_domain(116);
+  const std::string d = std::to_string(domain);
+  const fs::path out = fresh_dir("binn-slip");
+  const std::string scenario = slow_swap(out, "slow-swap.yaml", 60);
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario, "--domain", d, "--real-time", "2", "--out", (out / "run").string()},
+                                   out / "world.log");
+  const pid_t r1 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r1", "--domain", d}, out / "r1.log");
+  const pid_t r2 = spawn_logged({BINN_ROBOT_EXE, scenario, "--id", "r2", "--domain", d}, out / "r2.log");
+  ASSERT_GT(world, 0);
+  ASSERT_GT(r1, 0);
+  ASSERT_GT(r2, 0);
+  ASSERT_EQ(ticks_pass(domain, 20), 0) << slurp(out / "world.log");
+  ASSERT_EQ(kill(world, SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(world, SIGCONT), 0);
+  EXPECT_EQ(wait_exit(world, std::chrono::seconds(120)), 0) << slurp(out / "world.log");
+  EXPECT_EQ(wait_exit(r1, std::chrono::seconds(20)), 0) << slurp(out / "r1.log");
+  EXPECT_EQ(wait_exit(r2, std::chrono::seconds(20)), 0) << slurp(out / "r2.log");
+  const auto j = read_json(out / "run" / "summary.json");
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
+  EXPECT_GE(j.at("slipped_ticks").get<int>(), 1);
+  EXPECT_GE(j.at("slip_s").get<double>(), 1.4) << "the stop, at least";
+  EXPECT_LE(j.at("late_ticks").get<int>(), 2) << "the ticks after the stop were answered in their own windows";
+  EXPECT_NE(slurp(out / "world.log").find("behind the wall clock; the schedule slips"), std::string::npos);
 }
 
 // Issue 19: a planner that breaks a car's motion rule fails the run. Against a real binn-world,

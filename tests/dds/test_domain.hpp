@@ -3,7 +3,7 @@
 // -j2 runs two at once); it runs on domain BINN_TEST_DOMAIN_BASE + n, the base read from the
 // environment when the test runs (default 0), so that two suites on one host, e.g. with bases
 // 0 and 116, never share a domain. tests/test_domain.cmake is the same rule for the CMake-
-// driven tests. The numbers: binn::dds 11-22, 44, 45, launch 23-39, 46, robustness 30-43 (serial), 114 and 115, security 8, 9,
+// driven tests. The numbers: binn::dds 11-22, 44, 45, launch 23-39, 46, robustness 30-43 (serial), 114-116, security 8, 9,
 // the scenario library and MAPF tests 50 to 113 (tests/CMakeLists.txt).
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +11,7 @@
 
 namespace binn_test {
 
-constexpr int kTestDomains = 115;  ///< the tests' own numbers are 1..115
+constexpr int kTestDomains = 116;  ///< the tests' own numbers are 1..116
 constexpr int kMaxDomain = 232;    ///< Fast DDS's highest domain id (its port arithmetic, RTPS 9.6.1.1)
 
 inline int domain_base() {

@@ -151,6 +151,12 @@ class WorldRun {
   std::vector<double> least_clearance_;
   nlohmann::json collisions_ = nlohmann::json::array(), lost_ = nlohmann::json::array(), rejoined_ = nlohmann::json::array();
   int late_{0};
+  // Real time: the schedule (tick k due at origin_ + k·dt / factor; origin_ set once tick 0 is
+  // answered) and how often and how far it slipped: a tick published over half a tick after it
+  // was due moves the schedule on by as much, so that the robots still get a whole tick to answer.
+  Clock::time_point origin_;
+  int slipped_{0};
+  double slip_s_{0.0};
   std::vector<double> round_trip_ms_;  // tick published -> every live robot's answer in (answered ticks)
   std::uint64_t k_{0};
   Clock::time_point run_start_, last_progress_, last_late_log_;
@@ -467,8 +473,9 @@ bool WorldRun::take_command(const m::Command& c, const binn::dds::WriterKey& cw,
 // Publishes tick k and takes the robots' answers. Lockstep: waits for every live robot (up to
 // the late timeout; tick 0 as long as the start may take: the first samples between every pair
 // of 64 robots took over 5 s on two cores, and a robot late at tick 0 was decided for as a
-// fixed obstacle by its peers). Real time: until the next tick is due on the wall clock;
-// whoever has not answered keeps its last command.
+// fixed obstacle by its peers). Real time: until the next tick is due on the wall clock
+// (tick 0 as in lockstep: the clock starts once it is answered); whoever has not answered
+// keeps its last command. A world that falls behind slips its schedule (origin_).
 void WorldRun::collect_answers(double t) {
   m::ClockTick tick;
   tick.tick(k_);
@@ -479,9 +486,26 @@ void WorldRun::collect_answers(double t) {
   std::vector<bool> answered(sc_.robots.size(), false);
   int answers = 0;
   const double patience = k_ == 0 ? std::max(o_.late_timeout, o_.ready_wait) : o_.late_timeout;
-  const auto deadline = o_.real_time > 0 ? run_start_ + std::chrono::duration_cast<Clock::duration>(
-                                                            std::chrono::duration<double>((t + sc_.dt) / o_.real_time))
-                                         : Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(patience));
+  const bool paced = o_.real_time > 0 && k_ > 0;  // tick 0 (the start) waits as in lockstep
+  const auto wall = [&](double sim) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sim / o_.real_time));
+  };
+  if (paced && published - (origin_ + wall(t)) > wall(sc_.dt / 2)) {
+    // Behind its schedule (a stalled or starved world): the schedule slips, rather than
+    // publishing the missed ticks back to back with no time left to answer them (every robot
+    // late, its commands dropped: session 14's collapse from k = 20 robots).
+    const auto behind = published - (origin_ + wall(t));
+    origin_ += behind;
+    ++slipped_;
+    slip_s_ += std::chrono::duration<double>(behind).count();
+    if (Clock::now() - last_late_log_ > 1s) {
+      spdlog::warn("world: tick {}: {:.3f} s behind the wall clock; the schedule slips ({} tick(s), {:.2f} s so far)", k_,
+                   std::chrono::duration<double>(behind).count(), slipped_, slip_s_);
+      last_late_log_ = Clock::now();
+    }
+  }
+  const auto deadline = paced ? origin_ + wall(t + sc_.dt)
+                              : Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(patience));
   follow_robots(k_, t);
   for (const auto& w : clocks_.others(own_))  // another world came up beside this run (it should refuse to start)
     if (other_worlds_seen_.insert(w).second)
@@ -502,8 +526,9 @@ void WorldRun::collect_answers(double t) {
       last_late_log_ = Clock::now();
     }
   }
-  // Real time: the step happens when the tick is due, not before.
-  if (o_.real_time > 0) std::this_thread::sleep_until(deadline);
+  // Real time: the step happens when the tick is due, not before; the clock starts with tick 0's answers.
+  if (paced) std::this_thread::sleep_until(deadline);
+  else if (o_.real_time > 0) origin_ = Clock::now() - wall(t + sc_.dt);
 }
 
 // The Box2D step of tick k; its contacts as collision events.
@@ -561,7 +586,7 @@ void WorldRun::run_ticks() {
 nlohmann::json WorldRun::summary_json(const m::RunSummary& s, const Verdict& verdict, bool success, const nlohmann::json& checks,
                                       const nlohmann::json& refused_by, const std::string& ended) const {
   nlohmann::json j{{"scenario", sc_.name},  {"ticks", k_},           {"time", s.time()},     {"success", success}, {"deviations", verdict.deviations},
-                   {"reached", s.reached()}, {"collisions", collisions_}, {"late_ticks", late_}, {"mode", o_.real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", o_.real_time},
+                   {"reached", s.reached()}, {"collisions", collisions_}, {"late_ticks", late_}, {"slipped_ticks", slipped_}, {"slip_s", slip_s_}, {"mode", o_.real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", o_.real_time},
                    {"wall_s", std::chrono::duration<double>(Clock::now() - run_start_).count()}, {"lost", lost_}, {"rejoined", rejoined_}, {"detail", s.detail()},
                    {"refused_commands", refused_by}, {"ended", ended}};
   j["round_trip_ms"] = {{"median", binn::lattice::percentile(round_trip_ms_, 0.5)},

@@ -22,6 +22,8 @@
 #include <binnTypeObject.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
 
 namespace binn::dds {
 
@@ -292,6 +294,64 @@ bool reaches_other_hosts(const fdds::DomainParticipantQos& q) {
 // deadline passes, once its participant has a listener (security's WriterPartitions).
 const fdds::StatusMask kListenerMask = fdds::StatusMask::none();
 
+namespace {
+
+// binn's own content filter class (kRobotIdFilter): a sample passes when its robot_id is one
+// of the parameters. Fast DDS 2.9's DDS-SQL filter builds a DynamicData per evaluation, whose
+// clear_all_values() throws and catches a std::invalid_argument for every member
+// (DynamicData::set_default_value): with every coordinating robot's pose reader filtered on the
+// world's writer, k² evaluations and several C++ exceptions each per tick (at k = 24, 9 % of
+// the host's CPU in the unwinder; docs/performance.md). This one deserializes the sample with
+// its type support and looks its robot_id up.
+class RobotIdFilter final : public fdds::IContentFilter {
+ public:
+  using Id = std::string (*)(const void*);
+  RobotIdFilter(const fdds::TopicDataType* type, Id id, std::set<std::string> ids)
+      : type_(const_cast<fdds::TopicDataType*>(type)), id_(id), ids_(std::move(ids)), data_(type_->createData()) {}
+  ~RobotIdFilter() { type_->deleteData(data_); }  // (IContentFilter has no virtual destructor: deleted as this class)
+  RobotIdFilter(const RobotIdFilter&) = delete;
+  RobotIdFilter& operator=(const RobotIdFilter&) = delete;
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const eprosima::fastrtps::rtps::GUID_t&) const override {
+    std::lock_guard<std::mutex> lock(m_);  // a reader's receive threads (UDP, shared memory) may evaluate at once
+    // (deserialize only reads the payload; Fast DDS's interface takes it non-const)
+    if (!type_->deserialize(const_cast<SerializedPayload*>(&payload), data_)) return false;
+    return ids_.count(id_(data_)) > 0;
+  }
+
+ private:
+  fdds::TopicDataType* type_;
+  Id id_;
+  std::set<std::string> ids_;
+  void* data_;
+  mutable std::mutex m_;
+};
+
+template <class T>
+std::string robot_id_of(const void* sample) { return static_cast<const T*>(sample)->robot_id(); }
+
+class RobotIdFilterFactory final : public fdds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char* type_name, const fdds::TopicDataType* data_type, const char*,
+                                     const ParameterSeq& parameters, fdds::IContentFilter*& filter) override {
+    RobotIdFilter::Id id = nullptr;
+    const std::string type = type_name ? type_name : "";
+    if (type == PubSubTypeOf<binn::msg::RobotPose>::name) id = &robot_id_of<binn::msg::RobotPose>;
+    if (type == PubSubTypeOf<binn::msg::RobotState>::name) id = &robot_id_of<binn::msg::RobotState>;
+    if (!id || !data_type) return ReturnCode_t::RETCODE_BAD_PARAMETER;  // a type without a robot_id filtered here
+    std::set<std::string> ids;
+    for (fdds::LoanableCollection::size_type i = 0; i < parameters.length(); ++i) ids.insert(parameters[i]);
+    delete_content_filter(nullptr, filter);  // an update: the new one replaces it
+    filter = new RobotIdFilter(data_type, id, std::move(ids));
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
+    delete static_cast<RobotIdFilter*>(filter);
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+
+}  // namespace
+
 Participant::Participant(int domain, const std::string& profile_file, const std::string& wanted_profile, double lease_at_least,
                          fdds::DomainParticipantListener* listener)
     : domain_(domain) {
@@ -358,6 +418,11 @@ Participant::Participant(int domain, const std::string& profile_file, const std:
   if (!p_)
     throw DdsError("participant on domain " + std::to_string(domain) + " with profile '" + profile + "' from " +
                    profile_file + ": creation failed (unknown profile, or transports unavailable)");
+  // Before any writer: a writer filters for a reader only with its filter class registered.
+  static RobotIdFilterFactory robot_ids;
+  if (p_->register_content_filter_factory(kRobotIdFilter, &robot_ids) != RETCODE_OK_)
+    throw DdsError(std::string("participant on domain ") + std::to_string(domain) + ": the content filter class " + kRobotIdFilter +
+                   " could not be registered");
   // Across hosts without DDS Security: said once per process (deploy/README.md, "Secure runs").
   static std::once_flag warned;
   if (!security && reaches_other_hosts(p_->get_qos()))
@@ -413,12 +478,19 @@ fdds::Topic* Participant::topic(const TopicSpec& spec, fdds::TopicDataType* data
   return t;
 }
 
-fdds::ContentFilteredTopic* Participant::filtered(fdds::Topic* topic, const std::string& expression,
-                                                  const std::vector<std::string>& parameters) {
+fdds::ContentFilteredTopic* Participant::filtered(fdds::Topic* topic, const Filter& filter) {
   const std::string name = topic->get_name() + "/filtered/" + std::to_string(filtered_n_++);
-  fdds::ContentFilteredTopic* t = p_->create_contentfilteredtopic(name, topic, expression, parameters);
-  if (!t) throw DdsError("content filter '" + expression + "' on " + topic->get_name() + ": creation failed");
+  fdds::ContentFilteredTopic* t =
+      filter.filter_class.empty()
+          ? p_->create_contentfilteredtopic(name, topic, filter.expression, filter.parameters)
+          : p_->create_contentfilteredtopic(name, topic, filter.expression, filter.parameters, filter.filter_class.c_str());
+  if (!t) throw DdsError("content filter '" + filter.expression + "' on " + topic->get_name() + ": creation failed");
   return t;
+}
+
+Filter robot_id_in(const std::vector<std::string>& values) {
+  if (values.empty() || values.size() > 100) return {};
+  return Filter{"robot_id", values, kRobotIdFilter};
 }
 
 Filter one_of(const std::string& field, const std::vector<std::string>& values) {

@@ -74,6 +74,8 @@ class WriterPartitions;
 /// Fast DDS Monitor), e.g. "binn-robot r1"; empty (the default): none.
 void set_participant_name(const std::string& name);
 
+struct Filter;
+
 class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates a participant on `domain` with the
@@ -102,10 +104,9 @@ class Participant {
   fdds::Subscriber* subscriber();
   /// The topic of `spec`, created (with its type registered) on first use.
   fdds::Topic* topic(const TopicSpec& spec, fdds::TopicDataType* type);
-  /// A content-filtered view of `topic` (DDS-SQL `expression` with `parameters`), a new one
+  /// A content-filtered view of `topic` (`filter`: DDS-SQL, or its filter class), a new one
   /// per call. Its readers announce the filter, so binn's writers filter on their side.
-  fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const std::string& expression,
-                                       const std::vector<std::string>& parameters);
+  fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const Filter& filter);
   /// Whether writer `w` may speak for robot `robot_id`: always without security; with it, only a
   /// writer in the partition robot.ID, which the permissions let robot ID's identity alone write
   /// in. A writer not discovered yet is waited for up to `wait`.
@@ -246,7 +247,18 @@ class LivelinessQueue : public fdds::DataReaderListener {
 struct Filter {
   std::string expression;
   std::vector<std::string> parameters;
+  std::string filter_class;  ///< empty: DDS-SQL; else a class registered on every binn participant (kRobotIdFilter)
 };
+
+/// binn's content filter class for robot_id (Participant registers it): robot_id_in().
+inline constexpr const char* kRobotIdFilter = "BINN_ROBOT_ID";
+
+/// A filter that passes binn/world/robot_pose and binn/robot/state samples whose robot_id is
+/// one of `values` (none, or over Fast DDS's 100 filter parameters: every sample). Cheaper than
+/// one_of's DDS-SQL on Fast DDS 2.9 (no DynamicData, no exceptions; docs/performance.md), any
+/// robot id allowed; a writer of another DDS vendor does not know the class and sends every
+/// sample, which the reader then filters itself.
+Filter robot_id_in(const std::vector<std::string>& values);
 
 /// A filter that passes the samples whose string `field` is one of `values` (none: every
 /// sample). DDS-SQL string parameters are quoted, so a value holding a quote cannot be
@@ -267,7 +279,7 @@ class Reader {
     if (watch_liveliness) liveliness_ = std::make_unique<LivelinessQueue>();
     fdds::TopicDescription* description = typed_topic<T>(p, spec_);
     if (!filter.expression.empty())
-      description = cft_ = p.filtered(static_cast<fdds::Topic*>(description), filter.expression, filter.parameters);
+      description = cft_ = p.filtered(static_cast<fdds::Topic*>(description), filter);
     fdds::DataReaderQos qos = reader_qos(spec_);
     if (history == History::KeepAll) {
       qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
