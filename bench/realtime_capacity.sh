@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Real-time capacity on this host (issue 21 target 4): with --real-time 1 (simulated time at
 # the wall clock) the world publishes each tick when it is due and counts a tick "late" when a
-# robot's command for it has not arrived by then (that robot's last command stands).
+# robot's command for it has not arrived by then (that robot's last command stands); a world
+# that publishes a tick over half a tick after it was due slips its schedule (slipped ticks).
 #  - k point robots on random-32-32-10 (the first k rows of its MovingAI .scen), k = 8 16 24 32;
 #  - eight holonomic robots on 60 x 60 x 24 lattices (bench/scenarios/realtime_eight_holonomic_60.yaml);
 # the world and every robot process on this host. Prints late ticks and the tick round trip
@@ -25,6 +26,7 @@ python3 - "$out/holonomic/summary.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 r = j["round_trip_ms"]
-print(f"eight holonomic robots, 60x60x24: {j['late_ticks']} late tick(s) of {j['ticks']}, tick round trip median "
+print(f"eight holonomic robots, 60x60x24: {j['late_ticks']} late tick(s) of {j['ticks']}, the schedule slipped "
+      f"{j['slip_s']:.2f} s at {j['slipped_ticks']} tick(s), tick round trip median "
       f"{r['median']:.1f} ms, p99 {r['p99']:.1f} ms ({'success' if j['success'] else j['detail']})")
 PY

@@ -24,6 +24,11 @@
              two beyond it never find each other: with 64 (ids 0-63) a world, 64 robots and the
              launcher's participant left two robots of a k = 64 run unmatched, so 100. -->
         <maxInitialPeersRange>100</maxInitialPeersRange>
+        <!-- 4 MiB socket receive buffers (the kernel caps them at net.core.rmem_max): with the
+             208 KiB default, a k = 32 lockstep run on two cores dropped 78,000-102,000 datagrams
+             (/proc/net/snmp RcvbufErrors: receive threads starved while intents came in bursts),
+             each a retransmission a heartbeat later; with 4 MiB, none (docs/performance.md). -->
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -105,6 +105,10 @@ class MobileRobot {
   std::vector<lat::coord::Agent> team_agents(std::uint64_t k);
   std::vector<std::size_t> peer_goal_cells() const;
   lat::coord::DeadEnds goal_pockets(const std::vector<std::size_t>& goals) const;
+  /// goal_pockets(goals), computed again only when the lattice's blocked cells or the goals
+  /// changed (a walk over every cell and move: at k = 24, 3 % of the host's CPU when it ran at
+  /// every robot's every decision).
+  const lat::coord::DeadEnds& pockets_for(const std::vector<std::size_t>& goals);
   void answer(const m::ClockTick& tick, std::chrono::steady_clock::time_point tick_in, const std::optional<lat::Cell>& cur,
               const lat::DynamicPlanner::Decision& d);
   void publish_landscape(std::uint64_t tick);
@@ -144,6 +148,8 @@ class MobileRobot {
   std::map<std::string, m::Intent> intents_;  // latest intent of every coordinating robot
   std::map<std::string, std::pair<std::uint64_t, lat::Vec2>> decided_;  // each teammate's latest joint decision: tick, cell
   std::set<std::string> silent_;              // peers whose intents stopped coming (not waited for)
+  std::optional<lat::coord::DeadEnds> pockets_;  // pockets_for's: of pockets_goals_ on the lattice as it was
+  std::vector<std::size_t> pockets_goals_;
   std::optional<lat::Cell> commanded_;        // the cell this robot last commanded
   std::uint64_t off_goal_since_{0};           // tick since which it has been off its target (priority)
   std::size_t pushed_ticks_{0}, vetoes_{0};
@@ -277,6 +283,14 @@ lat::coord::DeadEnds MobileRobot::goal_pockets(const std::vector<std::size_t>& g
   }, goals);
 }
 
+const lat::coord::DeadEnds& MobileRobot::pockets_for(const std::vector<std::size_t>& goals) {
+  if (!pockets_ || goals != pockets_goals_) {
+    pockets_ = goal_pockets(goals);
+    pockets_goals_ = goals;
+  }
+  return *pockets_;
+}
+
 // Every coordinating peer's intent of tick k (a silent peer is not waited for again until it
 // speaks). A slow peer on a loaded host is waited for (lockstep: the world waits for this
 // robot's answer); it counts as silent once the world has moved on without this robot (a newer
@@ -376,7 +390,7 @@ lat::Cell MobileRobot::coordinate(const lat::Cell& cur, bool on_goal_cell, std::
     own.goal().y(g.y());
   }
   if (at_rest) {
-    const auto pockets = goal_pockets(peer_goal_cells());
+    const auto& pockets = pockets_for(peer_goal_cells());
     const lat::Indexer dix(shape_);
     for (const auto& mv : planner_.network().ranked_moves(cur)) {
       const auto q = binn::dds::to_pose(shape_, mv.to);
@@ -608,7 +622,9 @@ void MobileRobot::run_ticks() {
                       tick.tick() == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 2s) : 2s);
     refresh_target_cells();
     update_cspace();
-    planner_.apply_changes(cs_.take_changes(), cs_.blocked());
+    const auto changed = cs_.take_changes();
+    if (!changed.empty()) pockets_.reset();  // the dead ends may be others now
+    planner_.apply_changes(changed, cs_.blocked());
     planner_.set_targets(target_cells_);  // none present (left, or caught): no excitation
     // The planning cycle: integrated over the tick (time.step, 0.01 s: sub-steps of a longer
     // tick), then the next move from its cell, checked against its motion rule (a coordinating

@@ -187,15 +187,17 @@ int run(const MapfArgs& a) {
               {"sum_length_m", sum_len}, {"sum_optimal_m", sum_opt}, {"length_over_optimal", sum_opt > 0 ? sum_len / sum_opt : 0.0},
               {"simulated_s", sim}, {"wall_s", wall}, {"simulated_over_wall", wall > 0 ? sim / wall : 0.0},
               {"max_rss_mib_per_process", mib}, {"success", ok}, {"run_folder", dir},
-              {"late_ticks", s.value("late_ticks", json(nullptr))}, {"round_trip_ms", s.value("round_trip_ms", json(nullptr))},
+              {"late_ticks", s.value("late_ticks", json(nullptr))}, {"slipped_ticks", s.value("slipped_ticks", json(nullptr))},
+              {"slip_s", s.value("slip_s", json(nullptr))}, {"round_trip_ms", s.value("round_trip_ms", json(nullptr))},
               {"real_time_factor", a.real_time}});
     results.push_back(r);
     std::printf("%-34s %6d %5d/%-3d %5d %6d %8.1fs %10s %10s %9s %8.0f%s\n", name.c_str(), k, reached, k, rr, rw, makespan,
                 fmt2(r["makespan_over_longest_optimal"].get<double>()).c_str(), fmt2(r["length_over_optimal"].get<double>()).c_str(),
                 fmt2(r["simulated_over_wall"].get<double>()).c_str(), mib, ok ? "" : "  FAILED");
     if (a.real_time > 0 && s.contains("round_trip_ms") && s["round_trip_ms"].is_object())
-      std::printf("%-34s %6s   real time x%g: %s late tick(s), tick round trip median %.1f ms, p99 %.1f ms\n", "", "", a.real_time,
-                  s.value("late_ticks", json(0)).dump().c_str(), s["round_trip_ms"].value("median", 0.0), s["round_trip_ms"].value("p99", 0.0));
+      std::printf("%-34s %6s   real time x%g: %s late tick(s), the schedule slipped %.2f s at %s tick(s), tick round trip median "
+                  "%.1f ms, p99 %.1f ms\n", "", "", a.real_time, s.value("late_ticks", json(0)).dump().c_str(), s.value("slip_s", 0.0),
+                  s.value("slipped_ticks", json(0)).dump().c_str(), s["round_trip_ms"].value("median", 0.0), s["round_trip_ms"].value("p99", 0.0));
     if (!launched.failed_after_end.empty())
       std::printf("%-34s %6s   %zu robot process(es) failed after the run's end (log: %s)\n", "", "",
                   launched.failed_after_end.size(), lo.log.c_str());
@@ -237,7 +239,7 @@ void add_mapf_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--cell", args->cell, "metres per map cell")->check(CLI::Range(0.01, 10.0))->capture_default_str();
   cmd->add_option("--real-time", args->real_time,
                   "run each instance in real time at FACTOR x the wall clock instead of lockstep (binn launch --real-time); the "
-                  "JSON then has each instance's late ticks and tick round trip")
+                  "JSON then has each instance's late ticks, schedule slip (slipped_ticks, slip_s) and tick round trip")
       ->check(CLI::PositiveNumber);
   cmd->callback([args, exit_code]() {
     try {

@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
                  "seconds to wait for every robot to be discovered and ready before the first tick (default: 30 + 1.5 per robot)")
       ->check(CLI::PositiveNumber);
   app.add_option("--real-time", real_time,
-                 "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock; a robot "
-                 "that has not answered keeps its last command); default: lockstep")
+                 "real-time mode: simulated time runs at FACTOR x the wall clock (ticks due on the clock from tick 0's "
+                 "answers on; a robot that has not answered keeps its last command; a world that falls behind slips "
+                 "its schedule: summary.json's slipped_ticks, slip_s); default: lockstep")
       ->check(CLI::PositiveNumber);
   int observers = 0;
   app.add_option("--observers", observers,
