@@ -350,6 +350,14 @@ TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
     binn::dds::Writer<m::Obstacle> obstacle(p, "binn/world/obstacles");
     binn::dds::Writer<m::RunSummary> summary(p, "binn/world/summary");
     ASSERT_TRUE(clock.wait(std::chrono::seconds(60))) << "the run did not start\n" << slurp(out / "launch.log");
+    // Past tick 0, which waits for every robot's first answer as in lockstep (the real-time
+    // clock starts then): from tick 2 on the run is paced, and the world checks for other
+    // clock writers at every tick.
+    ASSERT_TRUE(binn::dds::wait_until([&] {
+      for (const auto& t : clock.take())
+        if (t.tick() >= 2) return true;
+      return false;
+    }, std::chrono::seconds(60))) << slurp(out / "launch.log");
     // (A clock writer from the start would have kept the run from starting: another world.)
     binn::dds::Writer<m::ClockTick> fake_clock(p, "binn/clock");
     ASSERT_TRUE(cmd.wait_for_readers(1, std::chrono::seconds(10)));
