@@ -350,14 +350,6 @@ TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
     binn::dds::Writer<m::Obstacle> obstacle(p, "binn/world/obstacles");
     binn::dds::Writer<m::RunSummary> summary(p, "binn/world/summary");
     ASSERT_TRUE(clock.wait(std::chrono::seconds(60))) << "the run did not start\n" << slurp(out / "launch.log");
-    // Past tick 0, which waits for every robot's first answer as in lockstep (the real-time
-    // clock starts then): from tick 2 on the run is paced, and the world checks for other
-    // clock writers at every tick.
-    ASSERT_TRUE(binn::dds::wait_until([&] {
-      for (const auto& t : clock.take())
-        if (t.tick() >= 2) return true;
-      return false;
-    }, std::chrono::seconds(60))) << slurp(out / "launch.log");
     // (A clock writer from the start would have kept the run from starting: another world.)
     binn::dds::Writer<m::ClockTick> fake_clock(p, "binn/clock");
     ASSERT_TRUE(cmd.wait_for_readers(1, std::chrono::seconds(10)));
@@ -410,6 +402,39 @@ TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
   EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
   EXPECT_EQ(j.at("collisions").size(), 0u);
   EXPECT_EQ(j.at("lost").size(), 0u) << "r1 kept its participant";
+
+  // Then, on the same domain, a lockstep run while the stranger floods commands keyed "r1"
+  // (every 0.2 ms, from tick 0 to tick 200). Commands are keep-last 1 per robot_id on the
+  // topic: a stranger's sample arriving between r1's own and the world's take replaced it, and
+  // the world waited its late timeout for r1 (several ticks a run with this flood). The world
+  // keeps every command until taken, so r1 is never late.
+  const pid_t flooded = spawn_logged({BINN_EXE, "launch", scenario, "--domain", d, "--out", (out / "flooded").string()},
+                                     out / "flooded.log");
+  ASSERT_GT(flooded, 0);
+  {
+    binn::dds::Participant p(domain);
+    binn::dds::Reader<m::ClockTick> clock(p, "binn/clock");
+    binn::dds::Writer<m::Command> cmd(p, "binn/robot/command");
+    ASSERT_TRUE(clock.wait(std::chrono::seconds(60))) << "the run did not start\n" << slurp(out / "flooded.log");
+    ASSERT_TRUE(cmd.wait_for_readers(1, std::chrono::seconds(10)));
+    std::uint64_t latest = 0;
+    for (const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+         latest < 200 && std::chrono::steady_clock::now() < end;) {
+      for (const auto& t : clock.take()) latest = t.tick();
+      m::Command steer;
+      steer.robot_id("r1");
+      steer.tick(latest);
+      steer.next().x(1.5);
+      steer.next().y(2.0);
+      cmd.write(steer);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    EXPECT_GE(latest, 200u) << slurp(out / "flooded.log");
+  }
+  EXPECT_EQ(wait_exit(flooded, std::chrono::seconds(120)), 0) << slurp(out / "flooded.log");
+  const auto f = read_json(out / "flooded" / "summary.json");
+  EXPECT_TRUE(f.at("success").get<bool>()) << f.dump(1);
+  EXPECT_EQ(f.at("late_ticks").get<int>(), 0) << "the stranger's commands displaced r1's own\n" << slurp(out / "flooded.log");
 }
 
 // Two runs on one domain (test numbers 6 and 7; issue 16). A world waits on domain 6 for its

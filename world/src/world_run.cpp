@@ -125,6 +125,9 @@ class WorldRun {
   binn::dds::Writer<m::RobotPose> pose_w_;
   binn::dds::Writer<m::CollisionEvent> coll_w_;
   binn::dds::Writer<m::RunSummary> sum_w_;
+  // Every command sample until taken (not the topic's keep-last 1 per robot_id): commands keyed
+  // like a robot's from another writer (a stranger) would otherwise replace the robot's own before
+  // the world took it, and hold a lockstep tick — or tick 0 — for its whole patience.
   binn::dds::Reader<m::Command> cmd_r_;
   binn::dds::Reader<m::RobotState> state_r_;
   m::WorldMap wm_;
@@ -176,7 +179,7 @@ WorldRun::WorldRun(const Scenario& sc, const WorldOptions& o, binn::dds::Partici
       pose_w_(p, "binn/world/robot_pose"),
       coll_w_(p, "binn/world/collisions"),
       sum_w_(p, "binn/world/summary"),
-      cmd_r_(p, "binn/robot/command"),
+      cmd_r_(p, "binn/robot/command", false, {}, binn::dds::History::KeepAll),
       state_r_(p, "binn/robot/state", /*watch_liveliness=*/true),
       sim_(sc),
       writer_of_(sc.robots.size()),
