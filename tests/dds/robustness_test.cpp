@@ -330,7 +330,8 @@ TEST(Robustness, RobotsEndWhenTheirWorldDies) {
 // the run: commands for r1, a hello as r1, a wall across the room, a successful summary,
 // a clock tick. The world takes r1's commands and hellos only from r1's participant; the robots
 // take the world topics only from the world's. Each ignored writer is logged once; nothing
-// crashes, nothing changes: the run succeeds without a collision.
+// crashes, nothing changes: the run succeeds without a collision. A second, lockstep run
+// under a flood of commands for r1 has no late tick (its commands are never displaced).
 TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
   namespace m = binn::msg;
   const int domain = test_domain(30);
