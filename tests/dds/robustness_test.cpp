@@ -422,12 +422,7 @@ TEST(Robustness, AStrangerOnTheDomainCannotSteerTheRun) {
     for (const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
          latest < 200 && std::chrono::steady_clock::now() < end;) {
       for (const auto& t : clock.take()) latest = t.tick();
-      m::Command steer;
-      steer.robot_id("r1");
-      steer.tick(latest);
-      steer.next().x(1.5);
-      steer.next().y(2.0);
-      cmd.write(steer);
+      cmd.write(steer_command(latest));
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     EXPECT_GE(latest, 200u) << slurp(out / "flooded.log");

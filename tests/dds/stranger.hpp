@@ -10,10 +10,19 @@
 
 namespace binn_test {
 
-/// For 1.5 s: on every writer of `commands`, robot r1 commanded towards (1.5, 2.0) (r2's start
-/// in swap.yaml) for the tick after the latest on `clock`, every 2 ms; on `states`, a hello as
-/// r1 every 10 ms. (Commands and states are keep-last-1 per robot: r1's own next sample
-/// replaces one sent once.) Returns the latest tick seen.
+/// A command for robot r1 at `tick` towards (1.5, 2.0): r2's start in swap.yaml.
+inline binn::msg::Command steer_command(std::uint64_t tick) {
+  binn::msg::Command steer;
+  steer.robot_id("r1");
+  steer.tick(tick);
+  steer.next().x(1.5);
+  steer.next().y(2.0);
+  return steer;
+}
+
+/// For 1.5 s: on every writer of `commands`, steer_command for the tick after the latest on
+/// `clock`, every 2 ms; on `states`, a hello as r1 every 10 ms (sent again and again, so that
+/// they reach readers during the whole window). Returns the latest tick seen.
 template <class... Commands>
 std::uint64_t steer_r1(binn::dds::Reader<binn::msg::ClockTick>& clock, binn::dds::Writer<binn::msg::RobotState>& states,
                        Commands&... commands) {
@@ -23,11 +32,7 @@ std::uint64_t steer_r1(binn::dds::Reader<binn::msg::ClockTick>& clock, binn::dds
   std::uint64_t latest = 0;
   for (int i = 0; i < 750; ++i) {
     for (const auto& t : clock.take()) latest = t.tick();
-    binn::msg::Command steer;
-    steer.robot_id("r1");
-    steer.tick(latest + 1);
-    steer.next().x(1.5);
-    steer.next().y(2.0);
+    const binn::msg::Command steer = steer_command(latest + 1);
     (commands.write(steer), ...);
     if (i % 5 == 0) states.write(hello);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
