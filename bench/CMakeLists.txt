@@ -15,3 +15,8 @@ binn_set_warnings(binn_network_ab)
 add_executable(binn_reach reach.cpp)
 target_link_libraries(binn_reach PRIVATE binn::lattice)
 binn_set_warnings(binn_reach)
+
+# Clearance models on generated maps against the widest path (seconds): docs/models.md.
+add_executable(binn_clearance clearance.cpp)
+target_link_libraries(binn_clearance PRIVATE binn::lattice)
+binn_set_warnings(binn_clearance)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/scene.hpp"
 #include "binn/lattice/statistics.hpp"
 #include "binn/lattice/threads.hpp"
 #include "binn/scenario/scenario.hpp"
@@ -93,6 +95,9 @@ std::string model_text(const lat::PlanOptions& o) {
     case lat::Model::MaxLateral: std::snprintf(extra, sizeof extra, " lambda=%g", o.model.lambda); break;
     case lat::Model::ShuntingClearance:
       std::snprintf(extra, sizeof extra, " clearance_weight=%g clearance_cap=%d", o.model.clearance_weight, o.model.clearance_cap);
+      break;
+    case lat::Model::ShuntingMargin:
+      std::snprintf(extra, sizeof extra, " margin=%g clearance_cap=%d", o.model.margin, o.model.clearance_cap);
       break;
     default: break;
   }
@@ -309,8 +314,9 @@ int run_scen(const PlanArgs& a) {
     }
   }
   json results = json::array();
-  std::vector<double> ratios, clearances, mean_clearances;  // of the reached rows (clearance: where the map has an obstacle)
+  std::vector<double> ratios, clearances, mean_clearances, widest;  // of the reached rows (clearance: where the map has an obstacle)
   int reached = 0;
+  std::map<const GridMap*, std::vector<double>> map_clearance;  // per map, once
   auto last_progress = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const ScenRow& row = rows[i];
@@ -319,18 +325,27 @@ int run_scen(const PlanArgs& a) {
     const lat::PlanResult r = lat::plan(shape, m.blocked, {row.start_x, row.start_y, 0},
                                         {row.goal_x, row.goal_y, 0}, a.opt);
     const double ratio = row.optimal > 0 ? r.length / row.optimal : 1.0;
+    double best = std::numeric_limits<double>::infinity();  // the widest path's minimum clearance
+    if (r.reached && std::isfinite(r.min_clearance)) {
+      auto [it, fresh] = map_clearance.try_emplace(&m);
+      if (fresh) it->second = lat::clearances(shape, m.blocked);
+      best = lat::widest_clearance(shape, m.blocked, it->second, {row.start_x, row.start_y, 0}, {row.goal_x, row.goal_y, 0},
+                                   lat::Neighbourhood(shape, a.opt.neighbourhood));
+    }
     if (r.reached) {
       ++reached;
       ratios.push_back(ratio);
       if (std::isfinite(r.min_clearance)) {
         clearances.push_back(r.min_clearance);
         mean_clearances.push_back(r.mean_clearance);
+        widest.push_back(best);
       }
     }
     json j{{"row", i + 1}, {"line", row.line}, {"reached", r.reached}, {"length", r.length},
            {"optimal", row.optimal}, {"ratio", r.reached ? json(ratio) : json(nullptr)},
            {"min_clearance", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json(nullptr)},
-           {"mean_clearance", std::isfinite(r.min_clearance) ? json(r.mean_clearance) : json(nullptr)}};
+           {"mean_clearance", std::isfinite(r.min_clearance) ? json(r.mean_clearance) : json(nullptr)},
+           {"widest_clearance", std::isfinite(best) ? json(best) : json(nullptr)}};
     if (!r.reached) j["outcome"] = r.outcome;
     results.push_back(j);
     if (!a.json_out)
@@ -354,15 +369,17 @@ int run_scen(const PlanArgs& a) {
                {"median_clearance", clearances.empty() ? json(nullptr) : json(lat::percentile(clearances, 0.5))},
                {"min_clearance", clearances.empty() ? json(nullptr) : json(*std::min_element(clearances.begin(), clearances.end()))},
                {"median_mean_clearance", clearances.empty() ? json(nullptr) : json(lat::percentile(mean_clearances, 0.5))},
+               {"median_widest_clearance", clearances.empty() ? json(nullptr) : json(lat::percentile(widest, 0.5))},
                {"total_ms", total_ms}};
   if (a.json_out) {
     std::cout << json{{"scen", a.scen}, {"results", results}, {"summary", summary}}.dump() << "\n";
   } else {
-    char clear_text[96] = "";
+    char clear_text[160] = "";
     if (!clearances.empty())
-      std::snprintf(clear_text, sizeof clear_text, ", clearance median %.3f min %.3f (along the path: median %.3f)",
+      std::snprintf(clear_text, sizeof clear_text,
+                    ", clearance median %.3f min %.3f (the widest path's: median %.3f; along the path: median %.3f)",
                     lat::percentile(clearances, 0.5), *std::min_element(clearances.begin(), clearances.end()),
-                    lat::percentile(mean_clearances, 0.5));
+                    lat::percentile(widest, 0.5), lat::percentile(mean_clearances, 0.5));
     std::printf("binn plan: %s: %zu rows, success %.1f %%, ratio median %.4f p95 %.4f p99 %.4f max %.4f%s, %.0f ms (%s, %s)\n",
                 a.scen.c_str(), rows.size(), 100.0 * rate, summary["median_ratio"].get<double>(),
                 summary["p95_ratio"].get<double>(), summary["p99_ratio"].get<double>(),
@@ -438,7 +455,11 @@ void add_plan_command(CLI::App& app, int* exit_code) {
                   "shunting-clearance: weight of a cell of clearance in the next move, in units of ln(activity), in [0,100]")
       ->capture_default_str();
   cmd->add_option("--clearance-cap", o.model.clearance_cap,
-                  "shunting-clearance: clearance (cells) beyond which more does not count, in [1,1000]")
+                  "shunting-clearance, shunting-margin: clearance (cells) beyond which more does not count, in [1,1000]")
+      ->capture_default_str();
+  cmd->add_option("--margin", o.model.margin,
+                  "shunting-margin: share of a cell's lateral excitation that inhibits it where it touches an obstacle, "
+                  "falling to 0 beyond clearance-cap cells, in [0,0.99]")
       ->capture_default_str();
   cmd->add_option("--r0", o.neighbourhood.r0, "receptive-field radius r0 in cells, eq. (2.6)")->capture_default_str();
   cmd->add_flag("--corner-cutting", o.neighbourhood.corner_cutting,

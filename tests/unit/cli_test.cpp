@@ -183,6 +183,9 @@ TEST(Cli, ScenarioJsonSummary) {
   EXPECT_LE(s.at("p95_ratio").get<double>(), s.at("p99_ratio").get<double>());
   EXPECT_LE(s.at("p99_ratio").get<double>(), s.at("max_ratio").get<double>());
   EXPECT_TRUE(s.contains("total_ms"));
+  // No path keeps more clearance than the widest one, and every row reports it.
+  for (const auto& x : j.at("results")) EXPECT_LE(x.at("min_clearance").get<double>(), x.at("widest_clearance").get<double>() + 1e-12);
+  EXPECT_LE(s.at("median_clearance").get<double>(), s.at("median_widest_clearance").get<double>());
 }
 
 // --threads above the cores this process may run on is capped with a warning (issue 21): more

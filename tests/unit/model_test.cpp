@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/scene.hpp"
 #include "binn/lattice/statistics.hpp"
 #include "test_maps.hpp"
 
@@ -313,6 +315,90 @@ TEST(Models, ShuntingClearanceReachesWhereShuntingDoesAndKeepsClearer) {
   clear.model.clearance_weight = 0;
   const auto occ = corner_to_corner(s, 0.15, 3);
   EXPECT_EQ(plan(s, occ, kCorner, kFarCorner, clear).path, plan(s, occ, kCorner, kFarCorner, shunting).path);
+}
+
+// Issue 20, item 1 (binn's shunting-margin): eq. (2.7) with an inhibition near obstacles that
+// is a share of the cell's own lateral excitation, so a cell next to an obstacle is damped but
+// never negative — never a wall. The landscape itself then prefers room (fig. 3.1/3.2's
+// behaviour): a wall with a 2-cell gap on the straight line and a 9-cell opening to the side —
+// shunting and shunting-clearance squeeze through the gap, shunting-margin swings wide through
+// the opening; with only a 1-cell gap it squeezes through, where the thesis' safety model
+// (eq. 3.4) does not reach at all. On generated maps it reaches wherever shunting does, with
+// more clearance at a bounded length; margin 0 is eq. (2.7) move for move.
+std::vector<std::uint8_t> wall_with_gaps(const Shape& s, int g0, int g1, int w0, int w1) {
+  std::vector<std::uint8_t> occ(s.cells(), 0);
+  const Indexer ix(s);
+  for (int x = 0; x < s.size(0); ++x)
+    if (!(x >= g0 && x <= g1) && !(x >= w0 && x <= w1)) occ[ix.index({x, 20, 0})] = 1;
+  return occ;
+}
+
+TEST(Models, ShuntingMarginSwingsWideWhereThereIsRoomAndSqueezesWhereItMust) {
+  const Shape s = Shape::grid2d(40, 40);
+  const Cell a{20, 5, 0}, b{20, 35, 0};
+  PlanOptions shunting, clear, margin, safety;
+  clear.model.model = Model::ShuntingClearance;
+  margin.model.model = Model::ShuntingMargin;
+  safety.model.model = Model::Safety;
+  const auto room = wall_with_gaps(s, 20, 21, 27, 35);
+  const PlanResult sq = plan(s, room, a, b, shunting), sc = plan(s, room, a, b, clear), wide = plan(s, room, a, b, margin);
+  ASSERT_TRUE(sq.reached && sc.reached && wide.reached);
+  EXPECT_LE(sq.min_clearance, 1.0) << "shunting squeezes through the gap";
+  EXPECT_LE(sc.min_clearance, 1.0) << "shunting-clearance's rule is local: it squeezes too";
+  EXPECT_GE(wide.min_clearance, 3.0) << "shunting-margin takes the opening";
+  EXPECT_LT(wide.length, 1.35 * sq.length);
+  // The widest way (a bottleneck search) passes the opening's middle, 5 cells from its ends.
+  const Neighbourhood nb(s, NeighbourhoodSpec{});
+  EXPECT_DOUBLE_EQ(widest_clearance(s, room, clearances(s, room), a, b, nb), 5.0);
+  const auto gap = wall_with_gaps(s, 20, 20, -1, -1);  // the 1-cell gap is the only way
+  const PlanResult squeeze = plan(s, gap, a, b, margin);
+  ASSERT_TRUE(squeeze.reached) << "no cell is a wall to it";
+  EXPECT_NEAR(squeeze.length, 30.0, 1e-9) << "straight through the gap";
+  EXPECT_FALSE(plan(s, gap, a, b, safety).reached) << "eq. (3.4): the gap's cells are negative";
+  EXPECT_DOUBLE_EQ(widest_clearance(s, gap, clearances(s, gap), a, b, nb), 1.0) << "no way keeps clear of the gap's sides";
+
+  int paths = 0, reached = 0;
+  double sum_plain = 0, sum_margin = 0;
+  std::vector<double> ratios;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const auto occ = corner_to_corner(s, 0.15, seed);
+    const PlanResult plain = plan(s, occ, kCorner, kFarCorner, shunting);
+    const auto [best, r] = corner_query(s, occ, margin);
+    EXPECT_EQ(r.reached, plain.reached) << "seed " << seed;
+    if (!plain.reached) continue;
+    ++paths;
+    if (!r.reached) continue;
+    ++reached;
+    ratios.push_back(r.length / best.length);
+    sum_plain += plain.mean_clearance;
+    sum_margin += r.mean_clearance;
+  }
+  ASSERT_GT(paths, 20);
+  EXPECT_EQ(reached, paths);
+  EXPECT_GT(sum_margin / reached, 1.05 * sum_plain / reached) << "more clearance along the path, on average";
+  EXPECT_LT(percentile(ratios, 0.5), 1.15) << "median length within 1.15 x the shortest";
+  margin.model.margin = 0;  // eq. (2.7) exactly
+  const auto occ = corner_to_corner(s, 0.15, 3);
+  EXPECT_EQ(plan(s, occ, kCorner, kFarCorner, margin).path, plan(s, occ, kCorner, kFarCorner, shunting).path);
+}
+
+// The same model on an x, y, θ lattice (26 neighbours, A = 50 as binn gives heading lattices):
+// it reaches past a wall's wide opening as shunting does, farther from the wall.
+TEST(Models, ShuntingMarginPlansAHeadingLattice) {
+  const Shape s({Axis{30, 1.0, false}, Axis{30, 1.0, false}, Axis{8, 2 * std::numbers::pi / 8, true}});
+  std::vector<std::uint8_t> occ(s.cells(), 0);
+  const Indexer ix(s);
+  for (int z = 0; z < 8; ++z)
+    for (int x = 0; x < 30; ++x)
+      if (x != 14 && (x < 19 || x > 27)) occ[ix.index({x, 15, z})] = 1;
+  PlanOptions shunting, margin;
+  shunting.model.A = margin.model.A = kHeadingLatticeA;
+  margin.model.model = Model::ShuntingMargin;
+  const Cell a{14, 3, 0}, b{14, 27, 4};
+  const PlanResult plain = plan(s, occ, a, b, shunting), r = plan(s, occ, a, b, margin);
+  ASSERT_TRUE(plain.reached);
+  ASSERT_TRUE(r.reached);
+  EXPECT_GT(r.min_clearance, plain.min_clearance);
 }
 
 }  // namespace

@@ -499,6 +499,14 @@ TEST(Scenario, MapCoordinationAndTogetherErrorsNameTheirPlace) {
   EXPECT_EQ(ok.robots[0].model.clearance_cap, 4);
   f = write("m10.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {name: shunting-clearance, clearance_cap: 2.5}}\n");
   EXPECT_NE(error_of(f).find("model.clearance_cap = 2.5: expected a whole number of cells"), std::string::npos) << error_of(f);
+  // shunting-margin's share, read and range-checked (a share of 1 would make a wall).
+  f = write("m12w.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {name: shunting-margin, margin: 0.6, clearance_cap: 2}}\n");
+  const Scenario wide = load_scenario(f);
+  EXPECT_EQ(wide.robots[0].model.model, lattice::Model::ShuntingMargin);
+  EXPECT_EQ(wide.robots[0].model.margin, 0.6);
+  EXPECT_EQ(wide.robots[0].model.clearance_cap, 2);
+  f = write("m13w.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {name: shunting-margin, margin: 1}}\n");
+  EXPECT_NE(error_of(f).find("model.margin"), std::string::npos) << error_of(f);
   // The far field: on unless a robot turns it off (docs/numerics.md "Reach at any distance").
   EXPECT_TRUE(ok.robots[0].model.far_field);
   f = write("m11.yaml", kHead + "robots:\n  - {id: r1, start: [1, 2], target: g, model: {far_field: false}}\n");

@@ -1,5 +1,6 @@
 #include "binn/lattice/dijkstra.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -74,6 +75,42 @@ std::vector<double> distances(const Shape& shape, std::span<const std::uint8_t> 
   std::vector<std::int64_t> parent;
   search(shape, blocked, from, nb, -1, dist, parent);
   return dist;
+}
+
+double widest_clearance(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const double> clearance,
+                        const Cell& start, const Cell& goal, const Neighbourhood& nb) {
+  const NeighbourhoodSpec& spec = nb.spec();
+  const Indexer ix(shape);
+  if (blocked.size() != ix.total() || clearance.size() != ix.total())
+    throw ParameterError("widest_clearance: occupancy or clearance size does not match the lattice");
+  auto is_blocked = [&](const Cell& c) { return blocked[ix.index(c)] != 0; };
+  if (!shape.contains(start) || !shape.contains(goal) || is_blocked(start) || is_blocked(goal)) return 0.0;
+  // Dijkstra on the bottleneck: a cell's key is the smallest clearance on the best way to it,
+  // largest first.
+  std::vector<double> best(ix.total(), -1.0);
+  using Item = std::pair<double, std::int64_t>;
+  std::priority_queue<Item> open;
+  const auto si = ix.index(start), gi = ix.index(goal);
+  best[si] = clearance[si];
+  open.push({best[si], si});
+  while (!open.empty()) {
+    const auto [b, i] = open.top();
+    open.pop();
+    if (b < best[i]) continue;
+    if (i == gi) return b;
+    const Cell c = ix.cell(i);
+    for (const auto& o : nb.offsets(c[2])) {
+      const Cell j = shifted(shape, c, o.delta);
+      if (!shape.contains(j) || is_blocked(j) || !between_clear(shape, c, o, spec.corner_cutting, is_blocked)) continue;
+      const auto ji = ix.index(j);
+      const double bj = std::min(b, clearance[ji]);
+      if (bj > best[ji]) {
+        best[ji] = bj;
+        open.push({bj, ji});
+      }
+    }
+  }
+  return 0.0;
 }
 
 }  // namespace binn::lattice

@@ -9,7 +9,7 @@
 namespace binn::lattice {
 namespace {
 
-constexpr std::array<ModelInfo, 10> kModels{{
+constexpr std::array<ModelInfo, 11> kModels{{
     {Model::Shunting, "shunting", "(2.7)", "shunting, excitatory lateral connections (the thesis' model)"},
     {Model::ShuntingInhibitory, "shunting-inhibitory", "(2.17)",
      "shunting, inhibitory lateral connections; target at the valley, descent (2.18)"},
@@ -25,6 +25,8 @@ constexpr std::array<ModelInfo, 10> kModels{{
      "Glasius et al.'s network with a continuous g (gamma*a up to 1/gamma): plans static maps"},
     {Model::ShuntingClearance, "shunting-clearance", "docs/models.md",
      "the shunting landscape; each move the higher neighbour that keeps most clear (clearance_weight, clearance_cap): reaches wherever shunting does"},
+    {Model::ShuntingMargin, "shunting-margin", "docs/models.md",
+     "shunting whose cells near obstacles are inhibited in proportion to their excitation (margin, clearance_cap): reaches wherever shunting does, swings wide"},
 }};
 
 std::string num(double v) {
@@ -59,7 +61,7 @@ bool descends(Model m) { return m == Model::ShuntingInhibitory || m == Model::Ad
 
 bool bounded(Model m) {
   return m == Model::Shunting || m == Model::ShuntingInhibitory || m == Model::Safety || m == Model::MaxLateral ||
-         m == Model::ShuntingClearance;
+         m == Model::ShuntingClearance || m == Model::ShuntingMargin;
 }
 
 void ModelParams::validate() const {
@@ -73,10 +75,10 @@ void ModelParams::validate() const {
     in_range("sigma", sigma, -10, 0, false);
   }
   if (model == Model::Glasius || model == Model::GlasiusContinuous) in_range("gamma", gamma, 0, 1, true);
-  if (model == Model::ShuntingClearance) {
-    in_range("clearance_weight", clearance_weight, 0, 100, false);
+  if (model == Model::ShuntingClearance) in_range("clearance_weight", clearance_weight, 0, 100, false);
+  if (model == Model::ShuntingClearance || model == Model::ShuntingMargin)
     in_range("clearance_cap", clearance_cap, 1, 1000, false);
-  }
+  if (model == Model::ShuntingMargin) in_range("margin", margin, 0, 0.99, false);  // b stays > 0: never a wall
   if (model == Model::MaxLateral) {
     in_range("lambda", lambda, 0, 10, true);
     // An obstacle must stay negative against the largest lateral input (B): A·B < D·E.
@@ -90,6 +92,7 @@ double ModelParams::gain(double inverse_distance_sum, std::size_t neighbours, do
   switch (model) {
     case Model::Shunting:
     case Model::ShuntingClearance:
+    case Model::ShuntingMargin:  // its inhibition only lowers the excitation's gain
     case Model::Safety: return B * mu * inverse_distance_sum / A;
     case Model::ShuntingInhibitory: return D * mu * inverse_distance_sum / A;
     case Model::Additive:
@@ -110,6 +113,7 @@ void ModelParams::validate_gain(double inverse_distance_sum, std::size_t neighbo
   switch (model) {
     case Model::Shunting:
     case Model::ShuntingClearance:
+    case Model::ShuntingMargin:
     case Model::Safety:
       what = "B*mu*sum(1/d)/A; use A > " + num(B * mu * inverse_distance_sum) + " or a smaller mu";
       break;

@@ -171,6 +171,7 @@ void NetworkCore<T>::set_obstacles(std::span<const std::uint8_t> blocked) {
   full_masks_ = true;
   dirty_.clear();
   clear_dirty_ = true;
+  margin_dirty_ = true;
 }
 
 template <class T>
@@ -183,6 +184,7 @@ void NetworkCore<T>::set_obstacle(const Cell& c, bool b) {
   far_touch(p);
   irregular_dirty_ = true;
   clear_dirty_ = true;
+  margin_dirty_ = true;
   if (use_masks_ && !full_masks_) dirty_.push_back(c);
 }
 
@@ -247,6 +249,7 @@ template <class T>
 std::size_t NetworkCore<T>::step(double h, double rel_tol) {
   if (!(h > 0.0)) throw ParameterError("step h = " + std::to_string(h) + ": must be > 0");
   if (irregular_dirty_) rebuild_irregular();
+  if (params_.model == Model::ShuntingMargin && margin_dirty_) update_margin();
   const bool steady = std::isinf(h);
   const T hh = steady ? T(0) : T(h);
   const T tol = T(std::max(rel_tol, 0.0));
@@ -395,6 +398,9 @@ void NetworkCore<T>::derivative(std::span<const double> xi, std::span<double> dx
         break;
       }
       case Model::MaxLateral: d = -A * x + (B - x) * plus(I) - (D + x) * minus(I) + A * emax; break;
+      case Model::ShuntingMargin:  // binn's: (2.7) with the inhibition κ_i Σ w [ξ_j]^+ (docs/models.md)
+        d = -A * x + (B - x) * (plus(I) + ep) - (D + x) * (minus(I) + static_cast<double>(kap_[pi]) * ep);
+        break;
     }
     dxi[i] = d;
   }
@@ -562,6 +568,28 @@ void NetworkCore<T>::update_clearance() const {
     frontier.swap(next);
   }
   clear_dirty_ = false;
+}
+
+// shunting-margin (binn's, docs/models.md): κ_i = margin·(B/D)·ramp(c_i), ramp(c) = max(0,
+// 1 − (c − 1)/clearance_cap) of the cell's clearance c in lattice steps (1: it touches an
+// obstacle or a non-periodic edge), so its steady numerator B·S − D·κ_i·S = B·S·(1 −
+// margin·ramp) stays positive: a cell next to an obstacle is damped, never a wall.
+template <class T>
+void NetworkCore<T>::update_margin() const {
+  if (clear_dirty_) update_clearance();
+  kap_.assign(pix_.total(), T(0));
+  far_lnk_.assign(pix_.total(), 0.0);
+  const double cap = params_.clearance_cap;
+  for (std::size_t i = 0; i < dix_.total(); ++i) {
+    const double c = clear_[i];
+    if (c < 1) continue;  // blocked
+    const double ramp = std::max(0.0, 1.0 - (c - 1.0) / cap);
+    const auto p = padded(i);
+    kap_[p] = static_cast<T>(params_.margin * params_.B / params_.D * ramp);
+    far_lnk_[p] = std::log1p(-params_.margin * ramp);
+  }
+  margin_dirty_ = false;
+  const_cast<NetworkCore*>(this)->far_touch_all();  // every far cell's constant may have changed
 }
 
 // shunting-clearance's next-move rule: of the legal neighbours whose activity is higher than

@@ -53,6 +53,13 @@ class NetworkCore {
   void update_clearance() const;
   mutable std::vector<std::uint16_t> clear_;
   mutable bool clear_dirty_{true};
+  // shunting-margin (docs/models.md): κ_i of each padded cell, the share of its lateral
+  // excitation that inhibits it (margin·(B/D)·ramp of its clearance), and ln(1 − margin·ramp),
+  // its far-field factor; rebuilt from the clearance field after an occupancy change.
+  void update_margin() const;
+  mutable std::vector<T> kap_;
+  mutable std::vector<double> far_lnk_;
+  mutable bool margin_dirty_{true};
   double log_activity(const Cell& c) const;
 
   // --- the far field (binn's, ModelParams::far_field; src/network_far.cpp, docs/numerics.md

@@ -123,6 +123,7 @@ void NetworkCore<T>::init_far() {
     case Model::Glasius:                                                  // eq. (2.33), g = γu near 0
     case Model::GlasiusContinuous: far_c_ = P.gamma, far_a_ = 1.0; break;
     case Model::MaxLateral: far_c_ = P.A, far_a_ = P.A, far_max_ = true; break;
+    case Model::ShuntingMargin: far_c_ = P.B, far_a_ = P.A; break;  // times 1 − margin·ramp_i per cell (far_lnk_)
     default: throw ParameterError("far field: no far-field update for this model");
   }
   far_ls_ = std::log(far_c_ / far_a_);
@@ -216,6 +217,7 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
     far_irr_version_ = irr_version_;
   }
   const std::size_t K = nb_.size();
+  const double* lnk = far_lnk_.empty() ? nullptr : far_lnk_.data();
   // Steady (the fixed point only, no transient to keep): Gauss–Seidel, in place, rows and cells
   // in alternating order, each change widening the range at once, one thread. Finite h: Jacobi,
   // rows on the step's threads (each reads the values before the pass and writes its own row's
@@ -275,6 +277,7 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
         L = m + std::log(sum);
       }
       const double yo = ly_[pu];
+      if (lnk) L += lnk[pu];  // shunting-margin: c = B·(1 − margin·ramp_i)
       double yn;
       if (steady) {
         yn = far_ls_ + L;

@@ -77,6 +77,10 @@ inline void coefficients(T I, T Ep, T Nn, const Coef<T>& k, T& a, T& b) {
     const T u = I + Ep;
     a = T(1);
     b = u < T(0) ? T(0) : (k.gamma * u <= T(1) ? k.gamma * u : T(1));
+  } else if constexpr (M == Model::ShuntingMargin) {  // binn's: (2.7) with inhibition Nn·Ep, Nn = κ_i (docs/models.md)
+    const T sp = ip + Ep, sm = im + Nn * Ep;
+    a = k.A + sp + sm;
+    b = k.B * sp - k.D * sm;
   } else {  // max-lateral: shunting external input, additive lateral max (docs/models.md)
     a = k.A + ip + im;
     b = k.B * ip - k.D * im + k.A * Ep;
@@ -364,6 +368,9 @@ std::size_t NetworkCore<T>::step_models(bool steady, bool count, T h, T tol) {
         case Model::Glasius: c = update_row_dispatch<Model::Glasius>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
         case Model::GlasiusContinuous: c = update_row_dispatch<Model::GlasiusContinuous>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
         case Model::MaxLateral: c = update_row_dispatch<Model::MaxLateral>(steady, count, n0, in, ep, nn, xi, pn, ng, k, sigma, h, tol); break;
+        case Model::ShuntingMargin:  // κ_i in the inhibitory slot
+          c = update_row_dispatch<Model::ShuntingMargin>(steady, count, n0, in, ep, kap_.data() + base, xi, pn, ng, k, sigma, h, tol);
+          break;
       }
       changed += c;
     }

@@ -751,7 +751,7 @@ void Sections::robot_targets(const YAML::Node& r, ScenarioRobot& sr) const {
 
 void Sections::model(const YAML::Node& m, ScenarioRobot& sr) const {
   c.keys(m, "robot.model", {"name", "A", "B", "D", "E", "mu", "beta", "sigma", "gamma", "clearance_weight", "clearance_cap",
-                                  "allow_supercritical", "freed", "far_field"});
+                                  "margin", "allow_supercritical", "freed", "far_field"});
   try {
     if (m["freed"]) {
       const auto f = c.text(m["freed"], "model.freed");
@@ -768,6 +768,7 @@ void Sections::model(const YAML::Node& m, ScenarioRobot& sr) const {
     if (m["sigma"]) sr.model.sigma = c.number(m["sigma"], "model.sigma", -10, 0);
     if (m["gamma"]) sr.model.gamma = c.number(m["gamma"], "model.gamma", 1e-6, 1);
     if (m["clearance_weight"]) sr.model.clearance_weight = c.number(m["clearance_weight"], "model.clearance_weight", 0, 100);
+    if (m["margin"]) sr.model.margin = c.number(m["margin"], "model.margin", 0, 0.99);
     if (m["clearance_cap"]) {
       const double cap = c.number(m["clearance_cap"], "model.clearance_cap", 1, 1000);
       if (cap != std::floor(cap)) c.fail(m["clearance_cap"], "model.clearance_cap = " + m["clearance_cap"].as<std::string>() + ": expected a whole number of cells");

@@ -26,5 +26,11 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
 /// The length of the shortest path from `from` to every cell (dense Indexer order; infinity:
 /// none), over the same moves.
 std::vector<double> distances(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& from, const Neighbourhood& nb);
+/// The largest minimum clearance any path from start to goal over the same moves can have (a
+/// bottleneck search: the widest path), with `clearance` per cell (dense Indexer order, e.g.
+/// clearances()); 0 when there is no path. No planner can keep a row's minimum clearance above
+/// it (docs/models.md, shunting-margin).
+double widest_clearance(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const double> clearance,
+                        const Cell& start, const Cell& goal, const Neighbourhood& nb);
 
 }  // namespace binn::lattice

@@ -23,6 +23,7 @@ enum class Model {
   MaxLateral,          ///< binn's exact option: the lateral sum replaced by a max (docs/models.md)
   GlasiusContinuous,   ///< binn's: eq. (2.33) with g continuous, γa up to a = 1/γ (docs/models.md): plans static maps
   ShuntingClearance,   ///< binn's: eq. (2.7)'s landscape, a next move that keeps clear (docs/models.md): always reaches
+  ShuntingMargin,      ///< binn's: eq. (2.7) with inhibition near obstacles scaled to the excitation (docs/models.md): reaches, swings wide
 };
 
 /// The model whose dynamics (landscape) `m` runs: shunting-clearance runs eq. (2.7)'s; every
@@ -70,6 +71,10 @@ struct ModelParams {
   /// which more does not count, in [1, 1000] (docs/models.md).
   double clearance_weight{1.0};
   int clearance_cap{3};
+  /// shunting-margin: the share of a cell's lateral excitation that inhibits it where it
+  /// touches an obstacle (κ_i = margin·(B/D)·ramp_i, ramp 1 at clearance 1 falling to 0 at
+  /// clearance_cap + 1), in [0, 0.99] (0: eq. 2.7 exactly; docs/models.md).
+  double margin{0.8};
   /// What a cell freed of an obstacle starts from (binn's choice, docs/models.md "Freed cells"):
   /// Reset puts it at the resting level 0, so it passes the landscape's excitation on within
   /// one step; Recover keeps eq. (2.7)'s transient (it climbs back from ≈ −D at rate ~A and
