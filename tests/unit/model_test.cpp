@@ -280,6 +280,37 @@ TEST(Models, GlasiusWithAContinuousGPlansStaticMapsAndAsPrintedItDoesNot) {
   EXPECT_LT(percentile(ratios, 1.0), 1.42);
 }
 
+// A clearance model against shunting on 40 generated 40 x 40 maps (15 % obstacles), corner to
+// corner: rows shunting reaches, rows the model reaches too (and EXPECTs it reaches exactly
+// those), their length ratios to the shortest, mean clearance along the path averaged over the
+// rows, and in how many rows the model keeps clearer or closer than shunting.
+struct AgainstShunting {
+  int paths = 0, reached = 0, clearer = 0, closer = 0;
+  double mean_plain = 0, mean_model = 0;
+  std::vector<double> ratios;
+};
+AgainstShunting against_shunting(const Shape& s, const PlanOptions& model) {
+  AgainstShunting c;
+  double sum_plain = 0, sum_model = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const auto occ = corner_to_corner(s, 0.15, seed);
+    const PlanResult plain = plan(s, occ, kCorner, kFarCorner, PlanOptions{});
+    const auto [best, r] = corner_query(s, occ, model);
+    EXPECT_EQ(r.reached, plain.reached) << "seed " << seed;
+    if (!plain.reached) continue;
+    ++c.paths;
+    if (!r.reached) continue;
+    ++c.reached;
+    c.ratios.push_back(r.length / best.length);
+    sum_plain += plain.mean_clearance;
+    sum_model += r.mean_clearance;
+    if (r.mean_clearance > plain.mean_clearance + 1e-9) ++c.clearer;
+    if (r.mean_clearance < plain.mean_clearance - 1e-9) ++c.closer;
+  }
+  if (c.reached > 0) c.mean_plain = sum_plain / c.reached, c.mean_model = sum_model / c.reached;
+  return c;
+}
+
 // Issue 20, item 1 (binn's shunting-clearance): the shunting landscape, and of the higher
 // neighbours the one that keeps most clear. It climbs the same landscape, so it reaches
 // wherever shunting does; on generated maps its paths keep more clearance on average, at a
@@ -288,28 +319,12 @@ TEST(Models, ShuntingClearanceReachesWhereShuntingDoesAndKeepsClearer) {
   const Shape s = Shape::grid2d(40, 40);
   PlanOptions shunting, clear;
   clear.model.model = Model::ShuntingClearance;
-  int paths = 0, reached = 0, clearer = 0, closer = 0;
-  double sum_plain = 0, sum_clear = 0;
-  std::vector<double> ratios;
-  for (unsigned seed = 1; seed <= 40; ++seed) {
-    const auto occ = corner_to_corner(s, 0.15, seed);
-    const PlanResult plain = plan(s, occ, kCorner, kFarCorner, shunting);
-    const auto [best, r] = corner_query(s, occ, clear);
-    EXPECT_EQ(r.reached, plain.reached) << "seed " << seed;
-    if (!plain.reached) continue;
-    ++paths;
-    if (!r.reached) continue;
-    ++reached;
-    ratios.push_back(r.length / best.length);
-    sum_plain += plain.mean_clearance;
-    sum_clear += r.mean_clearance;
-    if (r.mean_clearance > plain.mean_clearance + 1e-9) ++clearer;
-    if (r.mean_clearance < plain.mean_clearance - 1e-9) ++closer;
-  }
-  ASSERT_GT(paths, 20);
-  EXPECT_EQ(reached, paths);
-  EXPECT_GT(sum_clear / reached, 1.1 * sum_plain / reached) << "more clearance along the path, on average";
-  EXPECT_GT(clearer, 2 * closer);
+  const AgainstShunting c = against_shunting(s, clear);
+  ASSERT_GT(c.paths, 20);
+  EXPECT_EQ(c.reached, c.paths);
+  EXPECT_GT(c.mean_model, 1.1 * c.mean_plain) << "more clearance along the path, on average";
+  EXPECT_GT(c.clearer, 2 * c.closer);
+  const std::vector<double>& ratios = c.ratios;
   EXPECT_LT(percentile(ratios, 0.5), 1.15) << "median length within 1.15 x the shortest";
   // Weight 0: the thesis' rule, move for move.
   clear.model.clearance_weight = 0;
@@ -357,25 +372,11 @@ TEST(Models, ShuntingMarginSwingsWideWhereThereIsRoomAndSqueezesWhereItMust) {
   EXPECT_FALSE(plan(s, gap, a, b, safety).reached) << "eq. (3.4): the gap's cells are negative";
   EXPECT_DOUBLE_EQ(widest_clearance(s, gap, clearances(s, gap), a, b, nb), 1.0) << "no way keeps clear of the gap's sides";
 
-  int paths = 0, reached = 0;
-  double sum_plain = 0, sum_margin = 0;
-  std::vector<double> ratios;
-  for (unsigned seed = 1; seed <= 40; ++seed) {
-    const auto occ = corner_to_corner(s, 0.15, seed);
-    const PlanResult plain = plan(s, occ, kCorner, kFarCorner, shunting);
-    const auto [best, r] = corner_query(s, occ, margin);
-    EXPECT_EQ(r.reached, plain.reached) << "seed " << seed;
-    if (!plain.reached) continue;
-    ++paths;
-    if (!r.reached) continue;
-    ++reached;
-    ratios.push_back(r.length / best.length);
-    sum_plain += plain.mean_clearance;
-    sum_margin += r.mean_clearance;
-  }
-  ASSERT_GT(paths, 20);
-  EXPECT_EQ(reached, paths);
-  EXPECT_GT(sum_margin / reached, 1.05 * sum_plain / reached) << "more clearance along the path, on average";
+  const AgainstShunting c = against_shunting(s, margin);
+  ASSERT_GT(c.paths, 20);
+  EXPECT_EQ(c.reached, c.paths);
+  EXPECT_GT(c.mean_model, 1.05 * c.mean_plain) << "more clearance along the path, on average";
+  const std::vector<double>& ratios = c.ratios;
   EXPECT_LT(percentile(ratios, 0.5), 1.15) << "median length within 1.15 x the shortest";
   margin.model.margin = 0;  // eq. (2.7) exactly
   const auto occ = corner_to_corner(s, 0.15, 3);
