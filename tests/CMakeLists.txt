@@ -100,6 +100,28 @@ foreach(scen ${BINN_SCEN_FILES})
   set_tests_properties(reach.${name} PROPERTIES LABELS "unit;reach" TIMEOUT 1200)
 endforeach()
 
+# Reach at any distance (issue 20 item 3): the issue's full-size queries through `binn plan`,
+# each with the far field (must reach, on a path within MAX_PERMILLE/1000 of the shortest) and
+# without it (must not: the landscape underflows). Minutes each; no DDS.
+foreach(spec "2000x2000.double|2000|point|double|1999,1999|0,0|0|1000"
+             "2000x2000.float|2000|point|float|1999,1999|0,0|0|1000"
+             "200x200x72.float|200|holonomic|float|197,197,36|2,2,0|72|1050")
+  string(REPLACE "|" ";" f "${spec}")
+  list(GET f 0 name)
+  list(GET f 1 size)
+  list(GET f 2 robot)
+  list(GET f 3 precision)
+  list(GET f 4 start)
+  list(GET f 5 goal)
+  list(GET f 6 headings)
+  list(GET f 7 permille)
+  add_test(NAME reach.far.${name}
+           COMMAND ${CMAKE_COMMAND} -DBINN=$<TARGET_FILE:binn> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reach-runs/${name}
+                   -DSIZE=${size} -DROBOT=${robot} -DPRECISION=${precision} -DSTART=${start} -DGOAL=${goal}
+                   -DHEADINGS=${headings} -DMAX_PERMILLE=${permille} -P ${CMAKE_CURRENT_SOURCE_DIR}/far_reach_check.cmake)
+  set_tests_properties(reach.far.${name} PROPERTIES LABELS "unit;reach" TIMEOUT 3000)
+endforeach()
+
 # The scenario library: every shipped scenario through `binn launch` (separate processes over
 # DDS, lockstep), asserting its own success criteria and expectations (the thesis' claim for
 # it). Test domain numbers 50 and up, one per file (tests/test_domain.cmake: the run's domain is

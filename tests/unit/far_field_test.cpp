@@ -195,7 +195,7 @@ TEST(FarField, OffKeepsTheThesisLandscapeThatUnderflows) {
 // A 600 × 600 empty map, corner to corner, default model: the thesis' landscape is exactly zero
 // ~700 cells (along the lattice) from the target in double and ~80 in float; with the far field
 // it reaches, along the diagonal, in both. (The 2000 × 2000 and 200 × 200 × 72 runs take
-// minutes: bench/reach.cpp, docs/performance.md "Reach at any distance".)
+// minutes: the ctests reach.far.*, tests/far_reach_check.cmake.)
 TEST(Reach, CornerToCornerOfA600x600MapInDoubleAndFloat) {
   const Shape s = Shape::grid2d(600, 600);
   const std::vector<std::uint8_t> free(s.cells(), 0);
@@ -210,6 +210,11 @@ TEST(Reach, CornerToCornerOfA600x600MapInDoubleAndFloat) {
     EXPECT_EQ(r.start_activity, 0.0);  // below the number type's range: the far field carries it
     EXPECT_LT(r.start_log_activity, std::log(1e-300));
     EXPECT_GT(r.start_log_activity, -kInf);
+    // Settling over-relaxes the far field's refinements (network_far.cpp kOver): 421 iterations
+    // in float, 655 with plain Gauss–Seidel sweeps (a count, not a time: the same on any machine).
+    if (prec == Precision::Float) {
+      EXPECT_LT(r.iterations, 500);
+    }
   }
   PlanOptions o;
   o.model.far_field = false;

@@ -40,6 +40,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPropagate = 1e-9;  // a far change below this (relative) does not wake its neighbours
+// Settling's Gauss–Seidel sweeps over-relax (SOR) a far cell's change by kOver once it is a
+// refinement (below kOverBelow in ln ξ), never to or above its highest neighbour: the same fixed
+// point, about half the sweeps on 2-D lattices (docs/numerics.md "Reach at any distance").
+// Larger changes — a cell's first value, or one still far from its neighbours' — are taken as
+// they are: over-relaxed, they overshoot by whole units of ln ξ.
+constexpr double kOver = 1.25, kOverBelow = 1.0;
 
 template <class T>
 struct FarBounds;
@@ -256,16 +262,18 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
       const std::int64_t p = rs + px;
       const auto pu = static_cast<std::size_t>(p);
       if (zone_[pu] != kZoneFar || input_[pu] != T(0)) continue;
-      double m = -kInf;
+      double m = -kInf, hi = -kInf;  // hi: the highest legal neighbour's ln
       if (far_irr_[pu] < 0) {  // every connection legal
         for (std::size_t k = 0; k < K; ++k) {
-          t[k] = lnw_[pb + k] + far_level(p + off_[pb + k]);
-          m = std::max(m, t[k]);
+          const double lv = far_level(p + off_[pb + k]);
+          t[k] = lnw_[pb + k] + lv;
+          m = std::max(m, t[k]), hi = std::max(hi, lv);
         }
       } else {
         for (std::size_t k = 0; k < K; ++k) {
-          t[k] = far_legal(p, pb, k) ? lnw_[pb + k] + far_level(p + off_[pb + k]) : -kInf;
-          m = std::max(m, t[k]);
+          const double lv = far_legal(p, pb, k) ? far_level(p + off_[pb + k]) : -kInf;
+          t[k] = lnw_[pb + k] + lv;
+          m = std::max(m, t[k]), hi = std::max(hi, lv);
         }
       }
       double L = m;  // max-lateral: the max itself
@@ -281,6 +289,9 @@ std::size_t NetworkCore<T>::far_update(bool steady, double h, double tol, bool c
       double yn;
       if (steady) {
         yn = far_ls_ + L;
+        // Over-relaxed, but kept below the highest neighbour (the plain value is: yn ≤ ln g + hi
+        // with the gain g < 1), so the climb of eq. (2.8) never stalls even mid-settle.
+        if (yo > -kInf && std::abs(yn - yo) < kOverBelow) yn = std::min(yo + kOver * (yn - yo), 0.5 * (yn + hi));
       } else {
         const double u = far_lhc_ + L, mx = std::max(yo, u);
         yn = mx > -kInf ? mx + std::log1p(std::exp(std::min(yo, u) - mx)) - far_l1ha_ : -kInf;
