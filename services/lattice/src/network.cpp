@@ -250,6 +250,10 @@ std::size_t NetworkCore<T>::step(double h, double rel_tol) {
   if (!(h > 0.0)) throw ParameterError("step h = " + std::to_string(h) + ": must be > 0");
   if (irregular_dirty_) rebuild_irregular();
   if (params_.model == Model::ShuntingMargin && margin_dirty_) update_margin();
+  if (margin_far_stale_) {  // every far cell's constant may have changed
+    far_touch_all();
+    margin_far_stale_ = false;
+  }
   const bool steady = std::isinf(h);
   const T hh = steady ? T(0) : T(h);
   const T tol = T(std::max(rel_tol, 0.0));
@@ -356,6 +360,7 @@ void NetworkCore<T>::derivative(std::span<const double> xi, std::span<double> dx
   const double sigma = static_cast<double>(neg_threshold_);
   auto plus = [](double a) { return std::max(a, 0.0); };
   auto minus = [](double a) { return std::max(-a, 0.0); };
+  if (P.model == Model::ShuntingMargin && margin_dirty_) update_margin();
   for (std::size_t i = 0; i < dix_.total(); ++i) {
     const Cell c = dix_.cell(static_cast<std::int64_t>(i));
     const auto pi = pix_.index(c);
@@ -589,7 +594,7 @@ void NetworkCore<T>::update_margin() const {
     far_lnk_[p] = std::log1p(-params_.margin * ramp);
   }
   margin_dirty_ = false;
-  const_cast<NetworkCore*>(this)->far_touch_all();  // every far cell's constant may have changed
+  margin_far_stale_ = true;  // step() wakes the far field
 }
 
 // shunting-clearance's next-move rule: of the legal neighbours whose activity is higher than

@@ -60,6 +60,7 @@ class NetworkCore {
   mutable std::vector<T> kap_;
   mutable std::vector<double> far_lnk_;
   mutable bool margin_dirty_{true};
+  mutable bool margin_far_stale_{false};
   double log_activity(const Cell& c) const;
 
   // --- the far field (binn's, ModelParams::far_field; src/network_far.cpp, docs/numerics.md
