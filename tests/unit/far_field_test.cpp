@@ -13,6 +13,7 @@
 
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
+#include "binn/lattice/scene.hpp"
 #include "movingai.hpp"
 
 namespace binn::lattice {
@@ -238,6 +239,33 @@ TEST(Reach, CornerToCornerOfA60x60x72LatticeInFloat) {
   o.model.far_field = false;
   const PlanResult off = plan(s, free, {59, 59, 36}, {0, 0, 0}, o);
   EXPECT_FALSE(off.reached);
+}
+
+// The robot's own loop (finite steps, the thesis' dynamics, not a settle): a corridor 1500 cells
+// long, the target at the far end. The measurement — in a 1000 m world neither robot
+// moved a cell in 40 s — was the thesis' landscape underflowing to 0 some hundreds of cells
+// out, so the robot never saw a gradient. With the far field the wave reaches it (one cell per
+// step, as the thesis' does) and it climbs the whole corridor in double; without, it never moves.
+TEST(Reach, ARobotInTheDynamicLoopClimbsA1500CellCorridor) {
+  Scene sc;
+  sc.shape = Shape::grid2d(1500, 3);
+  for (int x = 0; x < 1500; ++x) sc.static_obstacles.push_back({x, 0, 0}), sc.static_obstacles.push_back({x, 2, 0});  // its walls
+  sc.robot.start = {0, 1, 0};
+  sc.robot.speed = 20;
+  SceneTarget t;
+  t.id = "far end";
+  t.route.points = {{1499, 1, 0}};
+  sc.targets.push_back(t);
+  sc.dt = 0.05;
+  sc.duration = 200;
+  const SceneResult on = run_scene(sc);
+  ASSERT_TRUE(on.all_caught()) << "ended at t = " << on.end_time << " after " << on.steps << " moves";
+  EXPECT_GE(on.steps, 1497);  // caught within a cell of it: the whole corridor
+  sc.model.far_field = false;
+  sc.duration = 120;  // long enough for the thesis' wave to have crossed the corridor
+  const SceneResult off = run_scene(sc);
+  EXPECT_FALSE(off.all_caught());
+  EXPECT_EQ(off.steps, 0) << "no gradient reaches the robot: it never moves";
 }
 
 // Boston_2_256's four longest rows, in float: the paths double takes.
