@@ -316,7 +316,11 @@ int run_scen(const PlanArgs& a) {
   json results = json::array();
   std::vector<double> ratios, clearances, mean_clearances, widest;  // of the reached rows (clearance: where the map has an obstacle)
   int reached = 0;
-  std::map<const GridMap*, std::vector<double>> map_clearance;  // per map, once
+  struct MapClearance {
+    std::vector<double> clearance;
+    lat::Neighbourhood nb;
+  };
+  std::map<const GridMap*, MapClearance> map_clearance;  // per map, once
   auto last_progress = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const ScenRow& row = rows[i];
@@ -327,10 +331,11 @@ int run_scen(const PlanArgs& a) {
     const double ratio = row.optimal > 0 ? r.length / row.optimal : 1.0;
     double best = std::numeric_limits<double>::infinity();  // the widest path's minimum clearance
     if (r.reached && std::isfinite(r.min_clearance)) {
-      auto [it, fresh] = map_clearance.try_emplace(&m);
-      if (fresh) it->second = lat::clearances(shape, m.blocked);
-      best = lat::widest_clearance(shape, m.blocked, it->second, {row.start_x, row.start_y, 0}, {row.goal_x, row.goal_y, 0},
-                                   lat::Neighbourhood(shape, a.opt.neighbourhood));
+      auto it = map_clearance.find(&m);
+      if (it == map_clearance.end())
+        it = map_clearance.emplace(&m, MapClearance{lat::clearances(shape, m.blocked), lat::Neighbourhood(shape, a.opt.neighbourhood)}).first;
+      best = lat::widest_clearance(shape, m.blocked, it->second.clearance, {row.start_x, row.start_y, 0},
+                                   {row.goal_x, row.goal_y, 0}, it->second.nb);
     }
     if (r.reached) {
       ++reached;

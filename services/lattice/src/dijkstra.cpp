@@ -16,11 +16,22 @@ ShortestPath dijkstra(const Shape& shape, std::span<const std::uint8_t> blocked,
 
 namespace {
 
+// f(j, index of j, offset) for every legal move from c: in the lattice, onto a free cell, and
+// past free side cells unless the spec allows corner cutting (the network's move rule).
+template <class Blocked, class F>
+void each_move(const Shape& shape, const Indexer& ix, const Neighbourhood& nb, const Blocked& is_blocked, const Cell& c, F&& f) {
+  const bool cut = nb.spec().corner_cutting;
+  for (const auto& o : nb.offsets(c[2])) {
+    const Cell j = shifted(shape, c, o.delta);
+    if (!shape.contains(j) || is_blocked(j) || !between_clear(shape, c, o, cut, is_blocked)) continue;
+    f(ix.index(j), o);
+  }
+}
+
 // Dijkstra from `start` over the legal moves; stops once `stop` (a flat index, or -1: none) is
 // settled. dist: per cell (inf: not reached), parent: per cell (-1: none).
 void search(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start, const Neighbourhood& nb,
             std::int64_t stop, std::vector<double>& dist, std::vector<std::int64_t>& parent) {
-  const NeighbourhoodSpec& spec = nb.spec();
   const Indexer ix(shape);
   if (blocked.size() != ix.total()) throw ParameterError("dijkstra: occupancy size does not match the lattice");
   auto is_blocked = [&](const Cell& c) { return blocked[ix.index(c)] != 0; };
@@ -36,18 +47,13 @@ void search(const Shape& shape, std::span<const std::uint8_t> blocked, const Cel
     open.pop();
     if (d > dist[i]) continue;
     if (i == stop) break;
-    const Cell c = ix.cell(i);
-    for (const auto& o : nb.offsets(c[2])) {
-      const Cell j = shifted(shape, c, o.delta);
-      if (!shape.contains(j) || is_blocked(j) || !between_clear(shape, c, o, spec.corner_cutting, is_blocked))
-        continue;
-      const auto ji = ix.index(j);
+    each_move(shape, ix, nb, is_blocked, ix.cell(i), [&](std::int64_t ji, const Offset& o) {
       if (d + o.distance < dist[ji]) {
         dist[ji] = d + o.distance;
         parent[ji] = i;
         open.push({dist[ji], ji});
       }
-    }
+    });
   }
 }
 
@@ -79,7 +85,6 @@ std::vector<double> distances(const Shape& shape, std::span<const std::uint8_t> 
 
 double widest_clearance(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const double> clearance,
                         const Cell& start, const Cell& goal, const Neighbourhood& nb) {
-  const NeighbourhoodSpec& spec = nb.spec();
   const Indexer ix(shape);
   if (blocked.size() != ix.total() || clearance.size() != ix.total())
     throw ParameterError("widest_clearance: occupancy or clearance size does not match the lattice");
@@ -98,17 +103,13 @@ double widest_clearance(const Shape& shape, std::span<const std::uint8_t> blocke
     open.pop();
     if (b < best[i]) continue;
     if (i == gi) return b;
-    const Cell c = ix.cell(i);
-    for (const auto& o : nb.offsets(c[2])) {
-      const Cell j = shifted(shape, c, o.delta);
-      if (!shape.contains(j) || is_blocked(j) || !between_clear(shape, c, o, spec.corner_cutting, is_blocked)) continue;
-      const auto ji = ix.index(j);
-      const double bj = std::min(b, clearance[ji]);
-      if (bj > best[ji]) {
-        best[ji] = bj;
+    each_move(shape, ix, nb, is_blocked, ix.cell(i), [&](std::int64_t ji, const Offset&) {
+      const double bj = std::min(b, clearance[static_cast<std::size_t>(ji)]);
+      if (bj > best[static_cast<std::size_t>(ji)]) {
+        best[static_cast<std::size_t>(ji)] = bj;
         open.push({bj, ji});
       }
-    }
+    });
   }
   return 0.0;
 }
