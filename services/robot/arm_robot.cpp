@@ -88,7 +88,7 @@ class ArmRobot {
  private:
   void refresh_targets();
   m::RobotState state_of(std::uint64_t tick, m::RobotStatus status, const lat::Cell& next) const;
-  bool take_inputs(std::uint64_t tick);
+  bool take_inputs(const m::ClockTick& now);
   void rasterise();
   void walk_reference(double dt, const lat::Move& mv);
   ctl::Torque track(double dt);
@@ -195,16 +195,14 @@ void ArmRobot::log_failed(const std::string& what) {
 }
 
 int ArmRobot::start() {
-  if (!io_.clock.wait_for_writers(1, 30s) || !io_.poses.wait_for_writers(1, 30s)) {
+  if (!io_.clock.wait_for_writers(1, 30s)) {
     spdlog::error("robot {}: no world on domain {} within 30 s", id_, domain_);
     return 3;
   }
   spdlog::info("robot {}: arm, {}x{} joint lattice, model {}, controller law {}, {} thread{}, waiting for ticks", id_,
                js_.size(0), js_.size(1), lat::to_string(me_.model.model), me_.law == binn::scenario::ArmLaw::B ? "B" : "A", threads_,
                threads_ == 1 ? "" : "s");
-  for (const auto& q : io_.poses.take()) poses_[q.robot_id()] = q;
-  if (const auto it = poses_.find(id_); it != poses_.end() && it->second.joints().size() == 4)
-    std::copy(it->second.joints().begin(), it->second.joints().end(), measured_.begin());
+  if (const auto q = io_.latest_pose(id_); q && q->joints().size() == 4) std::copy(q->joints().begin(), q->joints().end(), measured_.begin());
   next_ = at_ = joint_cell(js_, measured_[0], measured_[1]);
   io_.state.write(state_of(0, m::ROBOT_IDLE, at_));  // the hello (transient-local: written once)
   q_ref_ = q_d_ = Eigen::Vector2d(measured_[0], measured_[1]);
@@ -217,8 +215,9 @@ int ArmRobot::start() {
 }
 
 // Lockstep: this tick's poses and moving obstacles, all published before the tick.
-bool ArmRobot::take_inputs(std::uint64_t tick) {
-  for (const auto& q : io_.poses.take()) poses_[q.robot_id()] = q;
+bool ArmRobot::take_inputs(const m::ClockTick& now) {
+  const std::uint64_t tick = now.tick();
+  for (const auto& q : now.poses()) poses_[q.robot_id()] = q;
   for (const auto& o : io_.obstacles.take()) moving_[o.id()] = o;
   for (const auto& t : io_.targets.take())
     if (target_present_.count(t.id())) target_present_[t.id()] = t.present();
@@ -364,7 +363,7 @@ void ArmRobot::run_ticks() {
     if (next_tick.what != RobotTopics::NextTick::What::Tick) break;
     const m::ClockTick& tick = next_tick.tick;
     const double dt = tick.dt();
-    io_.wait_for_tick([&] { return take_inputs(tick.tick()); }, stop_, id_, tick.tick());
+    io_.wait_for_tick([&] { return take_inputs(tick); }, stop_, id_, tick.tick());
     refresh_targets();
     io_.take_footprints(id_, footprints_);
     rasterise();

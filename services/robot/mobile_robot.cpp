@@ -54,15 +54,17 @@ std::vector<double> max_over_heading(const std::vector<double>& act, const lat::
   return top;
 }
 
-// The robots this one coordinates with, and whose poses it reads. A coordinating robot knows
-// its coordinating peers from their intents, so it does not read their poses or footprints:
-// their writers filter them out (k, not k², samples per tick; docs/performance.md).
+// The robots this one coordinates with, and whose poses and states it uses. A coordinating robot
+// knows its coordinating peers from their intents (relayed by the world), so it does not use
+// their poses (every robot's come with the tick) or read their states: their writers filter
+// them out (k, not k², samples; docs/performance.md).
 struct Team {
   bool coordinating{false};
   std::vector<std::size_t> members;   // scenario indices of the coordinating robots, this one included
   std::size_t my_slot{0};
-  std::vector<std::string> pose_ids;  // the robots whose poses it reads; empty: every robot's
+  std::vector<std::string> pose_ids;  // the robots whose poses and states it uses; empty: every robot's
   std::set<std::string> peer_target_ids;  // the coordinating peers' targets (their goals)
+  std::set<std::string> member_ids;
 
   Team(const binn::scenario::Scenario& sc, const std::string& id) : coordinating(sc.coordinates(sc.robot(id))) {
     if (!coordinating) return;
@@ -72,8 +74,20 @@ struct Team {
       if (!sc.coordinates(r)) continue;
       if (r.id == id) my_slot = members.size();
       members.push_back(i);
+      member_ids.insert(r.id);
       if (r.id != id) peer_target_ids.insert(r.targets.begin(), r.targets.end());
     }
+  }
+  bool has(const std::string& rid) const { return member_ids.count(rid) > 0; }
+  /// Whose states it reads (their footprints): every peer's, or — coordinating — only those of
+  /// peers that do not coordinate (none: no reader at all).
+  std::optional<binn::dds::Filter> state_filter(const std::string& id) const {
+    if (pose_ids.empty()) return binn::dds::Filter{};
+    std::vector<std::string> others;
+    for (const auto& r : pose_ids)
+      if (r != id) others.push_back(r);
+    if (others.empty()) return std::nullopt;
+    return binn::dds::robot_id_in(others);
   }
   bool reads_pose_of(const std::string& rid) const {
     return pose_ids.empty() || std::find(pose_ids.begin(), pose_ids.end(), rid) != pose_ids.end();
@@ -96,11 +110,12 @@ class MobileRobot {
  private:
   void keep_target(const m::Target& t);
   void refresh_target_cells();
-  bool take_inputs(std::uint64_t tick);
+  bool take_inputs(const m::ClockTick& now);
   void update_cspace();
   std::optional<lat::Cell> planning_cell() const;
   lat::Cell decide(lat::Cell cur, std::uint64_t tick, const lat::DynamicPlanner::Decision& d);
   lat::Cell coordinate(const lat::Cell& cur, bool on_goal_cell, std::uint64_t k);
+  std::optional<bool> absorb_intent_sets(std::uint64_t k);
   bool gather_intents(std::uint64_t k);
   std::vector<lat::coord::Agent> team_agents(std::uint64_t k);
   std::vector<std::size_t> peer_goal_cells() const;
@@ -193,7 +208,7 @@ MobileRobot::MobileRobot(const binn::scenario::Scenario& sc, const std::string& 
   spdlog::info("robot {}: {}x{}{} lattice, model {}, {} thread{}, {}, waiting for ticks", id, shape_.size(0), shape_.size(1),
                me_.has_heading() ? fmt::format("x{}", me_.headings) : std::string(), lat::to_string(me_.model.model), o.threads,
                o.threads == 1 ? "" : "s",
-               team.coordinating ? fmt::format("coordinating with {} peer(s) over binn/robot/intent", team.members.size() - 1)
+               team.coordinating ? fmt::format("coordinating with {} peer(s) over binn/robot/intent, relayed by the world", team.members.size() - 1)
                                  : std::string("peers as moving obstacles"));
 }
 
@@ -212,17 +227,16 @@ void MobileRobot::refresh_target_cells() {
 // Ready: once the world's clock and poses reach this robot and its target is known, say so
 // (the world starts on it; a target arriving a few ticks late would change the run).
 int MobileRobot::wait_for_start() {
-  if (!io_.clock.wait_for_writers(1, start_wait_) || !io_.poses.wait_for_writers(1, start_wait_)) {
+  if (!io_.clock.wait_for_writers(1, start_wait_)) {
     spdlog::error("robot {}: no world on domain {} within {} s", id_, o_.domain, start_wait_.count() / 1000);
     return 3;
   }
-  // Coordinating: every teammate's intent writer and reader matched before the first tick (the
-  // topic is volatile: an intent sent before the match would never arrive). Its own count too.
-  const int team_n = static_cast<int>(team_.members.size());
-  if (team_.coordinating &&
-      !binn::dds::wait_until([&] { return io_.intents.matched() >= team_n && io_.intent.matched() >= team_n; }, start_wait_)) {
-    spdlog::error("robot {}: only {} of {} coordinating robots' intents matched within {} s", id_, io_.intents.matched(), team_n,
-                  start_wait_.count() / 1000);
+  // Coordinating: its intent writer matched with the world's reader, the relay, before the first
+  // tick (the topic is volatile: a sample written before the match would never reach it). The
+  // world waits for its intent-set writer to match every coordinating robot's reader.
+  if (team_.coordinating && !binn::dds::wait_until([&] { return io_.intent.matched_by(*io_.world_); }, start_wait_)) {
+    spdlog::error("robot {}: its intent writer not matched with the world's reader (participant {}) within {} s", id_,
+                  binn::dds::to_string(*io_.world_), start_wait_.count() / 1000);
     return 3;
   }
   const bool have_target = binn::dds::wait_until([&] {
@@ -248,8 +262,7 @@ void MobileRobot::say_hello() {
   hello.pose().x(me_.start.x);
   hello.pose().y(me_.start.y);
   hello.pose().theta(me_.start_heading);
-  for (const auto& q : io_.poses.take()) poses_[q.robot_id()] = q;
-  if (const auto it = poses_.find(id_); it != poses_.end()) hello.pose(it->second.pose());
+  if (const auto q = io_.latest_pose(id_)) hello.pose(q->pose());
   hello.next(hello.pose());
   io_.state.write(hello);
   // Until the world's pose of it arrives, it is where it said hello from (a command without a
@@ -291,35 +304,45 @@ const lat::coord::DeadEnds& MobileRobot::pockets_for(const std::vector<std::size
   return *pockets_;
 }
 
-// Every coordinating peer's intent of tick k (a silent peer is not waited for again until it
-// speaks). A slow peer on a loaded host is waited for (lockstep: the world waits for this
-// robot's answer); it counts as silent once the world has moved on without this robot (a newer
-// tick is in: the world's late timeout), or after 10 s (the first tick as long as the start may
-// take: the world waits as long for it). @returns whether every one came.
-bool MobileRobot::gather_intents(std::uint64_t k) {
-  auto complete = [&] {
-    for (const auto& x : io_.intents.take()) {
-      if (x.robot_id() == id_) continue;  // its own, echoed by its reader
+// The world's intent sets (binn-world relays every coordinating robot's intent of a tick as one
+// set): each peer's latest intent kept, whatever the tick (in transit too, so a peer that falls
+// silent is where its latest intent had it). @returns whether the set of tick k came, and then
+// whether it held this robot's own intent.
+std::optional<bool> MobileRobot::absorb_intent_sets(std::uint64_t k) {
+  std::optional<bool> got;
+  for (const auto& set : io_.intent_sets.take()) {
+    bool own = false;
+    for (const auto& x : set.intents()) {
+      if (x.robot_id() == id_) {
+        own = true;
+        continue;
+      }
+      if (!team_.has(x.robot_id())) continue;
       const auto it = intents_.find(x.robot_id());
       if (it != intents_.end() && it->second.tick() > x.tick()) continue;  // never back in time
       if (x.tick() >= k && silent_.erase(x.robot_id())) spdlog::info("robot {}: peer {} coordinates again", id_, x.robot_id());
       intents_[x.robot_id()] = x;
     }
-    for (const std::size_t i : team_.members) {
-      const auto& pid = sc_.robots[i].id;
-      if (silent_.count(pid)) continue;
-      const auto it = intents_.find(pid);
-      if (it == intents_.end() || it->second.tick() < k) return false;
-    }
-    return true;
-  };
-  const auto deadline = std::chrono::steady_clock::now() + (k == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 10s) : 10s);
-  bool all = complete();
-  while (!all && std::chrono::steady_clock::now() < deadline && !stop_ && io_.clock.get()->get_unread_count() == 0) {
-    io_.intents.wait(2ms);
-    all = complete();
+    if (set.tick() == k) got = own;
   }
-  return all;
+  return got;
+}
+
+// The set of tick k, waited for until the world moves on without this robot (a newer tick is
+// in: the world's late timeout), or 10 s (the first tick as long as the start may take: the
+// world waits as long for it). A peer missing from it is silent (team_agents). @returns whether
+// it came with this robot's own intent in it: if not, the others decide with this robot as a
+// fixed obstacle where it is, and it stays.
+bool MobileRobot::gather_intents(std::uint64_t k) {
+  const auto deadline = std::chrono::steady_clock::now() + (k == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 10s) : 10s);
+  auto got = absorb_intent_sets(k);
+  while (!got && std::chrono::steady_clock::now() < deadline && !stop_ && io_.clock.get()->get_unread_count() == 0) {
+    io_.intent_sets.wait(2ms);
+    got = absorb_intent_sets(k);
+  }
+  if (!got) spdlog::warn("robot {}: tick {}: the world's set of intents did not come; it stays", id_, k);
+  else if (!*got) spdlog::warn("robot {}: tick {}: its own intent came too late for the world's set; it stays", id_, k);
+  return got.value_or(false);
 }
 
 // The team as the coordination rule sees it at tick k: each teammate from its intent of the
@@ -408,8 +431,11 @@ lat::Cell MobileRobot::coordinate(const lat::Cell& cur, bool on_goal_cell, std::
   own.priority((on_goal_cell ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since_))) + tie);
   io_.intent.write(own);
   intents_[id_] = own;
-  if (!at_rest) return going;
-  gather_intents(k);
+  if (!at_rest) {
+    (void)absorb_intent_sets(k);  // the latest of every peer, should one fall silent
+    return going;
+  }
+  if (!gather_intents(k)) return cur;
   const auto d = lat::coord::decide(team_agents(k), binn::scenario::Scenario::kCoordinationMargin);
   for (std::size_t j = 0; j < n; ++j) decided_[sc_.robots[team_.members[j]].id] = {k, d.next[j]};
   vetoes_ += d.vetoed;
@@ -425,8 +451,9 @@ lat::Cell MobileRobot::coordinate(const lat::Cell& cur, bool on_goal_cell, std::
 // Lockstep: plan tick k from the world's poses, moving obstacles and moving target of tick k —
 // all published before the tick — so a run is the same run every time (peers' states only add
 // their footprint). @returns whether every one of them is in.
-bool MobileRobot::take_inputs(std::uint64_t tick) {
-  for (const auto& q : io_.poses.take()) poses_[q.robot_id()] = q;
+bool MobileRobot::take_inputs(const m::ClockTick& now) {
+  const std::uint64_t tick = now.tick();
+  for (const auto& q : now.poses()) poses_[q.robot_id()] = q;
   for (const auto& ob : io_.obstacles.take()) moving_[ob.id()] = ob;
   for (const auto& t : io_.targets.take()) keep_target(t);
   for (const auto& r : sc_.robots) {
@@ -618,7 +645,7 @@ void MobileRobot::run_ticks() {
     if (next.what != RobotTopics::NextTick::What::Tick) break;
     const m::ClockTick& tick = next.tick;
     const auto tick_in = std::chrono::steady_clock::now();
-    io_.wait_for_tick([&] { return take_inputs(tick.tick()); }, stop_, id_, tick.tick(),
+    io_.wait_for_tick([&] { return take_inputs(tick); }, stop_, id_, tick.tick(),
                       tick.tick() == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 2s) : 2s);
     refresh_target_cells();
     update_cspace();
@@ -657,7 +684,7 @@ int MobileRobot::finish() {
 
 int run_mobile(const binn::scenario::Scenario& sc, const std::string& id, const MobileOptions& o) {
   const Team team(sc, id);
-  RobotTopics io(o.domain, o.profile, binn::dds::robot_id_in(team.pose_ids), intent_heartbeat_for(team.members.size()),
+  RobotTopics io(o.domain, o.profile, team.state_filter(id), binn::dds::intent_heartbeat_for(team.members.size()),
                  binn::dds::lease_for(sc.robots.size()));
   const auto map = io.wait_for_map(binn::service::stop_requested(), id);
   if (!map) return 0;

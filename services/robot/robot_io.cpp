@@ -13,29 +13,26 @@ namespace binn::robot {
 
 using namespace std::chrono_literals;
 
-RobotTopics::RobotTopics(int domain, const std::string& profile, const binn::dds::Filter& peer_filter,
+RobotTopics::RobotTopics(int domain, const std::string& profile, const std::optional<binn::dds::Filter>& peer_states,
                          std::chrono::milliseconds intent_heartbeat, double lease)
     : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "", lease),
       map(participant, "binn/world/map"),
       targets(participant, "binn/world/targets"),
       obstacles(participant, "binn/world/obstacles"),
       clock(participant, "binn/clock"),
-      poses(participant, "binn/world/robot_pose", false, peer_filter),
-      peers(participant, "binn/robot/state", false, peer_filter),
       summary(participant, "binn/world/summary"),
       command(participant, "binn/robot/command"),
       state(participant, "binn/robot/state"),
       landscape(participant, "binn/robot/landscape"),
-      intents(participant, "binn/robot/intent"),
+      intent_sets(participant, "binn/world/intents"),
       intent(participant, "binn/robot/intent", intent_heartbeat) {
-  // With DDS Security, a peer's state or intent only from that peer's own partition: an
-  // authenticated robot cannot pose as another (binn/dds/security.hpp).
-  peers.require_robot_writer([](const binn::msg::RobotState& s) { return s.robot_id(); });
-  intents.require_robot_writer([](const binn::msg::Intent& x) { return x.robot_id(); });
-}
-
-std::chrono::milliseconds intent_heartbeat_for(std::size_t team) {
-  return std::chrono::milliseconds(std::clamp<long>(15 * static_cast<long>(team), 50, 1000));
+  // With DDS Security, a peer's state only from that peer's own partition: an authenticated
+  // robot cannot pose as another (binn/dds/security.hpp). Intents: the world relays only each
+  // robot's own (binn-world).
+  if (peer_states) {
+    peers = std::make_unique<binn::dds::Reader<binn::msg::RobotState>>(participant, "binn/robot/state", false, *peer_states);
+    peers->require_robot_writer([](const binn::msg::RobotState& s) { return s.robot_id(); });
+  }
 }
 
 namespace {
@@ -70,7 +67,7 @@ void RobotTopics::bind_world(const binn::dds::ParticipantKey& world) {
   targets.accept_only(world);
   obstacles.accept_only(world);
   clock.accept_only(world);
-  poses.accept_only(world);
+  intent_sets.accept_only(world);
   summary.accept_only(world);
 }
 
@@ -85,28 +82,28 @@ void RobotTopics::log_strangers(const std::string& id) {
   note(targets);
   note(obstacles);
   note(clock);
-  note(poses);
+  note(intent_sets);
   note(summary);
   auto impostor = [&](auto& reader) {
     for (const auto& w : reader.take_rejected())
       spdlog::warn("robot {}: ignoring {} from writer {}: it wrote as a robot whose partition it is not in (DDS Security)", id,
                    reader.spec().name, binn::dds::to_string(w));
   };
-  impostor(peers);
-  impostor(intents);
+  if (peers) impostor(*peers);
 }
 
 bool RobotTopics::wait_for_tick(const std::function<bool()>& complete, const std::atomic<bool>& stop,
                                 const std::string& id, std::uint64_t tick, std::chrono::milliseconds patience) {
   log_strangers(id);
-  // Blocking on the pose reader (woken by the next pose), not polling: this is the tick's latency.
+  // Blocking on the obstacle reader (woken by the next moving obstacle), not polling: this is the
+  // tick's latency (poses come with the tick; a moving target is polled every 2 ms).
   const auto deadline = std::chrono::steady_clock::now() + patience;
   bool done = complete();
   while (!done && std::chrono::steady_clock::now() < deadline && !stop) {
-    poses.wait(2ms);
+    obstacles.wait(2ms);
     done = complete();
   }
-  if (!done) spdlog::warn("robot {}: tick {}: not every pose or moving obstacle arrived; planning with the latest", id, tick);
+  if (!done) spdlog::warn("robot {}: tick {}: not every moving obstacle or target arrived; planning with the latest", id, tick);
   return done;
 }
 
@@ -114,7 +111,7 @@ RobotTopics::NextTick RobotTopics::next_tick(const std::atomic<bool>& stop, cons
   using What = NextTick::What;
   while (!stop) {
     if (!summary.take().empty()) return {What::Summary, {}};
-    if (!clock.wait(std::chrono::milliseconds(200))) {
+    if (held_.empty() && !clock.wait(std::chrono::milliseconds(200))) {
       if (ticking_ && clock.matched() == 0) {
         if (!summary.take().empty()) return {What::Summary, {}};
         spdlog::error("robot {}: the world left domain {} without a summary (its clock writer is gone); stopping", id, domain);
@@ -123,7 +120,9 @@ RobotTopics::NextTick RobotTopics::next_tick(const std::atomic<bool>& stop, cons
       continue;
     }
     ticking_ = true;
-    const auto ticks = clock.take();
+    auto ticks = clock.take();
+    if (!held_.empty()) ticks.insert(ticks.begin(), std::make_move_iterator(held_.begin()), std::make_move_iterator(held_.end()));
+    held_.clear();
     if (ticks.empty()) continue;
     const std::uint64_t k = ticks.back().tick();
     if (last_tick_ && k > *last_tick_ + 1) skipped_ += k - *last_tick_ - 1;
@@ -133,8 +132,17 @@ RobotTopics::NextTick RobotTopics::next_tick(const std::atomic<bool>& stop, cons
   return {What::Stopped, {}};
 }
 
+std::optional<binn::msg::RobotPose> RobotTopics::latest_pose(const std::string& id) {
+  for (auto& t : clock.take()) held_.push_back(std::move(t));
+  if (held_.empty()) return std::nullopt;
+  for (const auto& q : held_.back().poses())
+    if (q.robot_id() == id) return q;
+  return std::nullopt;
+}
+
 void RobotTopics::take_footprints(const std::string& id, std::map<std::string, binn::lattice::Polygon>& footprints) {
-  for (const auto& st : peers.take()) {
+  if (!peers) return;
+  for (const auto& st : peers->take()) {
     if (st.robot_id() == id) continue;
     if (auto fp = binn::dds::to_obstacle(st.footprint()); fp && std::holds_alternative<binn::lattice::Polygon>(*fp))
       footprints[st.robot_id()] = std::get<binn::lattice::Polygon>(*fp);

@@ -298,6 +298,7 @@ int run(const EchoArgs& a) {
   if (type == "binn::msg::CollisionEvent") return echo<m::CollisionEvent>(a);
   if (type == "binn::msg::RunSummary") return echo<m::RunSummary>(a);
   if (type == "binn::msg::Intent") return echo<m::Intent>(a);
+  if (type == "binn::msg::IntentSet") return echo<m::IntentSet>(a);
   return echo<m::LandscapeSlice>(a);
 }
 

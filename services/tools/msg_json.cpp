@@ -71,5 +71,10 @@ json j(const m::Intent& x) {
           {"to", j(x.to())},          {"candidates", c},  {"pocket", x.pocket()},
           {"goal", x.has_goal() ? j(x.goal()) : json(nullptr)}, {"priority", x.priority()}};
 }
+json j(const m::IntentSet& x) {
+  json in = json::array();
+  for (const auto& i : x.intents()) in.push_back(j(i));
+  return {{"tick", x.tick()}, {"complete", x.complete()}, {"intents", in}};
+}
 
 }  // namespace binn::tools

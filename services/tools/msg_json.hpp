@@ -22,5 +22,6 @@ nlohmann::json j(const binn::msg::CollisionEvent& x);
 nlohmann::json j(const binn::msg::RunSummary& x);
 nlohmann::json j(const binn::msg::LandscapeSlice& x);
 nlohmann::json j(const binn::msg::Intent& x);
+nlohmann::json j(const binn::msg::IntentSet& x);
 
 }  // namespace binn::tools

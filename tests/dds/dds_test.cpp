@@ -32,10 +32,14 @@ constexpr auto kMatch = 10s;  // an upper bound: every wait returns as soon as m
 TEST(DdsTopics, TableHasEveryTopicOnceWithItsType) {
   std::set<std::string> names;
   for (const auto& t : topics()) EXPECT_TRUE(names.insert(t.name).second) << t.name;
-  EXPECT_EQ(names.size(), 11u);
+  EXPECT_EQ(names.size(), 12u);
   EXPECT_EQ(topic("binn/robot/intent").depth, 100) << "no robot's intent of a tick replaced before it is taken";
   EXPECT_EQ(topic("binn/robot/intent").reliability, Reliability::Reliable);
   EXPECT_EQ(std::string(topic("binn/robot/intent").type), "binn::msg::Intent");
+  EXPECT_EQ(std::string(topic("binn/world/intents").type), "binn::msg::IntentSet");
+  EXPECT_EQ(topic("binn/world/intents").reliability, Reliability::Reliable) << "a lost set would stall every robot at rest";
+  EXPECT_GT(topic("binn/world/intents").depth, 1) << "a set not replaced before a slow robot takes it";
+  EXPECT_EQ(topic("binn/robot/state").liveliness_lease_ms, 0) << "no k² liveliness assertions (docs/topics.md)";
   EXPECT_EQ(std::string(topic("binn/world/collisions").type), "binn::msg::CollisionEvent");
   EXPECT_EQ(topic("binn/world/collisions").depth, 0) << "keep-all: no collision event lost";
   EXPECT_EQ(topic("binn/robot/landscape").reliability, Reliability::BestEffort);

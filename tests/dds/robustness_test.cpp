@@ -25,9 +25,10 @@ namespace {
 
 using namespace binn_test;
 
-// binn/robot/state liveliness lease (services/common/src/topics.cpp). A SIGKILLed robot is
-// noticed when its participant's lease expires (2 s + 0.125 s per robot, binn::dds::lease_for:
-// Fast DDS's automatic liveliness goes with the participant; a 10 s lease gave 10.0 s).
+// The bound on noticing a killed robot: it is noticed when its participant's lease expires
+// (2 s + 0.125 s per robot, binn::dds::lease_for), which unmatches its state writer at the
+// world's reader (binn/robot/state asserts no liveliness of its own since session 23; its 4 s
+// automatic lease of sessions 9–22 was never what noticed it: a 10 s one gave 10.0 s).
 constexpr double kLeaseSeconds = 4.0;
 
 // `binn echo binn/clock --count N`: returns once N more ticks have been published (a real

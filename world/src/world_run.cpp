@@ -82,6 +82,13 @@ int prepare_run_folder(const Scenario& sc, const std::string& out_dir) {
   return 0;
 }
 
+std::vector<std::size_t> coordinating_robots(const Scenario& sc) {
+  std::vector<std::size_t> team;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i)
+    if (sc.coordinates(sc.robots[i])) team.push_back(i);
+  return team;
+}
+
 class WorldRun {
  public:
   WorldRun(const Scenario& sc, const WorldOptions& o, binn::dds::Participant& p, binn::dds::WriterPresence<m::ClockTick>& clocks);
@@ -107,6 +114,8 @@ class WorldRun {
   void publish_poses(double t);
   void judge_arrival(std::size_t i, const lattice::Vec2& q, const std::array<double, 4>& jq, double t);
   void collect_answers(double t);
+  void relay_intents(Clock::time_point until, double t);
+  bool take_intent(const m::Intent& x, const binn::dds::WriterKey& w, std::vector<std::optional<m::Intent>>& got);
   bool take_command(const m::Command& c, const binn::dds::WriterKey& cw, std::vector<bool>& answered);
   void step(double t);
   nlohmann::json summary_json(const m::RunSummary& s, const Verdict& verdict, bool success, const nlohmann::json& checks,
@@ -130,6 +139,13 @@ class WorldRun {
   // the world took it, and hold a lockstep tick — or tick 0 — for its whole patience.
   binn::dds::Reader<m::Command> cmd_r_;
   binn::dds::Reader<m::RobotState> state_r_;
+  // The coordination relay (docs/multi-robot.md): every coordinating robot's intent of a tick in,
+  // one set of them out to every coordinating robot — k, not k², deliveries per tick.
+  const std::vector<std::size_t> team_;  // scenario indices of the coordinating robots
+  binn::dds::Reader<m::Intent> intent_r_;
+  binn::dds::Writer<m::IntentSet> intents_w_;
+  std::set<binn::dds::WriterKey> rejected_intents_;  // each logged once
+  int partial_sets_{0};
   m::WorldMap wm_;
   Simulation sim_;
   std::map<std::string, std::size_t> index_;
@@ -162,6 +178,7 @@ class WorldRun {
   double slip_s_{0.0};
   std::vector<double> round_trip_ms_;  // tick published -> every live robot's answer in (answered ticks)
   std::uint64_t k_{0};
+  std::vector<m::RobotPose> tick_poses_;  // tick k's, for its ClockTick
   Clock::time_point run_start_, last_progress_, last_late_log_;
 };
 
@@ -181,6 +198,9 @@ WorldRun::WorldRun(const Scenario& sc, const WorldOptions& o, binn::dds::Partici
       sum_w_(p, "binn/world/summary"),
       cmd_r_(p, "binn/robot/command", false, {}, binn::dds::History::KeepAll),
       state_r_(p, "binn/robot/state", /*watch_liveliness=*/true),
+      team_(coordinating_robots(sc)),
+      intent_r_(p, "binn/robot/intent"),
+      intents_w_(p, "binn/world/intents", binn::dds::intent_heartbeat_for(team_.size())),
       sim_(sc),
       writer_of_(sc.robots.size()),
       alive_(sc.robots.size(), true),
@@ -281,10 +301,12 @@ bool WorldRun::wait_for_robots() {
           announce();
           last_announce = Clock::now();
         }
-        const bool robots = ready() >= n_ && cmd_r_.matched() >= n_ && clock_w_.matched() >= n_ && pose_w_.matched() >= n_;
+        const int team_n = static_cast<int>(team_.size());
+        const bool robots = ready() >= n_ && cmd_r_.matched() >= n_ && clock_w_.matched() >= n_ &&
+                            intent_r_.matched() >= team_n && intents_w_.matched() >= team_n;
         // --observers: readers beside the robots (a recorder, a DDS tool) that must have every
         // tick from tick 0.
-        const bool observers = clock_w_.matched() >= n_ + o_.observers && pose_w_.matched() >= n_ + o_.observers &&
+        const bool observers = clock_w_.matched() >= n_ + o_.observers && pose_w_.matched() >= o_.observers &&
                                obst_w_.matched() >= o_.observers;
         if (robots && !observers && !said_waiting) {
           said_waiting = true;
@@ -301,9 +323,12 @@ bool WorldRun::wait_for_robots() {
       if (shown++ < 20) missing += (missing.empty() ? "" : ", ") + sc_.robots[i].id;
     }
   if (shown > 20) missing += fmt::format(" and {} more", shown - 20);
-  spdlog::error("world: only {} of {} robots ready within {} s{}{}; matched: {} command writer(s), {} clock and {} pose reader(s){}",
+  spdlog::error("world: only {} of {} robots ready within {} s{}{}; matched: {} command writer(s), {} clock reader(s){}{}",
                 ready(), n_, o_.ready_wait, missing.empty() ? "" : "; not ready: ", missing, cmd_r_.matched(), clock_w_.matched(),
-                pose_w_.matched(), o_.observers ? fmt::format(" ({} robots and {} observer(s) expected)", n_, o_.observers) : "");
+                team_.empty() ? std::string()
+                              : fmt::format(", {} intent writer(s) and {} intent-set reader(s) of {} coordinating robots",
+                                            intent_r_.matched(), intents_w_.matched(), team_.size()),
+                o_.observers ? fmt::format(" ({} robots and {} observer(s) expected)", n_, o_.observers) : "");
   return false;
 }
 
@@ -357,6 +382,7 @@ void WorldRun::publish_obstacles_and_targets(double t) {
 // Every robot's pose of tick k (an arm's: its tip, with its joints), its trajectory, its least
 // clearance, and whether it reached (judge_arrival).
 void WorldRun::publish_poses(double t) {
+  tick_poses_.clear();
   for (std::size_t i = 0; i < sc_.robots.size(); ++i) {
     const auto q = sim_.position(i);
     m::RobotPose rp;
@@ -372,6 +398,7 @@ void WorldRun::publish_poses(double t) {
       arm_joints_[sc_.robots[i].id].push_back({t, jq[0], jq[1], jq[2], jq[3]});
     }
     pose_w_.write(rp);
+    tick_poses_.push_back(std::move(rp));
     traj_[i].push_back({t, q.x, q.y, sim_.heading(i)});
     const auto& rb = sc_.robots[i];
     if (rb.is_arm() || rb.kind == RobotKind::Point)  // its least clearance from the obstacles there now
@@ -484,6 +511,7 @@ void WorldRun::collect_answers(double t) {
   tick.tick(k_);
   tick.time(t);
   tick.dt(sc_.dt);
+  tick.poses(tick_poses_);
   const auto published = Clock::now();
   clock_w_.write(tick);
   std::vector<bool> answered(sc_.robots.size(), false);
@@ -514,6 +542,10 @@ void WorldRun::collect_answers(double t) {
     if (other_worlds_seen_.insert(w).second)
       spdlog::warn("world: another binn/clock writer {} (participant {}) on domain {}: this run ignores it", binn::dds::to_string(w),
                    binn::dds::to_string(binn::dds::participant_of(w)), o_.domain);
+  // Coordinating robots at rest answer only once they have the tick's intents: relay them first
+  // (commands meanwhile queue in the reader). Real time: a set goes out by three quarters of the
+  // window at the latest, so that the robots at rest can still answer.
+  if (!team_.empty()) relay_intents(paced ? published + (deadline - published) * 3 / 4 : deadline, t);
   while (answers < live_count() && Clock::now() < deadline && !service::stop_requested()) {
     cmd_r_.wait(5ms);
     follow_robots(k_, t);
@@ -532,6 +564,58 @@ void WorldRun::collect_answers(double t) {
   // Real time: the step happens when the tick is due, not before; the clock starts with tick 0's answers.
   if (paced) std::this_thread::sleep_until(deadline);
   else if (o_.real_time > 0) origin_ = Clock::now() - wall(t + sc_.dt);
+}
+
+// One intent: from the participant that said hello as its robot (with DDS Security, written in
+// its partition), of this tick, from a coordinating robot — or dropped (a stranger's: logged once
+// per writer). @returns whether it was taken.
+bool WorldRun::take_intent(const m::Intent& x, const binn::dds::WriterKey& w, std::vector<std::optional<m::Intent>>& got) {
+  const auto it = index_.find(x.robot_id());
+  const auto slot = it == index_.end() ? team_.end() : std::find(team_.begin(), team_.end(), it->second);
+  const auto& owner = slot == team_.end() ? std::optional<binn::dds::WriterKey>() : writer_of_[*slot];
+  if (slot == team_.end() || !p_.writer_speaks_for(w, x.robot_id()) || !owner ||
+      binn::dds::participant_of(*owner) != binn::dds::participant_of(w)) {
+    if (rejected_intents_.insert(w).second)
+      spdlog::warn("world: not relaying intents as robot '{}' from writer {}: {}", x.robot_id(), binn::dds::to_string(w),
+                   slot == team_.end() ? "not a coordinating robot of this run"
+                   : owner ? fmt::format("not from participant {}, which said hello as {}", binn::dds::to_string(binn::dds::participant_of(*owner)), x.robot_id())
+                           : std::string("that robot has not said hello"));
+    return false;
+  }
+  if (x.tick() != k_) return false;  // a late one of an earlier tick (its set has gone out)
+  got[static_cast<std::size_t>(slot - team_.begin())] = x;
+  return true;
+}
+
+// The coordination relay of tick k: every live coordinating robot's intent of the tick in (until
+// `until`), then one IntentSet of them out, in the scenario's order; a partial set says so.
+void WorldRun::relay_intents(Clock::time_point until, double t) {
+  std::vector<std::optional<m::Intent>> got(team_.size());
+  auto missing = [&] {
+    int n = 0;
+    for (std::size_t s = 0; s < team_.size(); ++s)
+      if (alive_[team_[s]] && !got[s]) ++n;
+    return n;
+  };
+  auto take = [&] {
+    for (const auto& [x, w] : intent_r_.take_with_writer()) take_intent(x, w, got);
+  };
+  take();
+  while (missing() > 0 && Clock::now() < until && !service::stop_requested()) {
+    intent_r_.wait(2ms);
+    follow_robots(k_, t);
+    take();
+  }
+  m::IntentSet set;
+  set.tick(k_);
+  const int left = missing();
+  set.complete(left == 0);
+  for (auto& x : got)
+    if (x) set.intents().push_back(std::move(*x));
+  intents_w_.write(set);
+  if (left > 0 && partial_sets_++ < 5)
+    spdlog::warn("world: tick {}: relayed the intents of {} of {} coordinating robots ({} missing when the set was due)", k_,
+                 set.intents().size(), team_.size(), left);
 }
 
 // The Box2D step of tick k; its contacts as collision events.

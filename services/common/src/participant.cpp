@@ -222,6 +222,10 @@ std::string resolve_profile(const std::string& wanted, const std::string& file) 
 
 double lease_for(std::size_t robots) { return 2.0 + 0.125 * static_cast<double>(robots); }
 
+std::chrono::milliseconds intent_heartbeat_for(std::size_t team) {
+  return std::chrono::milliseconds(std::clamp<long>(15 * static_cast<long>(team), 50, 1000));
+}
+
 /// With security: every remote writer's partitions, from discovery (Fast DDS 2.9's
 /// DataReader::get_matched_publication_data is unsupported), for writer_speaks_for. It forwards
 /// the discovery callbacks to the caller's listener.

@@ -14,24 +14,31 @@ using D = Durability;
 // before a slow reader took it: the robots' decisions diverged). A reader 100 ticks behind is
 // gone; a bounded history keeps a writer from blocking on it until its lease expires.
 constexpr int kIntentDepth = 100;
+constexpr int kIntentSetDepth = 8;
 
-// The table of ARCHITECTURE.md. Liveliness lease for robot states: 4 s, so a killed robot is
-// noticed within 8 s (2× the lease). (2 s, asserted 8 times per lease, was 16,000 liveliness
-// messages a second among 64 robots on two cores: docs/performance.md.)
-constexpr std::array<TopicSpec, 11> kTopics{{
+// The table of ARCHITECTURE.md. No writer asserts a liveliness of its own: a killed robot is
+// noticed when its participant's lease expires (binn::dds::lease_for), which unmatches its state
+// writer at the world's reader (LivelinessQueue) — as fast as the 4 s state lease of sessions
+// 9–22 did, whose automatic assertions went from every participant to every participant each
+// second (k² messages; in bursts, as the processes start together: late ticks at k = 32 in real
+// time, docs/performance.md).
+constexpr std::array<TopicSpec, 12> kTopics{{
     {"binn/world/map", "binn::msg::WorldMap", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world", "all"},
     {"binn/world/obstacles", "binn::msg::Obstacle", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robots"},
     {"binn/world/targets", "binn::msg::Target", R::Reliable, D::TransientLocal, 1, true, 0, 0, "world", "robots"},
     {"binn/clock", "binn::msg::ClockTick", R::Reliable, D::Volatile, 1, false, 0, 0, "world", "all"},
     {"binn/world/robot_pose", "binn::msg::RobotPose", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robot"},
     {"binn/robot/command", "binn::msg::Command", R::Reliable, D::Volatile, 1, true, 1000, 0, "robot", "world"},
-    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::TransientLocal, 1, true, 0, 4000, "robot", "peers, tools", 250},
+    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::TransientLocal, 1, true, 0, 0, "robot", "peers, tools", 250},
     {"binn/world/collisions", "binn::msg::CollisionEvent", R::Reliable, D::TransientLocal, 0, false, 0, 0, "world", "all"},
     {"binn/world/summary", "binn::msg::RunSummary", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world",
      "launcher, tools"},
     {"binn/robot/landscape", "binn::msg::LandscapeSlice", R::BestEffort, D::Volatile, 1, true, 0, 0, "robot",
      "viewers"},
-    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, kIntentDepth, true, 0, 0, "robot", "peers"},
+    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, kIntentDepth, true, 0, 0, "robot", "world"},
+    // The world's relay of each tick's intents: a robot at rest takes the set of its tick, one in
+    // transit drains them; 8 deep, so a set is not replaced before a slow robot takes it.
+    {"binn/world/intents", "binn::msg::IntentSet", R::Reliable, D::Volatile, kIntentSetDepth, false, 0, 0, "world", "robots"},
 }};
 
 }  // namespace

@@ -3,6 +3,7 @@
 /// whose QoS comes from the topic table (topics.hpp). Every failure throws DdsError naming
 /// the entity, the topic and the domain.
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -20,6 +21,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -132,6 +134,13 @@ class Participant {
 /// were dropped and found again), and 10 s at 64 robots did (docs/performance.md).
 double lease_for(std::size_t robots);
 
+/// The heartbeat period of the intent writers (each robot's, to the world) and of the world's
+/// intent-set writer (to every coordinating robot) for a team of `team` coordinating robots:
+/// 15 ms per robot, in [50 ms, 1 s]. Every sample waits for its acks until a heartbeat asks for
+/// them: a period near the lockstep tick's duration (which grows with k on a host) asks about
+/// once per sample. A lost sample waits that long for its repair.
+std::chrono::milliseconds intent_heartbeat_for(std::size_t team);
+
 fdds::DataWriterQos writer_qos(const TopicSpec& spec);
 fdds::DataReaderQos reader_qos(const TopicSpec& spec);
 
@@ -166,10 +175,13 @@ class Writer {
       : p_(p), spec_(topic(topic_name)) {
     auto qos = writer_qos(spec_);
     if (heartbeat.count() > 0) qos.reliable_writer_qos().times.heartbeatPeriod = Duration(static_cast<double>(heartbeat.count()) / 1000.0);
-    w_ = p.publisher()->create_datawriter(typed_topic<T>(p, spec_), qos);
+    w_ = p.publisher()->create_datawriter(typed_topic<T>(p, spec_), qos, &readers_, fdds::StatusMask::publication_matched());
     if (!w_) throw creation_failed("DataWriter", spec_, p);
   }
-  ~Writer() { p_.publisher()->delete_datawriter(w_); }
+  ~Writer() {
+    w_->set_listener(nullptr);
+    p_.publisher()->delete_datawriter(w_);
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -190,12 +202,26 @@ class Writer {
   bool wait_for_readers(int n, std::chrono::milliseconds timeout) const {
     return wait_until([&] { return matched() >= n; }, timeout);
   }
+  /// Whether a reader of participant `p` has matched this writer (not only some reader: a tool's).
+  /// (Fast DDS 2.9's get_matched_subscriptions is not implemented: the matches are followed.)
+  bool matched_by(const ParticipantKey& p) const { return readers_.has(p); }
   const TopicSpec& spec() const { return spec_; }
   fdds::DataWriter* get() const { return w_; }
 
  private:
+  // The readers matched now, from Fast DDS's publication-matched callbacks.
+  class MatchedReaders : public fdds::DataWriterListener {
+   public:
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override;
+    bool has(const ParticipantKey& p) const;
+
+   private:
+    mutable std::mutex m_;
+    std::multiset<ParticipantKey> readers_;
+  };
   Participant& p_;
   const TopicSpec& spec_;
+  MatchedReaders readers_;
   fdds::DataWriter* w_{nullptr};
 };
 
@@ -210,6 +236,21 @@ inline ParticipantKey participant_of(const WriterKey& w) {
   for (std::size_t i = 0; i < p.size(); ++i) p[i] = w[i];
   return p;
 }
+
+template <class T>
+void Writer<T>::MatchedReaders::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) {
+  const std::lock_guard<std::mutex> g(m_);
+  const auto p = participant_of(writer_key(s.last_subscription_handle));
+  if (s.current_count_change > 0) readers_.insert(p);
+  if (s.current_count_change < 0)
+    if (const auto it = readers_.find(p); it != readers_.end()) readers_.erase(it);
+}
+
+template <class T>
+bool Writer<T>::MatchedReaders::has(const ParticipantKey& p) const {
+  const std::lock_guard<std::mutex> g(m_);
+  return readers_.count(p) > 0;
+}
 /// "01.0f.2c.…" (12 bytes), as Fast DDS prints GUID prefixes.
 std::string to_string(const ParticipantKey& p);
 /// "01.0f.….|0.0.1.3": prefix and entity id.
@@ -222,13 +263,19 @@ struct LivelinessChange {
 };
 
 /// Queues every liveliness change a reader sees (called on Fast DDS's thread, one call per
-/// writer and change); drained with take().
+/// writer and change); drained with take(). A writer that unmatches (it was deleted, or its
+/// participant's lease expired: a killed process) is lost too — binn's topics assert no writer
+/// liveliness of their own (topics.cpp), so that is how a killed robot is noticed.
 class LivelinessQueue : public fdds::DataReaderListener {
  public:
   void on_liveliness_changed(fdds::DataReader*, const eprosima::fastrtps::LivelinessChangedStatus& s) override {
     const std::lock_guard<std::mutex> g(m_);
     if (s.alive_count_change < 0) events_.push_back({writer_key(s.last_publication_handle), false});
     if (s.alive_count_change > 0) events_.push_back({writer_key(s.last_publication_handle), true});
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    const std::lock_guard<std::mutex> g(m_);
+    if (s.current_count_change < 0) events_.push_back({writer_key(s.last_publication_handle), false});
   }
   std::vector<LivelinessChange> take() {
     const std::lock_guard<std::mutex> g(m_);
@@ -290,7 +337,8 @@ class Reader {
       }
     }
     r_ = p.subscriber()->create_datareader(description, qos, liveliness_.get(),
-                                           liveliness_ ? fdds::StatusMask::liveliness_changed() : fdds::StatusMask::none());
+                                           liveliness_ ? fdds::StatusMask::liveliness_changed() << fdds::StatusMask::subscription_matched()
+                                                       : fdds::StatusMask::none());
     if (!r_) throw creation_failed("DataReader", spec_, p);
   }
   ~Reader() {

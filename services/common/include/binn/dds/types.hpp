@@ -31,6 +31,7 @@ BINN_DDS_TYPE(CollisionEvent)
 BINN_DDS_TYPE(RunSummary)
 BINN_DDS_TYPE(LandscapeSlice)
 BINN_DDS_TYPE(Intent)
+BINN_DDS_TYPE(IntentSet)
 #undef BINN_DDS_TYPE
 
 /// @throws DdsError when T is not the topic's type.
