@@ -469,7 +469,8 @@ TEST(Robustness, ASecondRunOnTheDomainRefusesAndTheFirstIsUnchanged) {
 }
 
 // The coordination rule under loss: every robot decides from every teammate's intent of the
-// tick (binn/robot/intent: reliable without positive acks, a lost sample asked for again), so
+// tick (binn/robot/intent to the world, binn/world/intents from it: reliable, a lost sample
+// asked for again), so
 // a run with 20 % of the DATA messages dropped is the same run as without loss: the same
 // trajectories, success, no collision, no intent given up on.
 TEST(Robustness, CoordinatedRunUnderTwentyPercentLossIsTheLosslessRun) {
@@ -529,6 +530,82 @@ TEST(Robustness, AWorldThatFallsBehindSlipsItsSchedule) {
   EXPECT_GE(j.at("slip_s").get<double>(), 1.4) << "the stop, at least";
   EXPECT_LE(j.at("late_ticks").get<int>(), 2) << "the ticks after the stop were answered in their own windows";
   EXPECT_NE(slurp(out / "world.log").find("behind the wall clock; the schedule slips"), std::string::npos);
+}
+
+// Issue 21, target 4: the world relays each tick's intents as one set (binn/world/intents). In
+// real time a coordinating robot whose intent has not come by three quarters of the tick's
+// window (here b, stopped for 1 s with SIGSTOP, as a starved process would be) is left out of
+// the set: the others decide without it — a fixed obstacle on its last known way — and answer
+// in time (without that rule every robot at rest would wait for it and be late with it), and
+// it coordinates again once it speaks. A stranger's intents as robot a are not relayed, and a
+// stranger's intent set is not taken. Test number 109: mapf.room-32-32-4.k8.reproducible's,
+// which runs alone (RUN_SERIAL), so the two never share the domain at once.
+TEST(Robustness, ACoordinatingRobotThatStallsIsDecidedAroundAndStrangersIntentsAreNotRelayed) {
+  namespace m = binn::msg;
+  const int domain = test_domain(109);
+  const std::string d = std::to_string(domain);
+  const fs::path out = fresh_dir("binn-stalled-peer");
+  const fs::path scenario = out / "stall.yaml";
+  // a and c are on their goals after a second and decide every tick from then on; b crosses
+  // the room at 0.5 m/s (16 s). (Lattice nodes at whole metres.)
+  std::ofstream(scenario) << "name: stalled-peer\nworld: {width: 10, height: 4, resolution: 1.0}\ntime: {dt: 0.05, max: 60}\n"
+                             "targets:\n  - {id: ta, at: [2, 1]}\n  - {id: tb, at: [9, 2]}\n  - {id: tc, at: [2, 3]}\n"
+                             "robots:\n  - {id: a, radius: 0.3, start: [1, 1], target: ta, speed: 1.0}\n"
+                             "  - {id: b, radius: 0.3, start: [1, 2], target: tb, speed: 0.5}\n"
+                             "  - {id: c, radius: 0.3, start: [1, 3], target: tc, speed: 1.0}\n"
+                             "success: {reach: all, max_collisions: 0}\n";
+  const pid_t world = spawn_logged({BINN_WORLD_EXE, scenario.string(), "--domain", d, "--real-time", "1", "--out", (out / "run").string()},
+                                   out / "world.log");
+  std::map<std::string, pid_t> robots;
+  for (const char* id : {"a", "b", "c"}) robots[id] = spawn_logged({BINN_ROBOT_EXE, scenario.string(), "--id", id, "--domain", d}, out / (std::string(id) + ".log"));
+  ASSERT_GT(world, 0);
+  for (const auto& [id, pid] : robots) ASSERT_GT(pid, 0) << id;
+  {
+    binn::dds::Participant p(domain);
+    binn::dds::Reader<m::ClockTick> clock(p, "binn/clock");
+    binn::dds::Writer<m::Intent> intent(p, "binn/robot/intent");
+    binn::dds::Writer<m::IntentSet> set(p, "binn/world/intents");
+    ASSERT_EQ(ticks_pass(domain, 60), 0) << slurp(out / "world.log");  // 3 s: a and c on their goals
+    ASSERT_EQ(kill(robots["b"], SIGSTOP), 0);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    ASSERT_EQ(kill(robots["b"], SIGCONT), 0);
+    ASSERT_TRUE(intent.wait_for_readers(1, std::chrono::seconds(10)));
+    ASSERT_TRUE(set.wait_for_readers(3, std::chrono::seconds(10)));
+    // For 1 s: an intent as a for the tick, and a set of the next tick that moves nobody.
+    for (int i = 0; i < 100; ++i) {
+      std::uint64_t latest = 0;
+      for (const auto& t : clock.take()) latest = t.tick();
+      m::Intent fake;
+      fake.robot_id("a");
+      fake.tick(latest);
+      fake.at_rest(true);
+      intent.write(fake);
+      m::IntentSet forged;
+      forged.tick(latest + 1);
+      forged.complete(true);
+      forged.intents().push_back(fake);
+      set.write(forged);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  EXPECT_EQ(wait_exit(world, std::chrono::seconds(120)), 0) << slurp(out / "world.log");
+  for (const auto& [id, pid] : robots) EXPECT_EQ(wait_exit(pid, std::chrono::seconds(20)), 0) << slurp(out / (id + ".log"));
+  const auto j = read_json(out / "run" / "summary.json");
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(1);
+  EXPECT_EQ(j.at("collisions").size(), 0u);
+  const auto& late = j.at("late_by_robot");
+  EXPECT_GE(late.value("b", 0), 10) << "b stopped for 20 ticks: " << late.dump();
+  EXPECT_LE(late.value("a", 0), 3) << "a decided without b, in time: " << late.dump();
+  EXPECT_LE(late.value("c", 0), 3) << "c decided without b, in time: " << late.dump();
+  EXPECT_GE(j.at("partial_intent_sets").get<int>(), 10);
+  const std::string wl = slurp(out / "world.log"), al = slurp(out / "a.log"), cl = slurp(out / "c.log");
+  EXPECT_NE(wl.find("relayed the intents of 2 of 3 coordinating robots"), std::string::npos) << wl;
+  EXPECT_NE(wl.find("not relaying intents as robot 'a' from writer"), std::string::npos) << wl;
+  for (const std::string& log : {al, cl}) {
+    EXPECT_NE(log.find("no intent from peer b"), std::string::npos) << log;
+    EXPECT_NE(log.find("peer b coordinates again"), std::string::npos) << log;
+    EXPECT_NE(log.find("ignoring binn/world/intents from writer"), std::string::npos) << log;
+  }
 }
 
 // Issue 19: a planner that breaks a car's motion rule fails the run. Against a real binn-world,

@@ -170,6 +170,7 @@ class WorldRun {
   std::vector<double> least_clearance_;
   nlohmann::json collisions_ = nlohmann::json::array(), lost_ = nlohmann::json::array(), rejoined_ = nlohmann::json::array();
   int late_{0};
+  std::vector<int> late_by_;  // per robot: ticks its answer did not come in time
   // Real time: the schedule (tick k due at origin_ + k·dt / factor; origin_ set once tick 0 is
   // answered) and how often and how far it slipped: a tick published over half a tick after it
   // was due moves the schedule on by as much, so that the robots still get a whole tick to answer.
@@ -210,7 +211,8 @@ WorldRun::WorldRun(const Scenario& sc, const WorldOptions& o, binn::dds::Partici
       caught_(sc.robots.size()),
       fired_(sc.events.size(), false),
       traj_(sc.robots.size(), nlohmann::json::array()),
-      least_clearance_(sc.robots.size(), std::numeric_limits<double>::infinity()) {
+      least_clearance_(sc.robots.size(), std::numeric_limits<double>::infinity()),
+      late_by_(sc.robots.size(), 0) {
   wm_.run_id(o.run_id);
   wm_.scenario(sc.name);
   wm_.width(sc.width);
@@ -556,6 +558,8 @@ void WorldRun::collect_answers(double t) {
     round_trip_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - published).count());
   if (answers < live_count()) {
     ++late_;
+    for (std::size_t i = 0; i < sc_.robots.size(); ++i)
+      if (alive_[i] && !answered[i]) ++late_by_[i];
     if (o_.real_time <= 0 || Clock::now() - last_late_log_ > 1s) {
       spdlog::warn("world: tick {}: {} robot(s) late; their last commands stand", k_, live_count() - answers);
       last_late_log_ = Clock::now();
@@ -676,6 +680,11 @@ nlohmann::json WorldRun::summary_json(const m::RunSummary& s, const Verdict& ver
                    {"reached", s.reached()}, {"collisions", collisions_}, {"late_ticks", late_}, {"slipped_ticks", slipped_}, {"slip_s", slip_s_}, {"mode", o_.real_time > 0 ? "real-time" : "lockstep"}, {"real_time_factor", o_.real_time},
                    {"wall_s", std::chrono::duration<double>(Clock::now() - run_start_).count()}, {"lost", lost_}, {"rejoined", rejoined_}, {"detail", s.detail()},
                    {"refused_commands", refused_by}, {"ended", ended}};
+  nlohmann::json lb = nlohmann::json::object();  // which robots were late, how often
+  for (std::size_t i = 0; i < sc_.robots.size(); ++i)
+    if (late_by_[i] > 0) lb[sc_.robots[i].id] = late_by_[i];
+  j["late_by_robot"] = lb;
+  j["partial_intent_sets"] = partial_sets_;
   j["round_trip_ms"] = {{"median", binn::lattice::percentile(round_trip_ms_, 0.5)},
                         {"p99", binn::lattice::percentile(round_trip_ms_, 0.99)},
                         {"max", binn::lattice::percentile(round_trip_ms_, 1.0)},
