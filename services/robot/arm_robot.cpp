@@ -398,7 +398,7 @@ int ArmRobot::finish() {
 
 int run_arm(const binn::scenario::Scenario& sc, const std::string& id, int domain, const std::string& profile,
             const std::string& log_dir, int snapshot_every, int landscape_every, int threads) {
-  RobotTopics io(domain, profile, {}, std::chrono::milliseconds(50), binn::dds::lease_for(sc.robots.size()));
+  RobotTopics io(domain, profile, binn::dds::Filter{}, std::nullopt, binn::dds::lease_for(sc.robots.size()));
   const auto map = io.wait_for_map(binn::service::stop_requested(), id);
   if (!map) return 0;
   ArmRobot arm(sc, id, io, *map, domain, log_dir, snapshot_every, landscape_every, threads);

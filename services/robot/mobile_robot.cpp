@@ -234,7 +234,7 @@ int MobileRobot::wait_for_start() {
   // Coordinating: its intent writer matched with the world's reader, the relay, before the first
   // tick (the topic is volatile: a sample written before the match would never reach it). The
   // world waits for its intent-set writer to match every coordinating robot's reader.
-  if (team_.coordinating && !binn::dds::wait_until([&] { return io_.intent.matched_by(*io_.world_); }, start_wait_)) {
+  if (team_.coordinating && !binn::dds::wait_until([&] { return io_.intent->matched_by(*io_.world_); }, start_wait_)) {
     spdlog::error("robot {}: its intent writer not matched with the world's reader (participant {}) within {} s", id_,
                   binn::dds::to_string(*io_.world_), start_wait_.count() / 1000);
     return 3;
@@ -310,7 +310,7 @@ const lat::coord::DeadEnds& MobileRobot::pockets_for(const std::vector<std::size
 // whether it held this robot's own intent.
 std::optional<bool> MobileRobot::absorb_intent_sets(std::uint64_t k) {
   std::optional<bool> got;
-  for (const auto& set : io_.intent_sets.take()) {
+  for (const auto& set : io_.intent_sets->take()) {
     bool own = false;
     for (const auto& x : set.intents()) {
       if (x.robot_id() == id_) {
@@ -337,7 +337,7 @@ bool MobileRobot::gather_intents(std::uint64_t k) {
   const auto deadline = std::chrono::steady_clock::now() + (k == 0 ? std::max<std::chrono::milliseconds>(start_wait_, 10s) : 10s);
   auto got = absorb_intent_sets(k);
   while (!got && std::chrono::steady_clock::now() < deadline && !stop_ && io_.clock.get()->get_unread_count() == 0) {
-    io_.intent_sets.wait(2ms);
+    io_.intent_sets->wait(2ms);
     got = absorb_intent_sets(k);
   }
   if (!got) spdlog::warn("robot {}: tick {}: the world's set of intents did not come; it stays", id_, k);
@@ -429,7 +429,7 @@ lat::Cell MobileRobot::coordinate(const lat::Cell& cur, bool on_goal_cell, std::
   const std::size_t n = team_.members.size();
   const double tie = static_cast<double>(n - team_.my_slot) / static_cast<double>(n + 1);
   own.priority((on_goal_cell ? 0.0 : static_cast<double>(k + 1 - std::min(k + 1, off_goal_since_))) + tie);
-  io_.intent.write(own);
+  io_.intent->write(own);
   intents_[id_] = own;
   if (!at_rest) {
     (void)absorb_intent_sets(k);  // the latest of every peer, should one fall silent
@@ -684,7 +684,8 @@ int MobileRobot::finish() {
 
 int run_mobile(const binn::scenario::Scenario& sc, const std::string& id, const MobileOptions& o) {
   const Team team(sc, id);
-  RobotTopics io(o.domain, o.profile, team.state_filter(id), binn::dds::intent_heartbeat_for(team.members.size()),
+  RobotTopics io(o.domain, o.profile, team.state_filter(id),
+                 team.coordinating ? std::optional(binn::dds::intent_heartbeat_for(team.members.size())) : std::nullopt,
                  binn::dds::lease_for(sc.robots.size()));
   const auto map = io.wait_for_map(binn::service::stop_requested(), id);
   if (!map) return 0;

@@ -14,7 +14,7 @@ namespace binn::robot {
 using namespace std::chrono_literals;
 
 RobotTopics::RobotTopics(int domain, const std::string& profile, const std::optional<binn::dds::Filter>& peer_states,
-                         std::chrono::milliseconds intent_heartbeat, double lease)
+                         std::optional<std::chrono::milliseconds> intent_heartbeat, double lease)
     : participant(domain, profile.empty() ? binn::dds::default_profile_file() : profile, "", lease),
       map(participant, "binn/world/map"),
       targets(participant, "binn/world/targets"),
@@ -23,9 +23,11 @@ RobotTopics::RobotTopics(int domain, const std::string& profile, const std::opti
       summary(participant, "binn/world/summary"),
       command(participant, "binn/robot/command"),
       state(participant, "binn/robot/state"),
-      landscape(participant, "binn/robot/landscape"),
-      intent_sets(participant, "binn/world/intents"),
-      intent(participant, "binn/robot/intent", intent_heartbeat) {
+      landscape(participant, "binn/robot/landscape") {
+  if (intent_heartbeat) {
+    intent_sets = std::make_unique<binn::dds::Reader<binn::msg::IntentSet>>(participant, "binn/world/intents");
+    intent = std::make_unique<binn::dds::Writer<binn::msg::Intent>>(participant, "binn/robot/intent", *intent_heartbeat);
+  }
   // With DDS Security, a peer's state only from that peer's own partition: an authenticated
   // robot cannot pose as another (binn/dds/security.hpp). Intents: the world relays only each
   // robot's own (binn-world).
@@ -67,7 +69,7 @@ void RobotTopics::bind_world(const binn::dds::ParticipantKey& world) {
   targets.accept_only(world);
   obstacles.accept_only(world);
   clock.accept_only(world);
-  intent_sets.accept_only(world);
+  if (intent_sets) intent_sets->accept_only(world);
   summary.accept_only(world);
 }
 
@@ -82,7 +84,7 @@ void RobotTopics::log_strangers(const std::string& id) {
   note(targets);
   note(obstacles);
   note(clock);
-  note(intent_sets);
+  if (intent_sets) note(*intent_sets);
   note(summary);
   auto impostor = [&](auto& reader) {
     for (const auto& w : reader.take_rejected())

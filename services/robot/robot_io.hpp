@@ -22,10 +22,12 @@ struct RobotTopics {
   /// empty filter: all; nullopt: none, no reader — a coordinating robot among coordinating
   /// robots only, which would otherwise be heartbeated by every peer's state writer). Poses come
   /// with each tick (ClockTick::poses).
-  /// intent_heartbeat: the intent writer's heartbeat period (binn::dds::intent_heartbeat_for).
+  /// intent_heartbeat: a coordinating robot's intent writer's heartbeat period
+  /// (binn::dds::intent_heartbeat_for); nullopt: the robot does not coordinate, and has neither
+  /// an intent writer nor an intent-set reader (the world counts them to know its team matched).
   /// lease: the participant lease at least (binn::dds::lease_for the run's robots; 0: the profile's).
   RobotTopics(int domain, const std::string& profile, const std::optional<binn::dds::Filter>& peer_states = binn::dds::Filter{},
-              std::chrono::milliseconds intent_heartbeat = std::chrono::milliseconds(50), double lease = 0.0);
+              std::optional<std::chrono::milliseconds> intent_heartbeat = std::nullopt, double lease = 0.0);
   binn::dds::Participant participant;
   binn::dds::Reader<binn::msg::WorldMap> map;
   binn::dds::Reader<binn::msg::Target> targets;
@@ -38,8 +40,8 @@ struct RobotTopics {
   binn::dds::Writer<binn::msg::LandscapeSlice> landscape;
   /// The world's relay of each tick's intents (binn/world/intents): a coordinating robot does not
   /// read its peers' binn/robot/intent (k² deliveries a tick), the world sends one set.
-  binn::dds::Reader<binn::msg::IntentSet> intent_sets;
-  binn::dds::Writer<binn::msg::Intent> intent;
+  std::unique_ptr<binn::dds::Reader<binn::msg::IntentSet>> intent_sets;
+  std::unique_ptr<binn::dds::Writer<binn::msg::Intent>> intent;
 
   /// The map (transient-local: there even if the world started first); nullopt if a stop
   /// was requested first. Binds the world topics to the map's participant (bind_world).
