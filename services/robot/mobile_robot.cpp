@@ -168,6 +168,7 @@ class MobileRobot {
   std::optional<lat::Cell> commanded_;        // the cell this robot last commanded
   std::uint64_t off_goal_since_{0};           // tick since which it has been off its target (priority)
   std::size_t pushed_ticks_{0}, vetoes_{0};
+  std::size_t stayed_unset_{0};  // decisions it sat out: its tick's intent set without its own, or none
   int broken_moves_{0};         // planned moves that broke its motion rule (commanded as a stay)
   bool write_failed_{false};    // a landscape snapshot could not be written (exit 3)
   std::optional<m::RobotState> last_state_;  // the latest state, written or not
@@ -340,8 +341,9 @@ bool MobileRobot::gather_intents(std::uint64_t k) {
     io_.intent_sets->wait(2ms);
     got = absorb_intent_sets(k);
   }
-  if (!got) spdlog::warn("robot {}: tick {}: the world's set of intents did not come; it stays", id_, k);
-  else if (!*got) spdlog::warn("robot {}: tick {}: its own intent came too late for the world's set; it stays", id_, k);
+  if (!got.value_or(false) && ++stayed_unset_ <= 3)  // then counted (finish)
+    spdlog::warn("robot {}: tick {}: {}; it stays", id_, k,
+                 got ? "its own intent came too late for the world's set of intents" : "the world's set of intents did not come");
   return got.value_or(false);
 }
 
@@ -665,8 +667,8 @@ void MobileRobot::run_ticks() {
 
 int MobileRobot::finish() {
   if (team_.coordinating)
-    spdlog::info("robot {}: coordination: pushed aside in {} decision(s), {} move(s) vetoed by the safety pass", id_,
-                 pushed_ticks_, vetoes_);
+    spdlog::info("robot {}: coordination: pushed aside in {} decision(s), {} move(s) vetoed by the safety pass, {} sat out "
+                 "(its intent missed the world's set)", id_, pushed_ticks_, vetoes_, stayed_unset_);
   if (!answer_ms_.empty())
     spdlog::info("robot {}: {} ticks answered, {} skipped; tick in -> command out: median {:.3f} ms, p99 {:.3f} ms", id_,
                  answer_ms_.size(), io_.skipped_ticks(), lat::percentile(answer_ms_, 0.5), lat::percentile(answer_ms_, 0.99));
