@@ -202,6 +202,7 @@ void listen(const ViewArgs& a, LiveState& st, Recorder* rec, std::atomic<bool>& 
   if (rec) {  // shown nowhere on the page, but part of the run
     add(std::type_identity<m::Command>{}, "binn/robot/command");
     add(std::type_identity<m::Intent>{}, "binn/robot/intent");
+    add(std::type_identity<m::IntentSet>{}, "binn/world/intents");
   }
   add(std::type_identity<m::RunSummary>{}, "binn/world/summary");
   add(std::type_identity<m::ClockTick>{}, "binn/clock");
