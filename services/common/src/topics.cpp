@@ -26,16 +26,16 @@ constexpr std::array<TopicSpec, 12> kTopics{{
     {"binn/world/map", "binn::msg::WorldMap", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world", "all"},
     {"binn/world/obstacles", "binn::msg::Obstacle", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robots"},
     {"binn/world/targets", "binn::msg::Target", R::Reliable, D::TransientLocal, 1, true, 0, 0, "world", "robots"},
-    {"binn/clock", "binn::msg::ClockTick", R::Reliable, D::Volatile, 1, false, 0, 0, "world", "all"},
-    {"binn/world/robot_pose", "binn::msg::RobotPose", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "robot"},
+    {"binn/clock", "binn::msg::ClockTick", R::Reliable, D::Volatile, 1, false, 0, 0, "world", "all"},  // with every pose
+    {"binn/world/robot_pose", "binn::msg::RobotPose", R::Reliable, D::Volatile, 1, true, 0, 0, "world", "tools"},
     {"binn/robot/command", "binn::msg::Command", R::Reliable, D::Volatile, 1, true, 1000, 0, "robot", "world"},
-    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::TransientLocal, 1, true, 0, 0, "robot", "peers, tools", 250},
+    {"binn/robot/state", "binn::msg::RobotState", R::Reliable, D::TransientLocal, 1, true, 0, 0, "robot", "world, peers, tools", 250},
     {"binn/world/collisions", "binn::msg::CollisionEvent", R::Reliable, D::TransientLocal, 0, false, 0, 0, "world", "all"},
     {"binn/world/summary", "binn::msg::RunSummary", R::Reliable, D::TransientLocal, 1, false, 0, 0, "world",
      "launcher, tools"},
     {"binn/robot/landscape", "binn::msg::LandscapeSlice", R::BestEffort, D::Volatile, 1, true, 0, 0, "robot",
      "viewers"},
-    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, kIntentDepth, true, 0, 0, "robot", "world"},
+    {"binn/robot/intent", "binn::msg::Intent", R::Reliable, D::Volatile, kIntentDepth, true, 0, 0, "robot", "world, tools"},
     // The world's relay of each tick's intents: a robot at rest takes the set of its tick, one in
     // transit drains them; 8 deep, so a set is not replaced before a slow robot takes it.
     {"binn/world/intents", "binn::msg::IntentSet", R::Reliable, D::Volatile, kIntentSetDepth, false, 0, 0, "world", "robots"},
