@@ -323,6 +323,40 @@ void BM_Settle3DAgainstDijkstra(benchmark::State& state) {
 }
 BENCHMARK(BM_Settle3DAgainstDijkstra)->Iterations(5)->Unit(benchmark::kMillisecond);
 
+// Issue 21 target 1 on Boston_2_256's longest row: plan() with the presolve (`presolve:1`, the
+// default) or Jacobi from rest (`presolve:0`, the thesis' settle), and dijkstra() on the same map
+// and move graph, side by side in each iteration, one thread. plan_ratio = p50 plan / p50
+// Dijkstra (the whole query: settle, path, clearance); settle_ratio = p50 of the plan's
+// settle_ms (the network built, the presolve, the confirming Jacobi steps) / p50 Dijkstra.
+void BM_BostonSettleAgainstDijkstra(benchmark::State& state) {
+  const auto& m = boston();
+  const Shape s = Shape::grid2d(m.width, m.height);
+  PlanOptions o;
+  o.presolve = state.range(0) != 0;
+  std::vector<double> plan_ms, settle_ms, dijkstra_ms;
+  PlanResult last;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    last = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, o);
+    plan_ms.push_back(ms_since(t0));
+    settle_ms.push_back(last.settle_ms);
+    t0 = std::chrono::steady_clock::now();
+    const auto d = dijkstra(s, m.blocked, {254, 4, 0}, {74, 247, 0});
+    dijkstra_ms.push_back(ms_since(t0));
+    benchmark::DoNotOptimize(d.length);
+  }
+  const double p = binn::lattice::percentile(plan_ms, 0.5), st = binn::lattice::percentile(settle_ms, 0.5);
+  const double d = binn::lattice::percentile(dijkstra_ms, 0.5);
+  state.counters["plan_p50_ms"] = p;
+  state.counters["settle_p50_ms"] = st;
+  state.counters["dijkstra_p50_ms"] = d;
+  state.counters["plan_ratio"] = p / d;
+  state.counters["settle_ratio"] = st / d;
+  state.counters["presolve_sweeps"] = last.presolve_sweeps;
+  state.counters["settle_iterations"] = last.iterations;
+}
+BENCHMARK(BM_BostonSettleAgainstDijkstra)->Arg(1)->Arg(0)->ArgName("presolve")->Iterations(30)->Unit(benchmark::kMillisecond);
+
 // One robot's planner cycle per tick (issue 5 target: <= 1 ms p99) on 60 x 60 x 24, the
 // scene's moves included.
 void BM_PlannerCycle(benchmark::State& state) {

@@ -9,6 +9,7 @@ add_executable(binn_unit_tests
   unit/network_test.cpp
   unit/far_field_test.cpp
   unit/planner_test.cpp
+  unit/presolve_test.cpp
   unit/movingai_test.cpp
   unit/occupancy_map_test.cpp
   unit/simulation_test.cpp

@@ -15,13 +15,15 @@ fail() { echo "FAIL: $*"; exit 1; }
 map=$maps/room-32-32-4.map
 # One point and one holonomic (x, y, θ: the 3-D box kernel) query: the path and the number of
 # iterations the landscape took to settle, which agree only if every level computes the same.
+# The point query settles by the kernels' Jacobi iterations alone (--no-presolve): with the
+# presolve (baseline code, not a kernel) it would take one kernel iteration, not 87.
 plan() {  # CPU-or-empty, extra args...
   local cpu=$1; shift
   local run=()
   [[ -n $cpu ]] && run=(qemu-x86_64 -cpu "$cpu")
   "${run[@]}" "$binn" plan "$map" "$@" --json --quiet 2>/dev/null | grep -o '"iterations":[0-9]*\|"path":\[\[[^"]*\]\]' | tr '\n' ' '
 }
-point=(--start 21,14 --goal 9,0)
+point=(--start 21,14 --goal 9,0 --no-presolve)
 holo=(--robot holonomic --footprint -0.4,-0.3,0.4,0.3 --headings 8 --start 21,14,0 --goal 9,1,4)
 want_point=$(plan "" "${point[@]}")
 want_holo=$(plan "" "${holo[@]}")

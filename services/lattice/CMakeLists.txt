@@ -8,6 +8,7 @@ add_library(binn_lattice
   src/network_far.cpp
   src/rkf45.cpp
   src/planner.cpp
+  src/presolve.cpp
   src/dijkstra.cpp
   src/scene.cpp
   src/cspace.cpp

@@ -135,7 +135,7 @@ int run_single(const PlanArgs& a) {
   if (a.json_out) {
     json j{{"reached", r.reached}, {"path", path_json(r.path)}, {"length", r.length}, {"steps", r.steps},
            {"settle_ms", r.settle_ms}, {"plan_ms", r.plan_ms}, {"iterations", r.iterations},
-           {"settled", r.settled}, {"start_activity", r.start_activity},
+           {"presolve_sweeps", r.presolve_sweeps}, {"settled", r.settled}, {"start_activity", r.start_activity},
            {"start_log_activity", std::isfinite(r.start_log_activity) ? json(r.start_log_activity) : json(nullptr)}, {"outcome", r.outcome},
            {"min_clearance", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json(nullptr)},
            {"model", lat::to_string(a.opt.model.model)}};
@@ -159,8 +159,9 @@ int run_single(const PlanArgs& a) {
     const std::string at_start = r.start_activity == 0.0 && std::isfinite(r.start_log_activity)
                                      ? fmt::format("e^{:.1f} (far field)", r.start_log_activity)
                                      : fmt::format("{:.3g}", r.start_activity);
-    std::printf("  landscape  %s in %d iterations, %.1f ms (%s, %s), activity at start %s\n",
-                r.settled ? "settled" : "NOT settled", r.iterations, r.settle_ms, a.precision.c_str(),
+    const std::string presolved = r.presolve_sweeps > 0 ? fmt::format("{} presolve sweeps and ", r.presolve_sweeps) : "";
+    std::printf("  landscape  %s in %s%d iterations, %.1f ms (%s, %s), activity at start %s\n",
+                r.settled ? "settled" : "NOT settled", presolved.c_str(), r.iterations, r.settle_ms, a.precision.c_str(),
                 model_text(a.opt).c_str(), at_start.c_str());
     std::printf("  total      %.1f ms\n", r.plan_ms);
     if (!a.png.empty()) std::printf("  picture    %s\n", a.png.c_str());
@@ -472,6 +473,9 @@ void add_plan_command(CLI::App& app, int* exit_code) {
   cmd->add_flag_callback("--no-far-field", [&o]() { o.model.far_field = false; },
                          "the thesis' landscape as the number type holds it: no far field, so the activity underflows to 0 "
                          "some hundreds (double) or tens (float) of cells from the target (docs/numerics.md)");
+  cmd->add_flag_callback("--no-presolve", [&o]() { o.presolve = false; },
+                         "settle by Jacobi iterations from rest only (the thesis' settle): no label-setting pass and "
+                         "ordered sweeps first (double, point robot, shunting model: docs/performance.md)");
   cmd->add_flag("--allow-supercritical", o.model.allow_supercritical,
                 "accept a gain >= 1 (e.g. B*mu*sum(1/d)/A; activity saturates; for reproducing the thesis' failures)");
   cmd->add_option("--precision", pa.precision, "activity number type: double or float (see docs/numerics.md)")

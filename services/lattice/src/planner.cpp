@@ -10,6 +10,7 @@
 #include "binn/lattice/dijkstra.hpp"
 #include "binn/lattice/error.hpp"
 #include "binn/lattice/network.hpp"
+#include "binn/lattice/presolve.hpp"
 #include "binn/lattice/scene.hpp"
 
 namespace binn::lattice {
@@ -72,6 +73,14 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   net.set_obstacles(blocked);
   net.set_target(goal, true);
   PlanResult r;
+  if (opt.presolve && std::is_same_v<T, double> && !opt.car) {
+    const Cell targets[] = {goal};
+    const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance);
+    if (pre.used) {
+      net.set_activity(pre.activity);
+      r.presolve_sweeps = pre.sweeps;
+    }
+  }
   int cap = opt.max_iterations;
   if (cap == 0) {
     cap = 100;

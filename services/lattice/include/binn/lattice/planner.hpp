@@ -33,6 +33,11 @@ struct PlanOptions {
   /// Iteration cap; 0 = 20 × (sum of the lattice's sizes) + 100.
   int max_iterations{0};
   int threads{1};
+  /// Start settling from presolve_steady() (binn/lattice/presolve.hpp: about a dozen ordered
+  /// sweeps instead of as many Jacobi iterations as the map is deep) where the network
+  /// qualifies — double precision, a 2-D lattice, the shunting model; the Jacobi iterations
+  /// that follow decide as before when it is settled. false: Jacobi from rest, the thesis' settle.
+  bool presolve{true};
   NetworkThreadPolicy thread_policy{NetworkThreadPolicy::Adaptive};  ///< Network::set_threads' policy
   /// Called after every steady-state iteration: the iteration (1, 2, …), the cap, and how
   /// many neurons still changed by more than the tolerance (0: settled). For progress reports.
@@ -47,7 +52,8 @@ struct PlanResult {
   std::vector<Cell> path;     ///< start … last cell reached
   double length{0.0};         ///< Σ metric distance of the moves
   int steps{0};               ///< moves made
-  int iterations{0};          ///< steady-state iterations until settled
+  int iterations{0};          ///< steady-state iterations until settled (after the presolve's sweeps)
+  int presolve_sweeps{0};     ///< the presolve's Gauss–Seidel sweeps (0: not used, PlanOptions::presolve)
   bool settled{false};
   double start_activity{0.0}; ///< ξ at the start once settled: how far above underflow the query is
   /// ln of the start's activity (Network::log_activity): below the number type's range the far

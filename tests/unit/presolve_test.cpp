@@ -1,0 +1,159 @@
+// The settle's presolve (binn/lattice/presolve.hpp, issue 21 target 1): the same fixed point of
+// eq. (2.7) as Jacobi from rest, the same paths, in a dozen sweeps instead of hundreds of steps.
+#include "binn/lattice/presolve.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "binn/lattice/network.hpp"
+#include "binn/lattice/planner.hpp"
+#include "movingai.hpp"
+#include "test_maps.hpp"
+
+namespace binn::lattice {
+namespace {
+
+struct Settled {
+  std::vector<double> activity;
+  int iterations{0};
+};
+
+// Jacobi iterations of eq. (2.7) at rest until no neuron changes by more than 1e-6 of itself
+// (plan()'s rule, its default tolerance), from rest or from `start`.
+Settled settle(const Shape& s, std::span<const std::uint8_t> blocked, const Cell& goal, const std::vector<double>& start = {}) {
+  Network<double> net(s, ModelParams{});
+  net.set_obstacles(blocked);
+  net.set_target(goal, true);
+  if (!start.empty()) net.set_activity(start);
+  Settled r;
+  do ++r.iterations;
+  while (net.step(kSteadyStep, 1e-6) != 0 && r.iterations < 10000);
+  r.activity = net.activity();
+  return r;
+}
+
+// The largest |a − b| / |b| over the cells; a cell zero in one and not the other counts as 1.
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (b[i] == 0.0 || a[i] == 0.0) {
+      if (a[i] != b[i]) worst = 1.0;
+      continue;
+    }
+    worst = std::max(worst, std::abs(a[i] - b[i]) / std::abs(b[i]));
+  }
+  return worst;
+}
+
+// Boston_2_256's longest row, (254,4) -> (74,247): Jacobi from rest needs 617 iterations (the
+// map is that deep); the presolve reaches the same landscape in about a dozen sweeps, after which
+// one Jacobi iteration finds nothing left to change. Both are within their stopping rules'
+// error of the fixed point, so they agree to a few times 1e-6 (measured 5.3e-6).
+TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  const Cell goal{74, 247, 0};
+  const Settled jacobi = settle(s, m.blocked, goal);
+  EXPECT_GT(jacobi.iterations, 500);
+  const Cell targets[] = {goal};
+  const PresolveResult pre = presolve_steady(s, m.blocked, targets, ModelParams{}, Neighbourhood(s, NeighbourhoodSpec{}), 1e-6);
+  ASSERT_TRUE(pre.used) << pre.why_not;
+  EXPECT_LE(pre.sweeps, 16);  // measured 11
+  EXPECT_LE(pre.max_change, 1e-6);
+  const Settled confirmed = settle(s, m.blocked, goal, pre.activity);
+  EXPECT_EQ(confirmed.iterations, 1);
+  EXPECT_LT(max_relative_difference(pre.activity, confirmed.activity), 1e-6);
+  EXPECT_LT(max_relative_difference(confirmed.activity, jacobi.activity), 1e-5);
+  // The far corner holds about 1e-163: the relative agreement holds there too.
+  const std::size_t far = static_cast<std::size_t>(4 * m.width + 254);
+  EXPECT_GT(jacobi.activity[far], 0.0);
+  EXPECT_LT(jacobi.activity[far], 1e-150);
+  EXPECT_NEAR(confirmed.activity[far] / jacobi.activity[far], 1.0, 1e-5);
+}
+
+// plan() with the presolve (the default) and without it (Jacobi from rest, the thesis' settle)
+// take the same path on every tenth row of Boston_2_256.map.scen (86 queries, every distance).
+TEST(Presolve, BostonPlansTakeTheSamePathsWithAndWithoutIt) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  const auto rows = tools::load_scen(std::string(BINN_DATA_DIR) + "/Boston_2_256.map.scen");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  PlanOptions with, without;
+  without.presolve = false;
+  int compared = 0;
+  for (std::size_t i = 0; i < rows.size(); i += 10) {
+    const auto& row = rows[i];
+    SCOPED_TRACE("scen line " + std::to_string(row.line));
+    const Cell a{row.start_x, row.start_y, 0}, b{row.goal_x, row.goal_y, 0};
+    const PlanResult p = plan(s, m.blocked, a, b, with), q = plan(s, m.blocked, a, b, without);
+    EXPECT_GT(p.presolve_sweeps, 0);
+    EXPECT_EQ(q.presolve_sweeps, 0);
+    EXPECT_LE(p.iterations, 2);
+    EXPECT_TRUE(p.reached) << p.outcome;
+    EXPECT_EQ(p.path, q.path);
+    ++compared;
+  }
+  EXPECT_GT(compared, 80);
+}
+
+// Seeded random 32x32 maps (20 % obstacles) and 8 queries each: the same paths and outcomes
+// with and without the presolve, unreachable starts and walled-in goals included.
+TEST(Presolve, RandomMapsTakeTheSamePathsWithAndWithoutIt) {
+  PlanOptions with, without;
+  without.presolve = false;
+  int unreached = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const auto g = test::random_grid(32, 32, 0.2, seed);
+    const Shape s = Shape::grid2d(g.w, g.h);
+    std::mt19937 rng(seed * 31);
+    for (int k = 0; k < 8; ++k) {
+      Cell a{}, b{};
+      do a = {int(rng() % 32), int(rng() % 32), 0};
+      while (g.at(a[0], a[1]));
+      do b = {int(rng() % 32), int(rng() % 32), 0};
+      while (g.at(b[0], b[1]) || b == a);
+      SCOPED_TRACE("seed " + std::to_string(seed) + " query " + std::to_string(k));
+      const PlanResult p = plan(s, g.blocked, a, b, with), q = plan(s, g.blocked, a, b, without);
+      EXPECT_GT(p.presolve_sweeps, 0);
+      EXPECT_EQ(p.path, q.path);
+      EXPECT_EQ(p.reached, q.reached);
+      EXPECT_EQ(p.outcome, q.outcome);
+      unreached += p.reached ? 0 : 1;
+    }
+  }
+  EXPECT_GT(unreached, 0);  // the walled-off cases were compared too
+}
+
+// Where the network does not qualify, presolve_steady() says why and computes nothing, and
+// plan() settles by Jacobi from rest as before.
+TEST(Presolve, SaysWhyWhereItDoesNotApply) {
+  const Shape flat = Shape::grid2d(8, 8);
+  const std::vector<std::uint8_t> free(flat.cells(), 0);
+  const Cell targets[] = {{4, 4, 0}};
+  ModelParams additive;
+  additive.model = Model::Additive;
+  const auto a = presolve_steady(flat, free, targets, additive, Neighbourhood(flat, NeighbourhoodSpec{}), 1e-6);
+  EXPECT_FALSE(a.used);
+  EXPECT_EQ(a.why_not, "model additive (only shunting)");
+  EXPECT_TRUE(a.activity.empty());
+  const Shape cube({Axis{8, 1.0, false}, Axis{8, 1.0, false}, Axis{4, 1.0, false}});
+  const std::vector<std::uint8_t> free3(cube.cells(), 0);
+  const auto c = presolve_steady(cube, free3, targets, ModelParams{}, Neighbourhood(cube, NeighbourhoodSpec{}), 1e-6);
+  EXPECT_FALSE(c.used);
+  EXPECT_EQ(c.why_not, "not a 2-D lattice");
+  ModelParams strong;  // B²·Σw ≥ D·E: an obstacle could turn positive, and the presolve drops it
+  strong.E = 1;
+  const auto e = presolve_steady(flat, free, targets, strong, Neighbourhood(flat, NeighbourhoodSpec{}), 1e-6);
+  EXPECT_FALSE(e.used);
+  EXPECT_NE(e.why_not.find("D·E"), std::string::npos) << e.why_not;
+  PlanOptions o;
+  o.precision = Precision::Float;  // float: the far field's range, not the presolve's
+  const PlanResult f = plan(flat, free, {0, 0, 0}, {7, 7, 0}, o);
+  EXPECT_TRUE(f.reached);
+  EXPECT_EQ(f.presolve_sweeps, 0);
+}
+
+}  // namespace
+}  // namespace binn::lattice
