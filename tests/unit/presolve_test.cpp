@@ -51,7 +51,7 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
 // Boston_2_256's longest row, (254,4) -> (74,247): Jacobi from rest needs 617 iterations (the
 // map is that deep); the presolve reaches the same landscape in about a dozen sweeps, after which
 // one Jacobi iteration finds nothing left to change. Both are within their stopping rules'
-// error of the fixed point, so they agree to a few times 1e-6 (measured 5.3e-6).
+// error of the fixed point, so they agree to a few times 1e-6.
 TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
   const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
   const Shape s = Shape::grid2d(m.width, m.height);
@@ -59,12 +59,14 @@ TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
   const Settled jacobi = settle(s, m.blocked, goal);
   EXPECT_GT(jacobi.iterations, 500);
   const Cell targets[] = {goal};
-  const PresolveResult pre = presolve_steady(s, m.blocked, targets, ModelParams{}, Neighbourhood(s, NeighbourhoodSpec{}), 1e-6);
+  // As plan() runs it: to four times the tolerance (a sweep's change includes what a cell
+  // inherits from its ancestors).
+  const PresolveResult pre = presolve_steady(s, m.blocked, targets, ModelParams{}, Neighbourhood(s, NeighbourhoodSpec{}), 4e-6);
   ASSERT_TRUE(pre.used) << pre.why_not;
-  EXPECT_LE(pre.sweeps, 16);  // measured 11
-  EXPECT_LE(pre.max_change, 1e-6);
+  EXPECT_LE(pre.sweeps, 15);  // measured 10
+  EXPECT_LE(pre.max_change, 4e-6);
   const Settled confirmed = settle(s, m.blocked, goal, pre.activity);
-  EXPECT_EQ(confirmed.iterations, 1);
+  EXPECT_EQ(confirmed.iterations, 1);  // no neuron changes by more than 1e-6 of itself
   EXPECT_LT(max_relative_difference(pre.activity, confirmed.activity), 1e-6);
   EXPECT_LT(max_relative_difference(confirmed.activity, jacobi.activity), 1e-5);
   // The far corner holds about 1e-163: the relative agreement holds there too.

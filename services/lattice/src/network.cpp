@@ -68,7 +68,7 @@ void NetworkCore<T>::init() {
   sign_.assign(n, 0);
   target_.assign(n, 0);
   blocked_.assign(n, 1);  // ghosts of non-periodic axes count as blocked
-  for (std::size_t i = 0; i < dix_.total(); ++i) blocked_[padded(i)] = 0;
+  each_cell([&](std::size_t, std::int64_t p, int) { blocked_[p] = 0; });
   refresh_ghosts(pos_);
   if (has_neg_) init_neg();
   const auto reach = nb_.reach();
@@ -128,7 +128,7 @@ void NetworkCore<T>::init() {
   use_masks_ = nb_.size() <= 32 && !nb_.spec().corner_cutting;
   if (use_masks_) {
     inside_.assign(pix_.total(), 0);
-    for (std::size_t i = 0; i < dix_.total(); ++i) inside_[padded(i)] = 1;
+    each_cell([&](std::size_t, std::int64_t p, int) { inside_[p] = 1; });
     refresh_ghosts(inside_);
     for (int z = 0; z < nb_.planes(); ++z)
       for (const auto& o : nb_.offsets(z)) {
@@ -161,11 +161,10 @@ void NetworkCore<T>::set_obstacles(std::span<const std::uint8_t> blocked) {
   if (blocked.size() != dix_.total())
     throw ParameterError("obstacles: " + std::to_string(blocked.size()) + " cells given, lattice has " +
                          std::to_string(dix_.total()));
-  for (std::size_t i = 0; i < blocked.size(); ++i) {
-    const auto p = padded(i);
+  each_cell([&](std::size_t i, std::int64_t p, int) {
     blocked_[p] = blocked[i] ? 1 : 0;
     set_input(p);
-  }
+  });
   far_touch_all();
   irregular_dirty_ = true;
   full_masks_ = true;
@@ -343,10 +342,7 @@ double NetworkCore<T>::gain() const {
 
 template <class T>
 void NetworkCore<T>::init_neg() {
-  for (std::size_t i = 0; i < dix_.total(); ++i) {
-    const auto p = padded(i);
-    neg_[p] = std::max(neg_threshold_ - xi_[p], T(0));
-  }
+  each_cell([&](std::size_t, std::int64_t p, int) { neg_[p] = std::max(neg_threshold_ - xi_[p], T(0)); });
   refresh_ghosts(neg_);
 }
 
@@ -414,7 +410,7 @@ void NetworkCore<T>::derivative(std::span<const double> xi, std::span<double> dx
 template <class T>
 std::vector<double> NetworkCore<T>::activity() const {
   std::vector<double> out(dix_.total());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<double>(xi_[padded(i)]);
+  each_cell([&](std::size_t i, std::int64_t p, int) { out[i] = static_cast<double>(xi_[p]); });
   return out;
 }
 
@@ -437,11 +433,11 @@ template <class T>
 void NetworkCore<T>::set_activity(std::span<const double> xi) {
   if (xi.size() != dix_.total()) throw ParameterError("activity: wrong number of cells");
   const bool clamp = bounded(params_.model);
-  for (std::size_t i = 0; i < xi.size(); ++i) {
+  each_cell([&](std::size_t i, std::int64_t p, int) {
     const T v = T(clamp ? std::clamp(xi[i], -params_.D, params_.B) : xi[i]);
-    xi_[padded(i)] = v;
-    if (!inplace_) pos_[padded(i)] = std::max(v, T(0));
-  }
+    xi_[p] = v;
+    if (!inplace_) pos_[p] = std::max(v, T(0));
+  });
   refresh_ghosts(inplace_ ? xi_ : pos_);
   if (has_neg_) init_neg();
   far_forget_all();

@@ -161,6 +161,18 @@ class NetworkCore {
   void update_masks(const Cell& changed);
   bool fast_legal(std::int64_t pi, std::size_t pb, std::size_t k) const;
   std::int64_t padded(std::size_t dense) const;
+  // f(dense index, padded index, z) for every cell in dense order, row by row (padded()'s
+  // divisions per cell were a millisecond of a 256 × 256 network's set-up).
+  template <class F>
+  void each_cell(F&& f) const {
+    const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+    std::size_t i = 0;
+    for (int z = 0; z < n2; ++z)
+      for (int y = 0; y < n1; ++y) {
+        const std::int64_t row = pix_.index({0, y, z});  // axis 0 has stride 1
+        for (int x = 0; x < n0; ++x, ++i) f(i, row + x, z);
+      }
+  }
   bool connection_legal(std::int64_t pi, std::size_t k) const;
 
   Shape shape_;

@@ -33,14 +33,29 @@ bool NetworkCore<T>::fast_legal(std::int64_t pi, std::size_t pb, std::size_t k) 
   return true;
 }
 
+// Every cell's bits at once, from fast_legal() through flat offsets: what update_masks() around
+// every blocked cell gives (a connection with no blocked cell between is legal), without the
+// per-cell coordinate arithmetic (3 of a 256 × 256 map's 10 ms of set-up before).
 template <class T>
 void NetworkCore<T>::rebuild_masks_full() {
   mask_.assign(dix_.total(), 0);
-  for (std::size_t i = 0; i < dix_.total(); ++i) {
-    if (!blocked_[padded(i)]) continue;
-    const Cell b = dix_.cell(static_cast<std::int64_t>(i));
-    update_masks(b);
-  }
+  std::vector<std::size_t> with_between;  // of plane z's offsets, those with cells between
+  int plane = -1;
+  each_cell([&](std::size_t i, std::int64_t pi, int z) {
+    const int zp = nb_.is_car() ? z : 0;
+    if (zp != plane) {
+      plane = zp;
+      with_between.clear();
+      const auto& offs = nb_.offsets(zp);
+      for (std::size_t k = 0; k < offs.size(); ++k)
+        if (!offs[k].between.empty()) with_between.push_back(k);
+    }
+    const std::size_t pb = plane_base(zp);
+    std::uint32_t bits = 0;
+    for (const auto k : with_between)
+      if (!fast_legal(pi, pb, k)) bits |= 1u << k;
+    mask_[i] = bits;
+  });
   full_masks_ = false;
 }
 

@@ -74,8 +74,12 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   net.set_target(goal, true);
   PlanResult r;
   if (opt.presolve && std::is_same_v<T, double> && !opt.car) {
+    // A sweep's largest change counts what a cell inherits from its ancestors' corrections as
+    // well as its own: at four times the tolerance the confirming Jacobi iteration already finds
+    // no neuron changing by more than the tolerance (Boston: 10 sweeps and 1 iteration, against
+    // 11 and 1 at the tolerance itself). Were it not so, the iterations go on as from rest.
     const Cell targets[] = {goal};
-    const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance);
+    const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), 4 * opt.tolerance);
     if (pre.used) {
       net.set_activity(pre.activity);
       r.presolve_sweeps = pre.sweeps;

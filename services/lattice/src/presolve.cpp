@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "binn/lattice/error.hpp"
 
@@ -99,32 +100,50 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     is_target[p] = 1;
   }
 
-  // 1. Label-setting: every cell a target reaches, in decreasing tentative activity (a bucket
-  // queue of quarter octaves, first in first out within one; a target first). A cell's tentative value comes
-  // from its set neighbours (lacc = Σ w ξ_j); when it is set, its value also counts its unset
-  // neighbours by the estimate above. Its parent: the set neighbour of largest input w ξ_j.
-  std::vector<double> gv(sz, 0.0), lacc(sz, 0.0);
-  std::vector<Index> gpar(sz, -1), order;
-  std::vector<std::uint8_t> done(sz, 0);
-  std::vector<std::int32_t> cur_bucket(sz, -1);
+  // The reverse of each connection (a neighbour's connection back), for the classes below.
+  std::vector<int> reverse(static_cast<std::size_t>(K), -1);
+  for (int k = 0; k < K; ++k)
+    for (int r = 0; r < K; ++r)
+      if (off[static_cast<std::size_t>(r)] == -off[static_cast<std::size_t>(k)]) reverse[static_cast<std::size_t>(k)] = r;
+  if (std::find(reverse.begin(), reverse.end(), -1) != reverse.end()) return out.why_not = "an asymmetric neighbourhood", out;
+
+  // 1. Label-setting: every cell a target reaches gets a position q = 0, 1, … in decreasing
+  // tentative activity (a bucket queue of quarter octaves, first in first out within one; the
+  // targets first). A cell's tentative value comes from its set neighbours (lacc = Σ w ξ_j); when
+  // it is set, its value also counts its unset neighbours by the estimate above, and its parent
+  // is the set neighbour of largest input w ξ_j.
+  //
+  // 2. Then Gauss–Seidel sweeps over the positions: a parent always comes before its child. In
+  // a sweep, a neighbour at an earlier position is updated already; one at a later position is
+  // not yet, and its current value is its stored one times the factor fc = new / old of its
+  // nearest updated ancestor — or, when that chain reaches the cell being updated, it is a
+  // descendant and scales with it (the implicit part, C). Order and tree are fixed, so each
+  // connection's class and ancestor are found once, here: when a cell is set, for each set
+  // neighbour (earlier) and, seen from that neighbour, for the new cell (later). Position S
+  // (past any cell) is a sentinel: fc = 1, no updated ancestor.
+  const auto S = static_cast<Index>(sz);
+  const auto slots = sz * static_cast<std::size_t>(K);
+  std::unique_ptr<Index[]> nq(new Index[slots]), anc(new Index[slots]);  // written before read
+  std::vector<std::uint32_t> lower(sz, 0), later(sz, 0), below(sz, 0);   // by position, bit k: the class
+  std::vector<Index> self(sz, S);                                        // the parent's position (S: a target)
+  std::vector<double> v(sz + 1, 0.0), fc(sz + 1, 1.0);                   // by position
+  std::vector<double> lacc(sz, 0.0);
+  std::vector<Index> pos(sz, -1), order;  // by cell: its position (−1: not set); by position: the cell
+  std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
   order.reserve(sz);
   {
     // Keyed by lacc, not by the tentative value B·lacc/(A + lacc): the same order (it rises with
-    // lacc), without a division per update. lacc ≤ Σw·B; below min_activity·A/B nothing counts.
+    // lacc), without a division per update. A cell's key is at most kWindow − 1 buckets below
+    // the one being emptied (a neighbour gets at least w_min·ξ from it), so kWindow buckets in a
+    // ring hold them all.
+    constexpr std::int32_t kWindow = 64;
     const std::uint32_t top_key = key_of(wsum * B);
-    const auto buckets = static_cast<std::int32_t>(top_key - key_of(min_activity * A / B) + 2);
-    std::vector<std::int32_t> head(static_cast<std::size_t>(buckets), -1), tail(static_cast<std::size_t>(buckets), -1);
-    std::vector<Index> node_cell;
-    std::vector<std::int32_t> node_next;
-    node_cell.reserve(4 * sz), node_next.reserve(4 * sz);
-    std::int32_t top = 0;
+    std::vector<std::vector<Index>> ring(kWindow);
+    std::int32_t top = 0, last = 0;
     const auto push = [&](Index c, std::int32_t b) {
-      const auto id = static_cast<std::int32_t>(node_cell.size());
-      node_cell.push_back(c), node_next.push_back(-1);
-      auto& t = tail[static_cast<std::size_t>(b)];
-      (t < 0 ? head[static_cast<std::size_t>(b)] : node_next[static_cast<std::size_t>(t)]) = id;
-      t = id;
-      cur_bucket[static_cast<std::size_t>(c)] = b;
+      ring[static_cast<std::size_t>(b % kWindow)].push_back(c);
+      queued[static_cast<std::size_t>(c)] = b;
+      last = std::max(last, b);
     };
     const double c_est = (B / A) * (1.0 + kLookahead);
     const auto set = [&](Index i) {
@@ -132,85 +151,63 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const double ip = is_target[si] ? E : 0.0, ln = lacc[si];
       double al = 0, cc = 0, best = 0;
       Index bp = -1;
-      for (std::uint32_t m = legal[si]; m; m &= m - 1) {
+      const std::uint32_t lm = legal[si];
+      for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const auto sj = static_cast<std::size_t>(i + off[k]);
-        if (done[sj]) {
-          const double t = w[k] * gv[sj];
-          if (t > best) best = t, bp = i + off[k];
+        if (pos[sj] >= 0) {
+          const double t = w[k] * v[static_cast<std::size_t>(pos[sj])];
+          if (t > best) best = t, bp = pos[sj];
         } else {
-          al += w[k] * c_est * lacc[sj];
-          cc += w[k] * c_est * w[k];
+          al += w[k] * lacc[sj];
+          cc += w[k] * w[k];
         }
       }
+      al *= c_est, cc *= c_est;
       const double kk = A + ip + ln;
       // eq. (2.7) at rest, ξ_i(A + [I]^+ + L) = B([I]^+ + L), with L = ln + al + cc·ξ_i.
       const double x = B * cc < kImplicitBelow * kk ? B * (ip + ln + al) / (kk + al - B * cc) : B * (ip + ln) / kk;
-      gv[si] = x;
-      done[si] = 1;
-      gpar[si] = is_target[si] ? -1 : bp;
+      const auto q = static_cast<Index>(order.size());
+      const auto sq = static_cast<std::size_t>(q);
       order.push_back(i);
-      for (std::uint32_t m = legal[si]; m; m &= m - 1) {
+      pos[si] = q;
+      v[sq] = x;
+      const Index parent = is_target[si] ? -1 : bp;
+      self[sq] = parent >= 0 ? parent : S;
+      for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
         const auto sj = static_cast<std::size_t>(j);
-        if (done[sj]) continue;
+        const Index p = pos[sj];
+        if (p >= 0) {  // set before: an earlier neighbour of q; q is a later one of p
+          nq[sq * static_cast<std::size_t>(K) + k] = p;
+          lower[sq] |= 1u << k;
+          const auto r = static_cast<std::size_t>(reverse[k]);
+          const auto sp = static_cast<std::size_t>(p);
+          nq[sp * static_cast<std::size_t>(K) + r] = q;
+          Index b = parent;  // q's nearest ancestor at or before p
+          while (b > p) b = self[static_cast<std::size_t>(b)] == S ? -1 : self[static_cast<std::size_t>(b)];
+          if (b == p) below[sp] |= 1u << r;
+          else later[sp] |= 1u << r, anc[sp * static_cast<std::size_t>(K) + r] = b >= 0 ? b : S;
+          continue;
+        }
         lacc[sj] += w[k] * x;
         const std::uint32_t kj = key_of(lacc[sj]);
-        const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, buckets - 1);
-        if (cur_bucket[sj] != b) push(j, b);
+        const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, top + kWindow - 1);
+        if (queued[sj] != b) push(j, b);
       }
     };
     for (const auto& t : targets) push(at(t[0], t[1]), 0);
-    for (top = 0; top < buckets; ++top)
-      for (std::int32_t id = head[static_cast<std::size_t>(top)]; id >= 0; id = node_next[static_cast<std::size_t>(id)]) {
-        const Index c = node_cell[static_cast<std::size_t>(id)];
-        if (!done[static_cast<std::size_t>(c)] && cur_bucket[static_cast<std::size_t>(c)] == top) set(c);
+    for (top = 0; top <= last; ++top) {
+      auto& bucket = ring[static_cast<std::size_t>(top % kWindow)];
+      for (std::size_t h = 0; h < bucket.size(); ++h) {  // grows while emptied: first in, first out
+        const Index c = bucket[h];
+        if (pos[static_cast<std::size_t>(c)] < 0 && queued[static_cast<std::size_t>(c)] == top) set(c);
       }
+      bucket.clear();
+    }
   }
-
-  // 2. Sweeps over the positions q = 0 … n−1 of that order (a parent always before its child).
-  // A neighbour at an earlier position is updated in this sweep; one at a later position is not
-  // yet, and its current value is its stored one times the factor fc = new / old of its nearest
-  // updated ancestor — or, when that chain reaches the cell being updated, it is a descendant
-  // and scales with it (the implicit part, C). Order and tree are fixed, so each connection's
-  // class and ancestor are found once. Slot n is a sentinel with fc = 1 (no updated ancestor).
   const auto n = static_cast<Index>(order.size());
-  const auto sn = static_cast<std::size_t>(n);
-  std::vector<Index> posof(sz, -1);
-  for (Index q = 0; q < n; ++q) posof[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])] = q;
-  std::vector<Index> nq(sn * static_cast<std::size_t>(K), 0);   // neighbour's position
-  std::vector<Index> anc(sn * static_cast<std::size_t>(K), n);  // later neighbour: its ancestor's position
-  std::vector<std::uint32_t> lower(sn), later(sn), below(sn);   // bit k: earlier / later, not below / below
-  std::vector<Index> self(sn);                                   // the parent's position (n: a root, a target)
-  std::vector<double> v(sn + 1, 0.0), fc(sn + 1, 1.0);
-  {
-    std::vector<Index> par(sn);
-    for (Index q = 0; q < n; ++q) {
-      const auto g = gpar[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])];
-      par[static_cast<std::size_t>(q)] = g >= 0 ? posof[static_cast<std::size_t>(g)] : -1;
-    }
-    for (Index q = 0; q < n; ++q) {
-      const auto sq = static_cast<std::size_t>(q);
-      const Index i = order[sq];
-      self[sq] = par[sq] >= 0 ? par[sq] : n;
-      v[sq] = gv[static_cast<std::size_t>(i)];
-      for (std::uint32_t m = legal[static_cast<std::size_t>(i)]; m; m &= m - 1) {
-        const int k = std::countr_zero(m);
-        const auto slot = sq * static_cast<std::size_t>(K) + static_cast<std::size_t>(k);
-        const Index j = posof[static_cast<std::size_t>(i + off[static_cast<std::size_t>(k)])];
-        nq[slot] = j;
-        if (j < q) {
-          lower[sq] |= 1u << k;
-          continue;
-        }
-        Index b = par[static_cast<std::size_t>(j)];
-        while (b > q) b = par[static_cast<std::size_t>(b)];
-        if (b == q) below[sq] |= 1u << k;
-        else later[sq] |= 1u << k, anc[slot] = b >= 0 ? b : n;
-      }
-    }
-  }
   double max_change = 1.0;
   while (max_change > tolerance && out.sweeps < kMaxSweeps) {
     ++out.sweeps;
@@ -232,7 +229,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         cc += w[k] * v[static_cast<std::size_t>(nq[base + k])];
       }
-      const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
+      const double ip = self[sq] == S ? E : 0.0, kk = A + ip + ln;  // a root is a target
       // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
       // ξ_i(K + C·ξ_i) = B([I]^+ + ln + C·ξ_i), linearised in the denominator at the current
       // value; solved for the factor f = ξ_i(new) / ξ_i(stored) with one division.
@@ -251,6 +248,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     max_change = mr;
   }
   out.max_change = max_change;
+  std::vector<double> gv(sz, 0.0);  // by cell
   for (Index q = 0; q < n; ++q) gv[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])] = v[static_cast<std::size_t>(q)];
 
   // The dense landscape: the solved cells, 0 where no way reaches a target, and each obstacle's
@@ -263,7 +261,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const Index i = at(x, y);
       const auto si = static_cast<std::size_t>(i);
       double val = gv[si];
-      if (done[si]) {
+      if (pos[si] >= 0) {
         lowest = std::min(lowest, val);
       } else if (!free[si]) {
         double l = 0;
