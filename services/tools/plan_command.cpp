@@ -118,6 +118,13 @@ lat::PlanOptions with_progress(const PlanArgs& a) {
                  cap, changing, std::chrono::duration<double>(now - t0).count());
     next = now + std::chrono::seconds(1);
   };
+  o.on_presolve_sweep = [t0, next](int sweep, double change) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next) return;
+    std::fprintf(stderr, "binn plan: presolving the landscape: sweep %d, largest change %.2g, %.1f s\n", sweep, change,
+                 std::chrono::duration<double>(now - t0).count());
+    next = now + std::chrono::seconds(1);
+  };
   return o;
 }
 

@@ -151,11 +151,18 @@ TEST(Cli, HumanSummaryAndPicture) {
 TEST(Cli, ALongSinglePlanShowsProgressOnStderr) {
   // --progress-after 0: the lines start at once (by default after 2 s: a big map's minutes).
   // They go to stderr: the JSON on stdout stays one parseable line.
+  // By default the presolve's sweeps report (its one confirming iteration changes nothing);
+  // with --no-presolve, Jacobi's iterations from rest.
   const std::string q = "plan " + kData + "/arena.map --start 1,3 --goal 40,40 --json --progress-after 0";
   Result r = run(q);
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("binn plan: presolving the landscape: sweep 1, largest change "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("settling the landscape"), std::string::npos) << r.out;
+  r = run(q + " --no-presolve");
+  ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("binn plan: settling the landscape: iteration 1 of at most "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" neuron(s) still changing, "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("presolving"), std::string::npos) << r.out;
   const std::string stdout_only = std::string(BINN_EXE) + " " + q + " 2>/dev/null";
   FILE* p = popen(stdout_only.c_str(), "r");
   std::string out;
@@ -163,9 +170,9 @@ TEST(Cli, ALongSinglePlanShowsProgressOnStderr) {
   while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
   pclose(p);
   EXPECT_TRUE(nlohmann::json::accept(out)) << out;
-  EXPECT_EQ(out.find("settling"), std::string::npos);
+  EXPECT_EQ(out.find("presolving"), std::string::npos);
   r = run(q + " --quiet");
-  EXPECT_EQ(r.out.find("settling the landscape"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("presolving the landscape"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ScenarioJsonSummary) {

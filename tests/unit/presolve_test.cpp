@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "binn/lattice/network.hpp"
@@ -59,12 +60,11 @@ TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
   const Settled jacobi = settle(s, m.blocked, goal);
   EXPECT_GT(jacobi.iterations, 500);
   const Cell targets[] = {goal};
-  // As plan() runs it: to four times the tolerance (a sweep's change includes what a cell
-  // inherits from its ancestors).
-  const PresolveResult pre = presolve_steady(s, m.blocked, targets, ModelParams{}, Neighbourhood(s, NeighbourhoodSpec{}), 4e-6);
+  // As plan() runs it: to a quarter of the tolerance.
+  const PresolveResult pre = presolve_steady(s, m.blocked, targets, ModelParams{}, Neighbourhood(s, NeighbourhoodSpec{}), 2.5e-7);
   ASSERT_TRUE(pre.used) << pre.why_not;
-  EXPECT_LE(pre.sweeps, 15);  // measured 10
-  EXPECT_LE(pre.max_change, 4e-6);
+  EXPECT_LE(pre.sweeps, 16);  // measured 12
+  EXPECT_LE(pre.max_change, 2.5e-7);
   const Settled confirmed = settle(s, m.blocked, goal, pre.activity);
   EXPECT_EQ(confirmed.iterations, 1);  // no neuron changes by more than 1e-6 of itself
   EXPECT_LT(max_relative_difference(pre.activity, confirmed.activity), 1e-6);
@@ -98,6 +98,28 @@ TEST(Presolve, BostonPlansTakeTheSamePathsWithAndWithoutIt) {
     ++compared;
   }
   EXPECT_GT(compared, 80);
+}
+
+// Every row of the shipped 32 × 32 and arena .scen files (1,704 queries): the same paths with and
+// without the presolve. maze-32-32-2's row 56 has two neighbours within the tolerance of each
+// other on its way; the presolve stopped at four times the tolerance took the other one there.
+TEST(Presolve, EveryShippedSmallScenarioRowTakesTheSamePathWithAndWithoutIt) {
+  PlanOptions with, without;
+  without.presolve = false;
+  int compared = 0;
+  for (const char* file : {"arena.map.scen", "maze-32-32-2-random-1.scen", "random-32-32-10-random-1.scen",
+                           "random-32-32-20-random-1.scen", "room-32-32-4-random-1.scen"}) {
+    const auto rows = tools::load_scen(std::string(BINN_DATA_DIR) + "/" + file);
+    const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/" + std::filesystem::path(rows.at(0).map).filename().string());
+    const Shape s = Shape::grid2d(m.width, m.height);
+    for (const auto& row : rows) {
+      const Cell a{row.start_x, row.start_y, 0}, b{row.goal_x, row.goal_y, 0};
+      const PlanResult p = plan(s, m.blocked, a, b, with), q = plan(s, m.blocked, a, b, without);
+      EXPECT_EQ(p.path, q.path) << file << " line " << row.line;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 1704);
 }
 
 // Seeded random 32x32 maps (20 % obstacles) and 8 queries each: the same paths and outcomes

@@ -74,12 +74,15 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   net.set_target(goal, true);
   PlanResult r;
   if (opt.presolve && std::is_same_v<T, double> && !opt.car) {
-    // A sweep's largest change counts what a cell inherits from its ancestors' corrections as
-    // well as its own: at four times the tolerance the confirming Jacobi iteration already finds
-    // no neuron changing by more than the tolerance (Boston: 10 sweeps and 1 iteration, against
-    // 11 and 1 at the tolerance itself). Were it not so, the iterations go on as from rest.
+    // To a quarter of the tolerance: about 3e-7 of each cell's activity from the fixed point,
+    // closer than Jacobi's own stop (~5e-6 on Boston), so that near-ties are decided as the fixed
+    // point decides them. At four times the tolerance (one sweep fewer: the confirming iteration
+    // already finds nothing above it) one row of the shipped .scen files (maze-32-32-2 row 56, of
+    // 2,164) took the other of two near-equal neighbours. The Jacobi iterations that follow decide
+    // when it is settled, as from rest.
     const Cell targets[] = {goal};
-    const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), 4 * opt.tolerance);
+    const PresolveResult pre =
+        presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance / 4, 1e-250, opt.on_presolve_sweep);
     if (pre.used) {
       net.set_activity(pre.activity);
       r.presolve_sweeps = pre.sweeps;

@@ -8,7 +8,6 @@
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <memory>
 
 #include "binn/lattice/error.hpp"
 
@@ -34,7 +33,8 @@ using Index = std::int32_t;
 }  // namespace
 
 PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const Cell> targets,
-                               const ModelParams& params, const Neighbourhood& nb, double tolerance, double min_activity) {
+                               const ModelParams& params, const Neighbourhood& nb, double tolerance, double min_activity,
+                               const std::function<void(int, double)>& on_sweep) {
   PresolveResult out;
   const Indexer ix(shape);
   if (blocked.size() != ix.total()) throw ParameterError("presolve: occupancy size does not match the lattice");
@@ -119,18 +119,20 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // nearest updated ancestor — or, when that chain reaches the cell being updated, it is a
   // descendant and scales with it (the implicit part, C). Order and tree are fixed, so each
   // connection's class and ancestor are found once, here: when a cell is set, for each set
-  // neighbour (earlier) and, seen from that neighbour, for the new cell (later). Position S
-  // (past any cell) is a sentinel: fc = 1, no updated ancestor.
-  const auto S = static_cast<Index>(sz);
-  const auto slots = sz * static_cast<std::size_t>(K);
-  std::unique_ptr<Index[]> nq(new Index[slots]), anc(new Index[slots]);  // written before read
-  std::vector<std::uint32_t> lower(sz, 0), later(sz, 0), below(sz, 0);   // by position, bit k: the class
-  std::vector<Index> self(sz, S);                                        // the parent's position (S: a target)
-  std::vector<double> v(sz + 1, 0.0), fc(sz + 1, 1.0);                   // by position
+  // neighbour (earlier) and, seen from that neighbour, for the new cell (later). The arrays by
+  // position grow as cells are set; "no ancestor" is S while they do, then position n, a
+  // sentinel with fc = 1 and value 0.
+  constexpr Index S = std::numeric_limits<Index>::max();
+  std::vector<Index> nq, anc;                   // by position and connection: the neighbour's position, its ancestor's
+  std::vector<std::uint32_t> lower, later, below;  // by position, bit k: the connection's class
+  std::vector<Index> self;                      // by position: the parent's (S: none, a target)
+  std::vector<double> v;                        // by position: the activity
   std::vector<double> lacc(sz, 0.0);
   std::vector<Index> pos(sz, -1), order;  // by cell: its position (−1: not set); by position: the cell
   std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
-  order.reserve(sz);
+  order.reserve(sz);  // reserved, not touched: a large map whose pass stops early costs little
+  nq.reserve(sz * static_cast<std::size_t>(K)), anc.reserve(sz * static_cast<std::size_t>(K));
+  lower.reserve(sz), later.reserve(sz), below.reserve(sz), self.reserve(sz), v.reserve(sz + 1);
   {
     // Keyed by lacc, not by the tentative value B·lacc/(A + lacc): the same order (it rises with
     // lacc), without a division per update. A cell's key is at most kWindow − 1 buckets below
@@ -171,9 +173,11 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const auto sq = static_cast<std::size_t>(q);
       order.push_back(i);
       pos[si] = q;
-      v[sq] = x;
+      v.push_back(x);
       const Index parent = is_target[si] ? -1 : bp;
-      self[sq] = parent >= 0 ? parent : S;
+      self.push_back(parent >= 0 ? parent : S);
+      lower.push_back(0), later.push_back(0), below.push_back(0);
+      nq.resize(nq.size() + static_cast<std::size_t>(K)), anc.resize(nq.size());
       for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
@@ -198,16 +202,31 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       }
     };
     for (const auto& t : targets) push(at(t[0], t[1]), 0);
-    for (top = 0; top <= last; ++top) {
+    // The values fall in this order: once one is below min_activity the far field would be
+    // needed, and the pass stops there instead of setting the rest of a large map.
+    bool too_low = false;
+    for (top = 0; top <= last && !too_low; ++top) {
       auto& bucket = ring[static_cast<std::size_t>(top % kWindow)];
-      for (std::size_t h = 0; h < bucket.size(); ++h) {  // grows while emptied: first in, first out
+      for (std::size_t h = 0; h < bucket.size() && !too_low; ++h) {  // grows while emptied: first in, first out
         const Index c = bucket[h];
-        if (pos[static_cast<std::size_t>(c)] < 0 && queued[static_cast<std::size_t>(c)] == top) set(c);
+        if (pos[static_cast<std::size_t>(c)] < 0 && queued[static_cast<std::size_t>(c)] == top) {
+          set(c);
+          too_low = v[order.size() - 1] < min_activity;
+        }
       }
       bucket.clear();
     }
+    if (too_low) return out.why_not = "the landscape reaches below min_activity (where the far field takes over: docs/numerics.md)", out;
   }
   const auto n = static_cast<Index>(order.size());
+  for (auto& a : self) a = a == S ? n : a;
+  for (Index q = 0; q < n; ++q)
+    for (std::uint32_t m = later[static_cast<std::size_t>(q)]; m; m &= m - 1) {
+      auto& a = anc[static_cast<std::size_t>(q) * static_cast<std::size_t>(K) + static_cast<std::size_t>(std::countr_zero(m))];
+      a = a == S ? n : a;
+    }
+  v.push_back(0.0);
+  std::vector<double> fc(static_cast<std::size_t>(n) + 1, 1.0);  // by position: new / old in this sweep
   double max_change = 1.0;
   while (max_change > tolerance && out.sweeps < kMaxSweeps) {
     ++out.sweeps;
@@ -229,7 +248,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         cc += w[k] * v[static_cast<std::size_t>(nq[base + k])];
       }
-      const double ip = self[sq] == S ? E : 0.0, kk = A + ip + ln;  // a root is a target
+      const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
       // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
       // ξ_i(K + C·ξ_i) = B([I]^+ + ln + C·ξ_i), linearised in the denominator at the current
       // value; solved for the factor f = ξ_i(new) / ξ_i(stored) with one division.
@@ -246,6 +265,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       v[sq] = xn;
     }
     max_change = mr;
+    if (on_sweep) on_sweep(out.sweeps, max_change);
   }
   out.max_change = max_change;
   std::vector<double> gv(sz, 0.0);  // by cell

@@ -42,6 +42,9 @@ struct PlanOptions {
   /// Called after every steady-state iteration: the iteration (1, 2, …), the cap, and how
   /// many neurons still changed by more than the tolerance (0: settled). For progress reports.
   std::function<void(int iteration, int cap, std::size_t changing)> on_iteration;
+  /// Called after every presolve sweep (PlanOptions::presolve): the sweep (1, 2, …) and its
+  /// largest relative change. For progress reports.
+  std::function<void(int sweep, double change)> on_presolve_sweep;
 
   /// @throws ParameterError naming the field and range.
   void validate() const;

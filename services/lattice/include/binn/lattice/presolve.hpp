@@ -20,6 +20,7 @@
 /// decides when it is settled (one step, when the presolve has converged).
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,9 +44,11 @@ struct PresolveResult {
 /// periodic axes, an isotropic neighbourhood, the shunting model (Model::Shunting), and
 /// parameters with B²·Σw < D·E (an obstacle's activity can never turn positive); otherwise
 /// used = false and nothing is computed. Also used = false when the landscape reaches below
-/// min_activity (where the number type needs the far field: docs/numerics.md).
+/// min_activity (where the number type needs the far field: docs/numerics.md); the label-setting
+/// pass stops as soon as it gets there. on_sweep (if set) is called after every sweep with the
+/// sweep's number and its largest relative change (for progress reports).
 PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const Cell> targets,
                                const ModelParams& params, const Neighbourhood& nb, double tolerance,
-                               double min_activity = 1e-250);
+                               double min_activity = 1e-250, const std::function<void(int, double)>& on_sweep = {});
 
 }  // namespace binn::lattice
