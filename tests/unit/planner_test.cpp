@@ -62,27 +62,20 @@ TEST(Planner, SolvesThe17x17MazeOptimally) {
 TEST(Planner, RandomMapsStayCloseToDijkstra) {
   int queries = 0;
   double worst = 1.0;
-  for (unsigned seed = 1; seed <= 10; ++seed) {
-    const auto g = test::random_grid(32, 32, 0.2, seed);
+  test::for_random_queries(77, [&](const test::Grid& g, unsigned seed, int q, const Cell& a, const Cell& b) {
     const Shape s = Shape::grid2d(g.w, g.h);
-    std::mt19937 rng(seed * 77);
-    for (int q = 0; q < 8; ++q) {
-      Cell a{}, b{};
-      do { a = {int(rng() % 32), int(rng() % 32), 0}; } while (g.at(a[0], a[1]));
-      do { b = {int(rng() % 32), int(rng() % 32), 0}; } while (g.at(b[0], b[1]) || b == a);
-      const auto best = dijkstra(s, g.blocked, a, b);
-      const PlanResult r = plan(s, g.blocked, a, b, PlanOptions{});
-      EXPECT_EQ(r.reached, best.found) << "seed " << seed << " query " << q << ": " << r.outcome;
-      if (!best.found) {
-        EXPECT_EQ(r.steps, 0);  // no landscape reaches it: the robot stays, it does not wander
-        continue;
-      }
-      expect_collision_free(g, r);
-      ++queries;
-      worst = std::max(worst, r.length / best.length);
-      EXPECT_GE(r.length, best.length - 1e-9);
+    const auto best = dijkstra(s, g.blocked, a, b);
+    const PlanResult r = plan(s, g.blocked, a, b, PlanOptions{});
+    EXPECT_EQ(r.reached, best.found) << "seed " << seed << " query " << q << ": " << r.outcome;
+    if (!best.found) {
+      EXPECT_EQ(r.steps, 0);  // no landscape reaches it: the robot stays, it does not wander
+      return;
     }
-  }
+    expect_collision_free(g, r);
+    ++queries;
+    worst = std::max(worst, r.length / best.length);
+    EXPECT_GE(r.length, best.length - 1e-9);
+  });
   EXPECT_GT(queries, 60);
   EXPECT_LT(worst, 1.30);
 }

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <random>
 
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
@@ -128,25 +127,16 @@ TEST(Presolve, RandomMapsTakeTheSamePathsWithAndWithoutIt) {
   PlanOptions with, without;
   without.presolve = false;
   int unreached = 0;
-  for (unsigned seed = 1; seed <= 10; ++seed) {
-    const auto g = test::random_grid(32, 32, 0.2, seed);
+  test::for_random_queries(31, [&](const test::Grid& g, unsigned seed, int k, const Cell& a, const Cell& b) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " query " + std::to_string(k));
     const Shape s = Shape::grid2d(g.w, g.h);
-    std::mt19937 rng(seed * 31);
-    for (int k = 0; k < 8; ++k) {
-      Cell a{}, b{};
-      do a = {int(rng() % 32), int(rng() % 32), 0};
-      while (g.at(a[0], a[1]));
-      do b = {int(rng() % 32), int(rng() % 32), 0};
-      while (g.at(b[0], b[1]) || b == a);
-      SCOPED_TRACE("seed " + std::to_string(seed) + " query " + std::to_string(k));
-      const PlanResult p = plan(s, g.blocked, a, b, with), q = plan(s, g.blocked, a, b, without);
-      EXPECT_GT(p.presolve_sweeps, 0);
-      EXPECT_EQ(p.path, q.path);
-      EXPECT_EQ(p.reached, q.reached);
-      EXPECT_EQ(p.outcome, q.outcome);
-      unreached += p.reached ? 0 : 1;
-    }
-  }
+    const PlanResult p = plan(s, g.blocked, a, b, with), q = plan(s, g.blocked, a, b, without);
+    EXPECT_GT(p.presolve_sweeps, 0);
+    EXPECT_EQ(p.path, q.path);
+    EXPECT_EQ(p.reached, q.reached);
+    EXPECT_EQ(p.outcome, q.outcome);
+    unreached += p.reached ? 0 : 1;
+  });
   EXPECT_GT(unreached, 0);  // the walled-off cases were compared too
 }
 

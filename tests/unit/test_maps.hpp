@@ -1,6 +1,7 @@
 #pragma once
 // Small maps the engine tests share: the thesis' U-trap and maze, seeded random grids.
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -74,6 +75,33 @@ inline Grid random_grid(int w, int h, double density, unsigned seed) {
   std::bernoulli_distribution b(density);
   for (auto& c : g.blocked) c = b(rng) ? 1 : 0;
   return g;
+}
+
+/// A seeded query on g: a free start, then a different free goal, each drawn until free (x, y, 0).
+struct Query {
+  std::array<int, 3> start, goal;
+};
+inline Query random_query(const Grid& g, std::mt19937& rng) {
+  Query q{};
+  do q.start = {int(rng() % unsigned(g.w)), int(rng() % unsigned(g.h)), 0};
+  while (g.at(q.start[0], q.start[1]));
+  do q.goal = {int(rng() % unsigned(g.w)), int(rng() % unsigned(g.h)), 0};
+  while (g.at(q.goal[0], q.goal[1]) || q.goal == q.start);
+  return q;
+}
+
+/// The engine tests' random workload: seeded 32x32 maps (seeds 1-10, 20 % obstacles), 8 queries
+/// on each (the query generator seeded with seed * salt); f(grid, seed, query, start, goal).
+template <class F>
+void for_random_queries(unsigned salt, F&& f) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Grid g = random_grid(32, 32, 0.2, seed);
+    std::mt19937 rng(seed * salt);
+    for (int k = 0; k < 8; ++k) {
+      const Query q = random_query(g, rng);
+      f(g, seed, k, q.start, q.goal);
+    }
+  }
 }
 
 }  // namespace binn::test
