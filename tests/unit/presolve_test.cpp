@@ -75,6 +75,22 @@ TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
   EXPECT_NEAR(confirmed.activity[far] / jacobi.activity[far], 1.0, 1e-5);
 }
 
+// The presolve is serial and the Jacobi iterations after it are bit for bit the same for any
+// thread count, so a plan with two threads is the one-thread plan exactly.
+TEST(Presolve, APlanIsTheSameBitForBitWithTwoThreads) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  PlanOptions one, two;
+  two.threads = 2;
+  two.thread_policy = NetworkThreadPolicy::Fixed;
+  const PlanResult a = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, one), b = plan(s, m.blocked, {254, 4, 0}, {74, 247, 0}, two);
+  EXPECT_GT(a.presolve_sweeps, 0);
+  EXPECT_EQ(a.presolve_sweeps, b.presolve_sweeps);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.start_activity, b.start_activity);  // exactly
+  EXPECT_EQ(a.path, b.path);
+}
+
 // plan() with the presolve (the default) and without it (Jacobi from rest, the thesis' settle)
 // take the same path on every tenth row of Boston_2_256.map.scen (86 queries, every distance).
 TEST(Presolve, BostonPlansTakeTheSamePathsWithAndWithoutIt) {
