@@ -48,6 +48,16 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
   return worst;
 }
 
+// One query planned with the presolve (the default) and without it (Jacobi from rest).
+struct BothPlans {
+  PlanResult with, without;
+};
+BothPlans plan_both(const Shape& s, std::span<const std::uint8_t> blocked, const Cell& a, const Cell& b) {
+  PlanOptions without;
+  without.presolve = false;
+  return {plan(s, blocked, a, b, PlanOptions{}), plan(s, blocked, a, b, without)};
+}
+
 // Boston_2_256's longest row, (254,4) -> (74,247): Jacobi from rest needs 617 iterations (the
 // map is that deep); the presolve reaches the same landscape in about a dozen sweeps, after which
 // one Jacobi iteration finds nothing left to change. Both are within their stopping rules'
@@ -97,14 +107,11 @@ TEST(Presolve, BostonPlansTakeTheSamePathsWithAndWithoutIt) {
   const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
   const auto rows = tools::load_scen(std::string(BINN_DATA_DIR) + "/Boston_2_256.map.scen");
   const Shape s = Shape::grid2d(m.width, m.height);
-  PlanOptions with, without;
-  without.presolve = false;
   int compared = 0;
   for (std::size_t i = 0; i < rows.size(); i += 10) {
     const auto& row = rows[i];
     SCOPED_TRACE("scen line " + std::to_string(row.line));
-    const Cell a{row.start_x, row.start_y, 0}, b{row.goal_x, row.goal_y, 0};
-    const PlanResult p = plan(s, m.blocked, a, b, with), q = plan(s, m.blocked, a, b, without);
+    const auto [p, q] = plan_both(s, m.blocked, {row.start_x, row.start_y, 0}, {row.goal_x, row.goal_y, 0});
     EXPECT_GT(p.presolve_sweeps, 0);
     EXPECT_EQ(q.presolve_sweeps, 0);
     EXPECT_LE(p.iterations, 2);
@@ -119,8 +126,6 @@ TEST(Presolve, BostonPlansTakeTheSamePathsWithAndWithoutIt) {
 // without the presolve. maze-32-32-2's row 56 has two neighbours within the tolerance of each
 // other on its way; the presolve stopped at four times the tolerance took the other one there.
 TEST(Presolve, EveryShippedSmallScenarioRowTakesTheSamePathWithAndWithoutIt) {
-  PlanOptions with, without;
-  without.presolve = false;
   int compared = 0;
   for (const char* file : {"arena.map.scen", "maze-32-32-2-random-1.scen", "random-32-32-10-random-1.scen",
                            "random-32-32-20-random-1.scen", "room-32-32-4-random-1.scen"}) {
@@ -128,8 +133,7 @@ TEST(Presolve, EveryShippedSmallScenarioRowTakesTheSamePathWithAndWithoutIt) {
     const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/" + std::filesystem::path(rows.at(0).map).filename().string());
     const Shape s = Shape::grid2d(m.width, m.height);
     for (const auto& row : rows) {
-      const Cell a{row.start_x, row.start_y, 0}, b{row.goal_x, row.goal_y, 0};
-      const PlanResult p = plan(s, m.blocked, a, b, with), q = plan(s, m.blocked, a, b, without);
+      const auto [p, q] = plan_both(s, m.blocked, {row.start_x, row.start_y, 0}, {row.goal_x, row.goal_y, 0});
       EXPECT_EQ(p.path, q.path) << file << " line " << row.line;
       ++compared;
     }
@@ -140,13 +144,11 @@ TEST(Presolve, EveryShippedSmallScenarioRowTakesTheSamePathWithAndWithoutIt) {
 // Seeded random 32x32 maps (20 % obstacles) and 8 queries each: the same paths and outcomes
 // with and without the presolve, unreachable starts and walled-in goals included.
 TEST(Presolve, RandomMapsTakeTheSamePathsWithAndWithoutIt) {
-  PlanOptions with, without;
-  without.presolve = false;
   int unreached = 0;
   test::for_random_queries(31, [&](const test::Grid& g, unsigned seed, int k, const Cell& a, const Cell& b) {
     SCOPED_TRACE("seed " + std::to_string(seed) + " query " + std::to_string(k));
     const Shape s = Shape::grid2d(g.w, g.h);
-    const PlanResult p = plan(s, g.blocked, a, b, with), q = plan(s, g.blocked, a, b, without);
+    const auto [p, q] = plan_both(s, g.blocked, a, b);
     EXPECT_GT(p.presolve_sweeps, 0);
     EXPECT_EQ(p.path, q.path);
     EXPECT_EQ(p.reached, q.reached);
