@@ -18,6 +18,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -65,7 +66,8 @@ std::string service_executable(const char* env, const char* name) {
   return p.string();
 }
 
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+// `inherit_fd` (>= 0): a close-on-exec descriptor the child keeps open across exec.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log, int inherit_fd = -1) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
@@ -75,6 +77,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
     // this line: the child is an orphan already and ends.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);
+    if (inherit_fd >= 0) fcntl(inherit_fd, F_SETFD, 0);
     if (!log.empty()) {
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
       if (fd < 0) {
@@ -320,7 +323,20 @@ class Supervisor {
     robot_argv_.push_back(std::move(argv));
     respawns_.push_back(0);
   }
-  void start_world(const std::vector<std::string>& argv) { world_ = spawn(argv, a_.log); }
+  /// The world, with a pipe on which it says when the run has ended (binn-world --end-fd).
+  void start_world(std::vector<std::string> argv) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error(std::string("launch: pipe: ") + std::strerror(errno));
+    end_pipe_ = fds[0];
+    argv.insert(argv.end(), {"--end-fd", std::to_string(fds[1])});
+    world_ = spawn(argv, a_.log, fds[1]);
+    close(fds[1]);
+  }
+  ~Supervisor() {
+    if (end_pipe_ >= 0) close(end_pipe_);
+  }
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
 
   /// Until the world ends, a robot fails before the run's end, or an interrupt; the exit code.
   int supervise() {
@@ -364,9 +380,20 @@ class Supervisor {
     return tools::stop_all(all) || signalled_;
   }
 
-  /// True once the world wrote this run's summary.json: a process that ends after it ended
-  /// after the run's end (the world writes the file before it publishes the summary).
-  bool run_has_ended() const {
+  /// True once the world said on its pipe that the run has ended, or wrote this run's
+  /// summary.json: a process that ends after that ended after the run's end (the world does
+  /// both before it publishes the summary, on which the robots end; a full disk loses the file).
+  bool run_has_ended() {
+    char buf[16];
+    while (!world_said_ended_ && end_pipe_ >= 0) {
+      const ssize_t n = read(end_pipe_, buf, sizeof buf);
+      if (n > 0) world_said_ended_ = true;
+      if (n > 0 || (n < 0 && errno == EINTR)) continue;
+      break;  // nothing yet (EAGAIN), or the world closed it without a word (0)
+    }
+    return world_said_ended_ || summary_written();
+  }
+  bool summary_written() const {
     std::error_code ec;
     return !summary_file_.empty() && std::filesystem::exists(summary_file_, ec) &&
            std::filesystem::last_write_time(summary_file_, ec) >= started_ && !ec;
@@ -375,7 +402,7 @@ class Supervisor {
   /// The world's summary says it was stopped by a signal; the launcher, which sent it, adds
   /// why (`stopped_by`: interrupted, or which robot failed and how). False if that failed.
   bool record_why_stopped() const {
-    if ((!g_interrupted && failed_robot_.empty()) || !run_has_ended()) return true;
+    if ((!g_interrupted && failed_robot_.empty()) || !summary_written()) return true;
     try {
       nlohmann::json j;
       std::ifstream(summary_file_) >> j;
@@ -443,6 +470,8 @@ class Supervisor {
   std::vector<int> respawns_;
   pid_t world_{-1};
   bool signalled_{false}, exited_after_end_{false};
+  int end_pipe_{-1};                 // read end of the world's --end-fd pipe
+  bool world_said_ended_{false};
   std::string failed_robot_, failed_how_;
   LaunchResult result_;
 };

@@ -115,27 +115,35 @@ TEST(Launch, RecordingHoldsEverySampleInOrder) {
   EXPECT_FALSE(services_left(test_domain(49))) << "the launcher left a service running";
 }
 
-// A robot that fails after the run's end (Fast DDS 2.9.1 can abort in its own teardown when
-// many participants leave at once, while the world still waits for its last acknowledgements)
-// leaves the run's verdict as the world gave it; the launcher names it. The robot here is the
-// real binn-robot, then SIGABRT once it has ended by itself; the world is the real binn-world,
-// whose process stays until the launcher has reaped both robots (so the order is the one of
-// the real case, not a race).
-TEST(Launch, RobotFailingAfterTheEndLeavesTheVerdict) {
-  const auto out = fresh_dir("binn-launch-abort-after-end");
-  const fs::path robot = out / "robot-then-abort.sh", world = out / "world-until-robots-reaped.sh";
-  std::ofstream(robot) << "#!/bin/sh\nulimit -c 0\n'" << BINN_ROBOT_EXE << "' \"$@\" || exit $?\n"
-                       << "echo $$ > \"" << out.string() << "/robot-$$.pid\"\nkill -ABRT $$\n";
+// Wrappers that put the robots' ends before the world's, as in the real case where the world
+// still waits for its last acknowledgements (not a race): the robot script runs the real
+// binn-robot, notes its own pid in `dir`, then runs `then` (its exit status is $rc); the world
+// script runs the real binn-world and ends with its exit status only once the launcher has
+// reaped `robots` robot scripts. Installed as BINN_ROBOT_EXE and BINN_WORLD_EXE.
+void robots_end_before_the_world(const fs::path& dir, int robots, const std::string& then) {
+  const fs::path robot = dir / "robot-then.sh", world = dir / "world-until-robots-reaped.sh";
+  std::ofstream(robot) << "#!/bin/sh\nulimit -c 0\n'" << BINN_ROBOT_EXE << "' \"$@\"\nrc=$?\n"
+                       << "echo $$ > \"" << dir.string() << "/robot-$$.pid\"\n" << then << "\n";
   std::ofstream(world) << "#!/bin/sh\n'" << BINN_WORLD_EXE << "' \"$@\"\nrc=$?\n"
                        << "for i in $(seq 600); do\n"
                        << "  left=0; n=0\n"
-                       << "  for f in '" << out.string() << "'/robot-*.pid; do [ -f \"$f\" ] || continue; n=$((n+1));"
+                       << "  for f in '" << dir.string() << "'/robot-*.pid; do [ -f \"$f\" ] || continue; n=$((n+1));"
                        << " [ -e /proc/$(cat \"$f\") ] && left=1; done\n"
-                       << "  [ $n -eq 2 ] && [ $left -eq 0 ] && exit $rc\n  sleep 0.1\ndone\nexit 99\n";
+                       << "  [ $n -eq " << robots << " ] && [ $left -eq 0 ] && exit $rc\n  sleep 0.1\ndone\nexit 99\n";
   fs::permissions(robot, fs::perms::owner_all);
   fs::permissions(world, fs::perms::owner_all);
   ::setenv("BINN_ROBOT_EXE", robot.c_str(), 1);
   ::setenv("BINN_WORLD_EXE", world.c_str(), 1);
+}
+
+// A robot that fails after the run's end (Fast DDS 2.9.1 can abort in its own teardown when
+// many participants leave at once, while the world still waits for its last acknowledgements)
+// leaves the run's verdict as the world gave it; the launcher names it. The robot here is the
+// real binn-robot, then SIGABRT once it has ended by itself.
+TEST(Launch, RobotFailingAfterTheEndLeavesTheVerdict) {
+  const auto out = fresh_dir("binn-launch-abort-after-end");
+  const fs::path robot = out / "robot-then.sh";
+  robots_end_before_the_world(out, 2, "[ $rc -eq 0 ] || exit $rc\nkill -ABRT $$");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(25) + " --out " + (out / "run").string());
   ::unsetenv("BINN_WORLD_EXE");
   EXPECT_EQ(r.code, 0) << r.out;
@@ -485,6 +493,13 @@ TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
     const int st = pclose(p);
     EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << wout;
     EXPECT_NE(wout.find("world: --out " + (dir / "a-file" / "run").string() + ": cannot create the folder: "), std::string::npos) << wout;
+    // --end-fd (binn launch's pipe) must be open: a supervisor's mistake is exit 2, not a run
+    // whose end nobody hears.
+    const std::string e = std::string(BINN_WORLD_EXE) + " " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(23) +
+                          " --end-fd 999 2>&1";
+    const auto [ecode, eout] = run_shell(e);
+    EXPECT_EQ(ecode, 2) << eout;
+    EXPECT_NE(eout.find("--end-fd: 999: not an open file descriptor"), std::string::npos) << eout;
   }
   fs::create_directories(dir / "used");
   std::ofstream(dir / "used" / "old.txt") << "an earlier run";
@@ -515,15 +530,21 @@ TEST(Launch, RunFoldersAreCheckedBeforeAnythingStarts) {
 // namespace of the test's own. The scenario's copy fills it; the robot's landscape snapshots
 // and the world's summary.json then fail with ENOSPC. Each failure is an error that names the
 // file and the reason, and the launch does not end in success (it used to: exit 0 with a
-// 0-byte summary.json). Skipped where mount namespaces are not permitted.
+// 0-byte summary.json). The robots end (exit 3) before the world's process, as they may: no
+// summary.json says the run has ended, the world's --end-fd pipe does (the launcher once took
+// such a robot's end for a crash before the run's end). Skipped where mount namespaces are
+// not permitted.
 TEST(Launch, AFullDiskIsAnErrorNotASuccess) {
   if (std::system("unshare -m true > /dev/null 2>&1") != 0) GTEST_SKIP() << "mount namespaces not permitted here";
   const auto dir = fresh_dir("binn-launch-full-disk");
   fs::create_directories(dir / "disk");
   const std::string run_dir = (dir / "disk" / "run").string();
+  robots_end_before_the_world(dir, 2, "exit $rc");
   const auto [code, out] = run_shell("unshare -m sh -c 'mount -t tmpfs -o size=4k binn-full " + (dir / "disk").string() + " && " +
                                      std::string(BINN_EXE) + " launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " +
                                      domain_arg(46) + " --snapshot-every 20 --out " + run_dir + "'");
+  ::unsetenv("BINN_WORLD_EXE");
+  ::unsetenv("BINN_ROBOT_EXE");
   EXPECT_EQ(code, 3) << out;
   EXPECT_NE(out.find("world: cannot write " + run_dir + "/summary.json: No space left on device"), std::string::npos) << out;
   EXPECT_NE(out.find("robot r1: cannot write " + run_dir + "/landscape-r1-000000.csv: No space left on device; no more landscape snapshots"),
@@ -531,6 +552,7 @@ TEST(Launch, AFullDiskIsAnErrorNotASuccess) {
       << out;
   EXPECT_NE(out.find("launch: binn-world ended with exit 3"), std::string::npos) << "the world's own exit code: " << out;
   EXPECT_NE(out.find("robot 'r1' ended with exit 3 after the run's end"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot 'r2' ended with exit 3 after the run's end"), std::string::npos) << out;
   EXPECT_NE(out.find("binn launch: FAILED"), std::string::npos) << out;
   EXPECT_EQ(out.find("binn launch: success"), std::string::npos) << out;
   EXPECT_FALSE(services_left(test_domain(46)));

@@ -6,6 +6,7 @@
 // (they see its pose); a robot with the same id that says hello again rejoins from there.
 // The run itself: world_run.cpp.
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
 
 #include "binn/dds/participant.hpp"
@@ -61,6 +62,16 @@ int main(int argc, char** argv) {
       ->check(binn::service::check_run_id);
   std::string security;
   app.add_option("--security", security, binn::dds::kSecurityOptionHelp);
+  int end_fd = -1;
+  app.add_option("--end-fd", end_fd,
+                 "an open file descriptor (a pipe from a supervisor, as binn launch's) to which the world writes the line "
+                 "'ended' when the run has ended, before it publishes binn/world/summary: a robot that exits after that "
+                 "exits after the run's end, also where summary.json cannot be written")
+      ->check([](const std::string& s) {
+        int fd = -1;
+        return CLI::detail::lexical_cast(s, fd) && fd >= 0 && fcntl(fd, F_GETFD) != -1 ? std::string()
+                                                                                         : s + ": not an open file descriptor";
+      });
   return binn::service::service_main(app, argc, argv, [&] {
     const binn::scenario::Scenario sc = binn::scenario::load_scenario(scenario);
     if (binn::dds::use_security_option(security, binn::dds::Identity::world()))
@@ -75,6 +86,7 @@ int main(int argc, char** argv) {
     o.ready_wait = ready_wait > 0 ? ready_wait : 30.0 + 1.5 * n;
     o.observers = observers;
     o.exclusive_wait = exclusive_wait;
+    o.end_fd = end_fd;
     o.run_id = run_id_text.empty() ? binn::dds::random_run_id() : std::stoull(run_id_text, nullptr, 16);
     return binn::world::run_world(sc, o);
   });

@@ -5,11 +5,14 @@
 // (finish).
 #include "world_run.hpp"
 
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -118,6 +121,8 @@ class WorldRun {
   bool take_intent(const m::Intent& x, const binn::dds::WriterKey& w, std::vector<std::optional<m::Intent>>& got);
   bool take_command(const m::Command& c, const binn::dds::WriterKey& cw, std::vector<bool>& answered);
   void step(double t);
+  /// --end-fd: "ended" to the supervisor's pipe, before the summary is published.
+  void announce_end() const;
   nlohmann::json summary_json(const m::RunSummary& s, const Verdict& verdict, bool success, const nlohmann::json& checks,
                               const nlohmann::json& refused_by, const std::string& ended) const;
 
@@ -674,6 +679,25 @@ void WorldRun::run_ticks() {
   }
 }
 
+// A robot ends once it has the summary; a supervisor that reads this line first knows that a
+// robot ending from now on ended after the run's end (summary.json, the other sign, may be
+// unwritable: a full disk). SIGPIPE is held back for the write: a supervisor gone is a warning.
+void WorldRun::announce_end() const {
+  if (o_.end_fd < 0) return;
+  sigset_t pipe_sig, old;
+  sigemptyset(&pipe_sig);
+  sigaddset(&pipe_sig, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_sig, &old);
+  static constexpr char kLine[] = "ended\n";
+  if (write(o_.end_fd, kLine, sizeof kLine - 1) != static_cast<ssize_t>(sizeof kLine - 1))
+    spdlog::warn("world: --end-fd {}: cannot write: {}", o_.end_fd, std::strerror(errno));
+  const timespec now{0, 0};
+  while (sigtimedwait(&pipe_sig, nullptr, &now) == SIGPIPE) {
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  close(o_.end_fd);
+}
+
 nlohmann::json WorldRun::summary_json(const m::RunSummary& s, const Verdict& verdict, bool success, const nlohmann::json& checks,
                                       const nlohmann::json& refused_by, const std::string& ended) const {
   nlohmann::json j{{"scenario", sc_.name},  {"ticks", k_},           {"time", s.time()},     {"success", success}, {"deviations", verdict.deviations},
@@ -782,6 +806,7 @@ int WorldRun::finish() {
       summary_lost = true;
     }
   }
+  announce_end();
   sum_w_.write(s);
   spdlog::info("world: done at t = {:.2f} s: {}", s.time(), s.detail());
   // Every collision event and the summary reach the readers before this writer goes away

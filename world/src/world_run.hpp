@@ -19,6 +19,7 @@ struct WorldOptions {
   int observers{0};          ///< readers beside the robots that must have matched before tick 0
   double exclusive_wait{1.0};  ///< seconds to look for another world on the domain; 0: do not look
   std::uint64_t run_id{0};   ///< carried in binn/world/map
+  int end_fd{-1};            ///< >= 0: "ended" written here (then closed) before the summary is published
 };
 
 /// Runs scenario `sc` to its end. @returns binn-world's exit code: 0 success, 1 not, 4 held with
