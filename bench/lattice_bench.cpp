@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "binn/lattice/cspace.hpp"
 #include "binn/lattice/dijkstra.hpp"
@@ -67,31 +70,87 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
 // timed), stepped alternately and timed apart, so a competing process or the VM's drift meets
 // both alike. speedup = one thread's time / two threads' time (target: >= 0.9 with one busy
 // process beside it, >= 1.6 alone on 200x200x72).
+// A second thread that steps its own network when asked (BM_TwoThreadsAgainstOne's two_networks).
+class Partner {
+ public:
+  explicit Partner(Network<double>& net) : net_(net), thread_([this] { loop(); }) {}
+  ~Partner() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void start() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      go_ = true;
+    }
+    cv_.notify_all();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [this] { return !go_; });
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> l(m_);
+    while (true) {
+      cv_.wait(l, [this] { return go_ || quit_; });
+      if (quit_) return;
+      l.unlock();
+      net_.step(0.01);
+      l.lock();
+      go_ = false;
+      cv_.notify_all();
+    }
+  }
+  Network<double>& net_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool go_{false}, quit_{false};
+  std::thread thread_;
+};
+
 void BM_TwoThreadsAgainstOne(benchmark::State& state) {
   const Shape s = shape_of(static_cast<int>(state.range(0)));
   ModelParams p;
   if (s.axes() == 3) p.A = 50;
   using Policy = Network<double>::ThreadPolicy;
   const Policy policy = state.range(1) == 1 ? Policy::Fixed : state.range(1) == 2 ? Policy::Timed : Policy::Adaptive;
-  Network<double> one(s, p), two(s, p);
+  // For comparison, two one-thread networks of the same lattice stepped at once on two
+  // threads (a and b), sharing nothing but the computer: this computer's own gain from a
+  // second core for this step (memory bandwidth, caches, the VM's cores), with no barrier.
+  Network<double> one(s, p), two(s, p), a(s, p), b(s, p);
   one.set_threads(1, Policy::Fixed);
   two.set_threads(2, policy);
+  a.set_threads(1, Policy::Fixed);
+  b.set_threads(1, Policy::Fixed);
   const Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
-  for (auto* n : {&one, &two}) {
+  for (auto* n : {&one, &two, &a, &b}) {
     n->set_target(goal, true);
     for (int i = 0; i < 5; ++i) n->step(0.01);
   }
-  double t_one = 0, t_two = 0;
+  Partner partner(b);
+  double t_one = 0, t_two = 0, t_pair = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     one.step(0.01);
     auto t1 = std::chrono::steady_clock::now();
     two.step(0.01);
     auto t2 = std::chrono::steady_clock::now();
+    partner.start();
+    a.step(0.01);
+    partner.wait();
+    auto t3 = std::chrono::steady_clock::now();
     t_one += std::chrono::duration<double>(t1 - t0).count();
     t_two += std::chrono::duration<double>(t2 - t1).count();
+    t_pair += std::chrono::duration<double>(t3 - t2).count();
   }
   state.counters["speedup"] = t_one / t_two;
+  state.counters["two_networks"] = 2 * t_one / t_pair;  // two steps' work in t_pair against one in t_one
   const auto& c = two.thread_chooser();
   if (policy != Policy::Fixed)
     state.counters["one_thread_share"] = static_cast<double>(c.steps_with_one()) / static_cast<double>(c.steps_with_one() + c.steps_with_all());
@@ -182,11 +241,13 @@ void BM_BostonPlan(benchmark::State& state) {
 BENCHMARK(BM_BostonPlan)->Args({1, 0})->Args({2, 0})->Args({2, 1})->ArgNames({"threads", "timed"})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // The same for Boston_2_256's plan (settle and path): one thread, then two under `policy`,
-// alternately; speedup as above (target >= 1.6 alone, >= 0.9 beside a busy process).
+// alternately; speedup as above (target >= 1.6 alone, >= 0.9 beside a busy process). presolve:
+// 1 the default plan (the presolve, serial, then Jacobi), 0 the thesis' Jacobi from rest.
 void BM_BostonPlanTwoThreadsAgainstOne(benchmark::State& state) {
   const auto& m = boston();
   using Policy = binn::lattice::NetworkThreadPolicy;
   PlanOptions one, two;
+  one.presolve = two.presolve = state.range(1) != 0;
   two.threads = 2;
   two.thread_policy = state.range(0) == 1 ? Policy::Fixed : state.range(0) == 2 ? Policy::Timed : Policy::Adaptive;
   double t_one = 0, t_two = 0;
@@ -201,7 +262,7 @@ void BM_BostonPlanTwoThreadsAgainstOne(benchmark::State& state) {
   }
   state.counters["speedup"] = t_one / t_two;
 }
-BENCHMARK(BM_BostonPlanTwoThreadsAgainstOne)->Arg(0)->Arg(1)->Arg(2)->ArgName("policy")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BostonPlanTwoThreadsAgainstOne)->ArgsProduct({{0, 1, 2}, {1, 0}})->ArgNames({"policy", "presolve"})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_BostonDijkstra(benchmark::State& state) {
   const auto& m = boston();

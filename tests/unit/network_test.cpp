@@ -314,6 +314,18 @@ TEST(ThreadChooser, RunsTheFasterChoiceAndNoticesAChange) {
     }
     EXPECT_GE(c.steps_with_all(), 9800u);
   }
+  {  // alone, two threads faster — but their very first step starts the team and faults their
+     // scratch in (20 x slower): the seed is each choice's faster step, so the threads run from
+     // the fifth step on, not after a first retry 64 steps later
+    ThreadChooser c(2);
+    bool first = true;
+    for (int i = 0; i < 100; ++i) {
+      const int n = c.next();
+      c.took(n == 1 ? 0.05e-3 : first ? 0.6e-3 : 0.03e-3);
+      if (n > 1) first = false;
+    }
+    EXPECT_GE(c.steps_with_all(), 90u) << "of the first 100 steps";
+  }
   ThreadChooser one(1);
   EXPECT_EQ(one.next(), 1);
 }

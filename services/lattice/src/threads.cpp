@@ -167,7 +167,11 @@ void ThreadChooser::took(double seconds) {
     mean_[0] = seen_[0] ? 0.75 * mean_[0] + 0.25 * seconds : seconds;
     return;
   }
-  mean_[i] = seen_[i] ? 0.75 * mean_[i] + 0.25 * seconds : seconds;
+  // Seeding (the first two steps of each): the faster of the two, as a retry is judged — the
+  // threads' first step starts their team and faults their scratch in (on 200×200×72 it once
+  // weighed three quarters of the seed, and a network ran one thread for its first 64 steps).
+  if (seen_[i] < 2) mean_[i] = seen_[i] ? std::min(mean_[i], seconds) : seconds;
+  else mean_[i] = 0.75 * mean_[i] + 0.25 * seconds;
   ++seen_[i];
   if (seen_[0] < 2 || seen_[1] < 2) return;
   if (seen_[0] == 2 && seen_[1] == 2 && !probing_) {  // seeded: the faster one runs
