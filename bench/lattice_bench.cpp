@@ -6,8 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
+#include <atomic>
 #include <string>
 #include <thread>
 
@@ -70,92 +69,77 @@ BENCHMARK_TEMPLATE(BM_NeuronUpdates, float)
 // timed), stepped alternately and timed apart, so a competing process or the VM's drift meets
 // both alike. speedup = one thread's time / two threads' time (target: >= 0.9 with one busy
 // process beside it, >= 1.6 alone on 200x200x72).
-// A second thread that steps its own network when asked (BM_TwoThreadsAgainstOne's two_networks).
-class Partner {
- public:
-  explicit Partner(Network<double>& net) : net_(net), thread_([this] { loop(); }) {}
-  ~Partner() {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      quit_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-  void start() {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      go_ = true;
-    }
-    cv_.notify_all();
-  }
-  void wait() {
-    std::unique_lock<std::mutex> l(m_);
-    cv_.wait(l, [this] { return !go_; });
-  }
-
- private:
-  void loop() {
-    std::unique_lock<std::mutex> l(m_);
-    while (true) {
-      cv_.wait(l, [this] { return go_ || quit_; });
-      if (quit_) return;
-      l.unlock();
-      net_.step(0.01);
-      l.lock();
-      go_ = false;
-      cv_.notify_all();
-    }
-  }
-  Network<double>& net_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  bool go_{false}, quit_{false};
-  std::thread thread_;
-};
-
 void BM_TwoThreadsAgainstOne(benchmark::State& state) {
   const Shape s = shape_of(static_cast<int>(state.range(0)));
   ModelParams p;
   if (s.axes() == 3) p.A = 50;
   using Policy = Network<double>::ThreadPolicy;
   const Policy policy = state.range(1) == 1 ? Policy::Fixed : state.range(1) == 2 ? Policy::Timed : Policy::Adaptive;
-  // For comparison, two one-thread networks of the same lattice stepped at once on two
-  // threads (a and b), sharing nothing but the computer: this computer's own gain from a
-  // second core for this step (memory bandwidth, caches, the VM's cores), with no barrier.
-  Network<double> one(s, p), two(s, p), a(s, p), b(s, p);
+  Network<double> one(s, p), two(s, p);
   one.set_threads(1, Policy::Fixed);
   two.set_threads(2, policy);
-  a.set_threads(1, Policy::Fixed);
-  b.set_threads(1, Policy::Fixed);
   const Cell goal{s.size(0) / 2, s.size(1) / 2, 0};
-  for (auto* n : {&one, &two, &a, &b}) {
+  for (auto* n : {&one, &two}) {
     n->set_target(goal, true);
     for (int i = 0; i < 5; ++i) n->step(0.01);
   }
-  Partner partner(b);
-  double t_one = 0, t_two = 0, t_pair = 0;
+  double t_one = 0, t_two = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     one.step(0.01);
     auto t1 = std::chrono::steady_clock::now();
     two.step(0.01);
     auto t2 = std::chrono::steady_clock::now();
-    partner.start();
-    a.step(0.01);
-    partner.wait();
-    auto t3 = std::chrono::steady_clock::now();
     t_one += std::chrono::duration<double>(t1 - t0).count();
     t_two += std::chrono::duration<double>(t2 - t1).count();
-    t_pair += std::chrono::duration<double>(t3 - t2).count();
   }
   state.counters["speedup"] = t_one / t_two;
-  state.counters["two_networks"] = 2 * t_one / t_pair;  // two steps' work in t_pair against one in t_one
   const auto& c = two.thread_chooser();
   if (policy != Policy::Fixed)
     state.counters["one_thread_share"] = static_cast<double>(c.steps_with_one()) / static_cast<double>(c.steps_with_one() + c.steps_with_all());
   state.SetLabel(s.describe());
 }
+// This computer's own gain from a second core for latency-bound arithmetic (a chain of
+// dependent divisions, as in the presolve's label-setting pass and sweeps): the chain on one
+// thread, then two chains at once, the second on a thread that waits spinning (so that it stays
+// on its core: a thread woken from sleep was often run on the waker's core first).
+// gain = 2 × one chain's time / the pair's; 2.0 for two independent cores.
+void BM_TwoCoresAgainstOne(benchmark::State& state) {
+  const auto chain = [](double seed) {
+    double y = seed;
+    for (int i = 0; i < 2'000'000; ++i) y = (y + 1.0001) / (y * 1.0000001 + 1.3);
+    return y;
+  };
+  std::atomic<int> go{0};  // 1: run a chain, 0: done, -1: quit
+  std::atomic<double> other{0};
+  std::thread partner([&] {
+    for (int g; (g = go.load(std::memory_order_acquire)) >= 0;) {
+      if (g == 1) {
+        other.store(chain(0.25), std::memory_order_relaxed);
+        go.store(0, std::memory_order_release);
+      }
+    }
+  });
+  double t_one = 0, t_pair = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(chain(0.5));
+    auto t1 = std::chrono::steady_clock::now();
+    go.store(1, std::memory_order_release);
+    benchmark::DoNotOptimize(chain(0.5));
+    while (go.load(std::memory_order_acquire) != 0) {
+    }
+    auto t2 = std::chrono::steady_clock::now();
+    t_one += std::chrono::duration<double>(t1 - t0).count();
+    t_pair += std::chrono::duration<double>(t2 - t1).count();
+  }
+  go.store(-1, std::memory_order_release);
+  partner.join();
+  benchmark::DoNotOptimize(other.load());
+  state.counters["gain"] = 2 * t_one / t_pair;
+}
+BENCHMARK(BM_TwoCoresAgainstOne)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_TwoThreadsAgainstOne)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->ArgNames({"lattice", "policy"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // The far field's cost (ModelParams::far_field, docs/numerics.md "Reach at any distance"): the
