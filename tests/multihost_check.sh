@@ -2,7 +2,8 @@
 # binn across real separate "hosts" (issue 16, deploy/README.md "Across hosts"): three network
 # namespaces joined by veth pairs to a bridge in a fourth, addresses only inside them, each
 # host with its own /dev/shm (so no shared-memory shortcut). The world runs on host 1, both
-# robots of swap.yaml on host 2, `binn echo binn/world/summary` on host 3.
+# robots of swap.yaml on host 2, `binn echo binn/world/summary` on host 3 (server: with an
+# observer there that the world waits for before tick 0, --observers 1).
 #   multicast: every process with the shipped binn-multihost.xml (multicast discovery)
 #   server:    a real `fastdds discovery` server on host 1, every process with a copy of
 #              binn-discovery-server.xml pointing at it and whitelisting its host's address
@@ -31,6 +32,7 @@ cleanup() {
   for n in "${hosts[@]}"; do ip netns pids "$n" 2>/dev/null | xargs -r kill 2>/dev/null || true; done
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
+  for n in "${hosts[@]}"; do ip netns pids "$n" 2>/dev/null | xargs -r kill -KILL 2>/dev/null || true; done  # any left
   for n in "${hosts[@]}" "$sw"; do ip netns del "$n" 2>/dev/null || true; done
   if [[ -n ${BINN_KEEP:-} ]]; then echo "kept: $work"; else rm -rf "$work"; fi
 }
@@ -102,15 +104,38 @@ fi
 on_host 3 "${env3[@]}" "$bin/binn" echo binn/world/summary --domain "$domain" --profile "$p3" --count 1 --timeout 240 >"$work/echo.json" 2>"$work/echo.log" &
 echo_pid=$!
 pids+=($echo_pid)
+# server: an observer on host 3 that the world waits for (--observers 1: readers of binn/clock,
+# binn/world/robot_pose and binn/world/obstacles matched, tick 0 acknowledged, before the run
+# goes on), so that the run cannot end before host 3 has joined: through the discovery server, on
+# a busy machine, that once took longer than the run, and host 3 missed the summary. (Not with
+# security: three more authenticating participants once kept a robot from being ready in time.)
+world_opts=()
+if [[ $mode == server ]]; then
+  on_host 3 "$bin/binn" echo binn/clock --domain "$domain" --profile "$p3" --count 1 --timeout 240 >"$work/clock.json" 2>"$work/clock.log" &
+  clock_pid=$!
+  pids+=($clock_pid)
+  for t in binn/world/robot_pose binn/world/obstacles; do
+    on_host 3 "$bin/binn" echo "$t" --domain "$domain" --profile "$p3" --count 0 --timeout 240 >/dev/null 2>>"$work/observer.log" &
+    pids+=($!)
+  done
+  world_opts=(--observers 1)
+fi
 on_host 2 "${env2[@]}" sh -c '"$1" "$2" --id r1 --domain "$3" --profile "$4" & "$1" "$2" --id r2 --domain "$3" --profile "$4" & wait' _ \
   "$bin/binn-robot" "$scenario" "$domain" "$p2" >"$work/robots.log" 2>&1 &
 pids+=($!)
 rc=0
-on_host 1 "${env1[@]}" timeout 240 "$bin/binn-world" "$scenario" --domain "$domain" --profile "$p1" --out "$work/run" >"$work/world.log" 2>&1 || rc=$?
-show() { for f in world robots echo server; do [[ -s $work/$f.log ]] && { echo "--- $f.log"; tail -20 "$work/$f.log"; }; done; }
+on_host 1 "${env1[@]}" timeout 240 "$bin/binn-world" "$scenario" --domain "$domain" --profile "$p1" --out "$work/run" "${world_opts[@]}" >"$work/world.log" 2>&1 || rc=$?
+show() { for f in world robots echo clock server; do [[ -s $work/$f.log ]] && { echo "--- $f.log"; tail -20 "$work/$f.log"; }; done; }
 [[ $rc == 0 ]] || { show; fail "binn-world on host 1 exited $rc ($mode)"; }
 grep -q '"success": true' "$work/run/summary.json" || { show; fail "the run's summary is not a success"; }
-wait "$echo_pid" || { show; fail "binn echo on host 3 exited $?"; }
+if [[ $mode == server ]]; then
+  erc=0
+  wait "$clock_pid" || erc=$?
+  [[ $erc == 0 ]] && grep -q '"tick":0' "$work/clock.json" || { show; cat "$work/clock.json"; fail "binn echo binn/clock on host 3 exited $erc without tick 0"; }
+fi
+erc=0
+wait "$echo_pid" || erc=$?
+[[ $erc == 0 ]] || { show; fail "binn echo binn/world/summary on host 3 exited $erc"; }
 grep -q '"success":true' "$work/echo.json" || { show; cat "$work/echo.json"; fail "host 3 did not see the successful summary"; }
 # Across hosts without security every executable says so; with it, none does.
 warning="reaches other hosts and DDS Security is off"
