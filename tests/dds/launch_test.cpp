@@ -119,8 +119,9 @@ TEST(Launch, RecordingHoldsEverySampleInOrder) {
 // still waits for its last acknowledgements (not a race): the robot script runs the real
 // binn-robot, notes its own pid in `dir`, then runs `then` (its exit status is $rc); the world
 // script runs the real binn-world and ends with its exit status only once the launcher has
-// reaped `robots` robot scripts. Installed as BINN_ROBOT_EXE and BINN_WORLD_EXE.
-void robots_end_before_the_world(const fs::path& dir, int robots, const std::string& then) {
+// reaped `robots` robot scripts. Installed as BINN_ROBOT_EXE and BINN_WORLD_EXE; returns the
+// robot script's path (a test may rewrite it).
+fs::path robots_end_before_the_world(const fs::path& dir, int robots, const std::string& then) {
   const fs::path robot = dir / "robot-then.sh", world = dir / "world-until-robots-reaped.sh";
   std::ofstream(robot) << "#!/bin/sh\nulimit -c 0\n'" << BINN_ROBOT_EXE << "' \"$@\"\nrc=$?\n"
                        << "echo $$ > \"" << dir.string() << "/robot-$$.pid\"\n" << then << "\n";
@@ -134,6 +135,7 @@ void robots_end_before_the_world(const fs::path& dir, int robots, const std::str
   fs::permissions(world, fs::perms::owner_all);
   ::setenv("BINN_ROBOT_EXE", robot.c_str(), 1);
   ::setenv("BINN_WORLD_EXE", world.c_str(), 1);
+  return robot;
 }
 
 // A robot that fails after the run's end (Fast DDS 2.9.1 can abort in its own teardown when
@@ -142,8 +144,7 @@ void robots_end_before_the_world(const fs::path& dir, int robots, const std::str
 // real binn-robot, then SIGABRT once it has ended by itself.
 TEST(Launch, RobotFailingAfterTheEndLeavesTheVerdict) {
   const auto out = fresh_dir("binn-launch-abort-after-end");
-  const fs::path robot = out / "robot-then.sh";
-  robots_end_before_the_world(out, 2, "[ $rc -eq 0 ] || exit $rc\nkill -ABRT $$");
+  const fs::path robot = robots_end_before_the_world(out, 2, "[ $rc -eq 0 ] || exit $rc\nkill -ABRT $$");
   const Result r = run("launch " + std::string(BINN_SCENARIOS) + "/swap.yaml --domain " + domain_arg(25) + " --out " + (out / "run").string());
   ::unsetenv("BINN_WORLD_EXE");
   EXPECT_EQ(r.code, 0) << r.out;
