@@ -33,29 +33,38 @@ bool NetworkCore<T>::fast_legal(std::int64_t pi, std::size_t pb, std::size_t k) 
   return true;
 }
 
-// Every cell's bits at once, from fast_legal() through flat offsets: what update_masks() around
-// every blocked cell gives (a connection with no blocked cell between is legal), without the
-// per-cell coordinate arithmetic (3 of a 256 × 256 map's 10 ms of set-up before).
+// Every cell's bits at once: what update_masks() around every blocked cell gives (fast_legal():
+// a connection to a cell inside the lattice is masked when a cell between its ends is blocked),
+// connection by connection a row at a time, a vectorised OR of the between cells' bytes (cell by
+// cell through fast_legal() this was a quarter of a 256 × 256 network's first step).
 template <class T>
 void NetworkCore<T>::rebuild_masks_full() {
   mask_.assign(dix_.total(), 0);
-  std::vector<std::size_t> with_between;  // of plane z's offsets, those with cells between
-  int plane = -1;
-  each_cell([&](std::size_t i, std::int64_t pi, int z) {
+  const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
+  std::uint32_t* m = mask_.data();
+  for (int z = 0; z < n2; ++z) {
     const int zp = nb_.is_car() ? z : 0;
-    if (zp != plane) {
-      plane = zp;
-      with_between.clear();
-      const auto& offs = nb_.offsets(zp);
-      for (std::size_t k = 0; k < offs.size(); ++k)
-        if (!offs[k].between.empty()) with_between.push_back(k);
+    const std::size_t pb = plane_base(zp), nk = nb_.offsets(zp).size();
+    for (int y = 0; y < n1; ++y, m += n0) {
+      const std::int64_t row = pix_.index({0, y, z});  // axis 0 has stride 1
+      for (std::size_t k = 0; k < nk; ++k) {
+        const auto& bt = between_flat_[pb + k];
+        if (bt.empty()) continue;
+        const std::uint32_t bit = 1u << k;
+        const std::uint8_t* in = inside_.data() + row + off_[pb + k];
+        if (bt.size() == 2) {
+          const std::uint8_t *b0 = blocked_.data() + row + bt[0], *b1 = blocked_.data() + row + bt[1];
+          for (int x = 0; x < n0; ++x) m[x] |= in[x] != 0 && (b0[x] | b1[x]) != 0 ? bit : 0u;
+        } else {
+          for (int x = 0; x < n0; ++x) {
+            std::uint8_t any = 0;
+            for (const auto b : bt) any |= blocked_[static_cast<std::size_t>(row + x + b)];
+            m[x] |= in[x] != 0 && any != 0 ? bit : 0u;
+          }
+        }
+      }
     }
-    const std::size_t pb = plane_base(zp);
-    std::uint32_t bits = 0;
-    for (const auto k : with_between)
-      if (!fast_legal(pi, pb, k)) bits |= 1u << k;
-    mask_[i] = bits;
-  });
+  }
   full_masks_ = false;
 }
 

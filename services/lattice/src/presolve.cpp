@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "binn/lattice/error.hpp"
 
@@ -80,18 +81,31 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     between_at.push_back(between.size());
   }
   std::vector<std::uint32_t> legal(sz, 0);
-  for (int y = 0; y < n1; ++y)
-    for (int x = 0; x < n0; ++x) {
-      const Index i = at(x, y);
-      std::uint32_t m = 0;
-      for (int k = 0; k < K; ++k) {
-        bool ok = free[static_cast<std::size_t>(i + off[static_cast<std::size_t>(k)])] != 0;
-        for (auto e = between_at[static_cast<std::size_t>(k)]; ok && e < between_at[static_cast<std::size_t>(k) + 1]; ++e)
-          ok = free[static_cast<std::size_t>(i + between[e])] != 0;
-        m |= ok ? 1u << k : 0u;
+  // Connection by connection, a row at a time (a vectorised AND of the end's and the between
+  // cells' free bytes; cell by cell with a loop per connection this was most of the set-up).
+  for (int k = 0; k < K; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    std::vector<Index> check{off[sk]};
+    check.insert(check.end(), between.begin() + static_cast<std::ptrdiff_t>(between_at[sk]), between.begin() + static_cast<std::ptrdiff_t>(between_at[sk + 1]));
+    for (int y = 0; y < n1; ++y) {
+      const std::size_t row = static_cast<std::size_t>(at(0, y));
+      std::uint32_t* lg = legal.data() + row;
+      const std::uint8_t* fr = free.data() + row;
+      if (check.size() == 1) {
+        const std::uint8_t* a = fr + check[0];
+        for (int x = 0; x < n0; ++x) lg[x] |= static_cast<std::uint32_t>(a[x]) << k;
+      } else if (check.size() == 3) {
+        const std::uint8_t *a = fr + check[0], *b = fr + check[1], *c = fr + check[2];
+        for (int x = 0; x < n0; ++x) lg[x] |= static_cast<std::uint32_t>(a[x] & b[x] & c[x]) << k;
+      } else {
+        for (int x = 0; x < n0; ++x) {
+          std::uint8_t ok = 1;
+          for (const Index c : check) ok &= fr[static_cast<std::ptrdiff_t>(x) + c];
+          lg[x] |= static_cast<std::uint32_t>(ok) << k;
+        }
       }
-      legal[static_cast<std::size_t>(i)] = m;
     }
+  }
   std::vector<std::uint8_t> is_target(sz, 0);
   for (const auto& t : targets) {
     if (!shape.contains(t)) throw ParameterError("presolve: a target outside the lattice");
@@ -123,7 +137,9 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // position grow as cells are set; "no ancestor" is S while they do, then position n, a
   // sentinel with fc = 1 and value 0.
   constexpr Index S = std::numeric_limits<Index>::max();
-  std::vector<Index> nq, anc;                   // by position and connection: the neighbour's position, its ancestor's
+  // By position and connection: the neighbour's position, its ancestor's. Each entry is written
+  // before it is read (a class bit says which are), so the arrays are left uninitialised.
+  const std::unique_ptr<Index[]> nq(new Index[sz * static_cast<std::size_t>(K)]), anc(new Index[sz * static_cast<std::size_t>(K)]);
   std::vector<std::uint32_t> lower, later, below;  // by position, bit k: the connection's class
   std::vector<Index> self;                      // by position: the parent's (S: none, a target)
   std::vector<double> v;                        // by position: the activity
@@ -131,7 +147,6 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   std::vector<Index> pos(sz, -1), order;  // by cell: its position (−1: not set); by position: the cell
   std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
   order.reserve(sz);  // reserved, not touched: a large map whose pass stops early costs little
-  nq.reserve(sz * static_cast<std::size_t>(K)), anc.reserve(sz * static_cast<std::size_t>(K));
   lower.reserve(sz), later.reserve(sz), below.reserve(sz), self.reserve(sz), v.reserve(sz + 1);
   {
     // Keyed by lacc, not by the tentative value B·lacc/(A + lacc): the same order (it rises with
@@ -177,7 +192,6 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const Index parent = is_target[si] ? -1 : bp;
       self.push_back(parent >= 0 ? parent : S);
       lower.push_back(0), later.push_back(0), below.push_back(0);
-      nq.resize(nq.size() + static_cast<std::size_t>(K)), anc.resize(nq.size());
       for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
