@@ -136,18 +136,28 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // neighbour (earlier) and, seen from that neighbour, for the new cell (later). The arrays by
   // position grow as cells are set; "no ancestor" is S while they do, then position n, a
   // sentinel with fc = 1 and value 0.
+  //
+  // Each position has K slots, one per legal connection, in the order the sweep sums them: from
+  // the bottom its earlier neighbours (connection k ascending), then the later ones that are not
+  // its descendants; from the top down its descendants (those two in the order they are set). A
+  // sweep reads them in three counted loops; with a loop per class over the bits of a mask (k
+  // ascending in each) the sweeps took 16 % longer.
   constexpr Index S = std::numeric_limits<Index>::max();
-  // By position and connection: the neighbour's position, its ancestor's. Each entry is written
-  // before it is read (a class bit says which are), so the arrays are left uninitialised.
-  const std::unique_ptr<Index[]> nq(new Index[sz * static_cast<std::size_t>(K)]), anc(new Index[sz * static_cast<std::size_t>(K)]);
-  std::vector<std::uint32_t> lower, later, below;  // by position, bit k: the connection's class
+  const auto Ks = static_cast<std::size_t>(K);
+  // By slot: the neighbour's position, its ancestor's (later neighbours only), the connection.
+  // Each is written before it is read (the counts say which are), so they are left uninitialised.
+  // 16 bits, not 8: a store through a byte type may alias anything, and the pass reloaded around it.
+  const std::unique_ptr<Index[]> nq(new Index[sz * Ks]), anc(new Index[sz * Ks]);
+  const std::unique_ptr<std::uint16_t[]> ck(new std::uint16_t[sz * Ks]);
+  // By position: the slots of each class (set when the cell is, so left uninitialised too).
+  const std::unique_ptr<std::uint16_t[]> n_lower(new std::uint16_t[sz]), n_later(new std::uint16_t[sz]), n_below(new std::uint16_t[sz]);
   std::vector<Index> self;                      // by position: the parent's (S: none, a target)
   std::vector<double> v;                        // by position: the activity
   std::vector<double> lacc(sz, 0.0);
   std::vector<Index> pos(sz, -1), order;  // by cell: its position (−1: not set); by position: the cell
   std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
   order.reserve(sz);  // reserved, not touched: a large map whose pass stops early costs little
-  lower.reserve(sz), later.reserve(sz), below.reserve(sz), self.reserve(sz), v.reserve(sz + 1);
+  self.reserve(sz), v.reserve(sz + 1);
   {
     // Keyed by lacc, not by the tentative value B·lacc/(A + lacc): the same order (it rises with
     // lacc), without a division per update. A cell's key is at most kWindow − 1 buckets below
@@ -191,22 +201,28 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       v.push_back(x);
       const Index parent = is_target[si] ? -1 : bp;
       self.push_back(parent >= 0 ? parent : S);
-      lower.push_back(0), later.push_back(0), below.push_back(0);
+      n_later[sq] = 0, n_below[sq] = 0;
+      std::uint16_t nl = 0;  // q's earlier neighbours so far
       for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
         const auto sj = static_cast<std::size_t>(j);
         const Index p = pos[sj];
         if (p >= 0) {  // set before: an earlier neighbour of q; q is a later one of p
-          nq[sq * static_cast<std::size_t>(K) + k] = p;
-          lower[sq] |= 1u << k;
-          const auto r = static_cast<std::size_t>(reverse[k]);
+          const std::size_t e = sq * Ks + nl++;
+          nq[e] = p, ck[e] = static_cast<std::uint16_t>(k);
+          const auto r = static_cast<std::uint16_t>(reverse[k]);
           const auto sp = static_cast<std::size_t>(p);
-          nq[sp * static_cast<std::size_t>(K) + r] = q;
+          const std::size_t pb = sp * Ks;
           Index b = parent;  // q's nearest ancestor at or before p
           while (b > p) b = self[static_cast<std::size_t>(b)] == S ? -1 : self[static_cast<std::size_t>(b)];
-          if (b == p) below[sp] |= 1u << r;
-          else later[sp] |= 1u << r, anc[sp * static_cast<std::size_t>(K) + r] = b >= 0 ? b : S;
+          if (b == p) {  // a descendant of p: from the top down
+            const std::size_t d = pb + Ks - 1 - n_below[sp]++;
+            nq[d] = q, ck[d] = r;
+          } else {  // a later neighbour of p, not its descendant: after the earlier ones
+            const std::size_t d = pb + n_lower[sp] + n_later[sp]++;
+            nq[d] = q, anc[d] = b >= 0 ? b : S, ck[d] = r;
+          }
           continue;
         }
         lacc[sj] += w[k] * x;
@@ -214,6 +230,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, top + kWindow - 1);
         if (queued[sj] != b) push(j, b);
       }
+      n_lower[sq] = nl;
     };
     for (const auto& t : targets) push(at(t[0], t[1]), 0);
     // The values fall in this order: once one is below min_activity the far field would be
@@ -234,34 +251,28 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   }
   const auto n = static_cast<Index>(order.size());
   for (auto& a : self) a = a == S ? n : a;
-  for (Index q = 0; q < n; ++q)
-    for (std::uint32_t m = later[static_cast<std::size_t>(q)]; m; m &= m - 1) {
-      auto& a = anc[static_cast<std::size_t>(q) * static_cast<std::size_t>(K) + static_cast<std::size_t>(std::countr_zero(m))];
-      a = a == S ? n : a;
-    }
+  for (Index q = 0; q < n; ++q) {
+    const auto sq = static_cast<std::size_t>(q);
+    for (std::size_t e = sq * Ks + n_lower[sq], end = e + n_later[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
+  }
   v.push_back(0.0);
-  std::vector<double> fc(static_cast<std::size_t>(n) + 1, 1.0);  // by position: new / old in this sweep
+  // By position: new / old in this sweep. In lacc's memory, which the pass no longer needs (n + 1
+  // ≤ its padded size): two arrays of the map's size fewer to allocate and fault in per plan.
+  const std::span<double> fc(lacc.data(), static_cast<std::size_t>(n) + 1);
+  std::fill(fc.begin(), fc.end(), 1.0);
   double max_change = 1.0;
   while (max_change > tolerance && out.sweeps < kMaxSweeps) {
     ++out.sweeps;
     double mr = 0;
     for (Index q = 0; q < n; ++q) {
       const auto sq = static_cast<std::size_t>(q);
-      const std::size_t base = sq * static_cast<std::size_t>(K);
+      const std::size_t base = sq * Ks;
       const double vs = v[sq], vo = vs * fc[static_cast<std::size_t>(self[sq])];
       double ln = 0, cc = 0;
-      for (std::uint32_t m = lower[sq]; m; m &= m - 1) {
-        const auto k = static_cast<std::size_t>(std::countr_zero(m));
-        ln += w[k] * v[static_cast<std::size_t>(nq[base + k])];
-      }
-      for (std::uint32_t m = later[sq]; m; m &= m - 1) {
-        const auto k = static_cast<std::size_t>(std::countr_zero(m));
-        ln += w[k] * v[static_cast<std::size_t>(nq[base + k])] * fc[static_cast<std::size_t>(anc[base + k])];
-      }
-      for (std::uint32_t m = below[sq]; m; m &= m - 1) {
-        const auto k = static_cast<std::size_t>(std::countr_zero(m));
-        cc += w[k] * v[static_cast<std::size_t>(nq[base + k])];
-      }
+      const std::size_t e1 = base + n_lower[sq], e2 = e1 + n_later[sq];
+      for (std::size_t e = base; e < e1; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
+      for (std::size_t e = e1; e < e2; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])] * fc[static_cast<std::size_t>(anc[e])];
+      for (std::size_t e = base + Ks - n_below[sq]; e < base + Ks; ++e) cc += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
       const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
       // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
       // ξ_i(K + C·ξ_i) = B([I]^+ + ln + C·ξ_i), linearised in the denominator at the current
@@ -282,8 +293,9 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     if (on_sweep) on_sweep(out.sweeps, max_change);
   }
   out.max_change = max_change;
-  std::vector<double> gv(sz, 0.0);  // by cell
-  for (Index q = 0; q < n; ++q) gv[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])] = v[static_cast<std::size_t>(q)];
+  std::fill(lacc.begin(), lacc.end(), 0.0);  // the activity by cell, in lacc's memory again
+  const std::vector<double>& gv = lacc;
+  for (Index q = 0; q < n; ++q) lacc[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])] = v[static_cast<std::size_t>(q)];
 
   // The dense landscape: the solved cells, 0 where no way reaches a target, and each obstacle's
   // own equilibrium (eq. 2.7 with I = −E) from its free neighbours, so that the step confirming
