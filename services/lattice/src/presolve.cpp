@@ -179,10 +179,12 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       double al = 0, cc = 0, best = 0;
       Index bp = -1;
       const std::uint32_t lm = legal[si];
+      std::uint32_t setm = 0;
       for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const auto sj = static_cast<std::size_t>(i + off[k]);
         if (pos[sj] >= 0) {
+          setm |= 1u << k;
           const double t = w[k] * v[static_cast<std::size_t>(pos[sj])];
           if (t > best) best = t, bp = pos[sj];
         } else {
@@ -203,28 +205,28 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       self.push_back(parent >= 0 ? parent : S);
       n_later[sq] = 0, n_below[sq] = 0;
       std::uint16_t nl = 0;  // q's earlier neighbours so far
-      for (std::uint32_t m = lm; m; m &= m - 1) {
+      for (std::uint32_t m = setm; m; m &= m - 1) {  // set before: an earlier neighbour of q; q is a later one of p
+        const auto k = static_cast<std::size_t>(std::countr_zero(m));
+        const Index p = pos[static_cast<std::size_t>(i + off[k])];
+        const std::size_t e = sq * Ks + nl++;
+        nq[e] = p, ck[e] = static_cast<std::uint16_t>(k);
+        const auto r = static_cast<std::uint16_t>(reverse[k]);
+        const auto sp = static_cast<std::size_t>(p);
+        const std::size_t pb = sp * Ks;
+        Index b = parent;  // q's nearest ancestor at or before p
+        while (b > p) b = self[static_cast<std::size_t>(b)] == S ? -1 : self[static_cast<std::size_t>(b)];
+        if (b == p) {  // a descendant of p: from the top down
+          const std::size_t d = pb + Ks - 1 - n_below[sp]++;
+          nq[d] = q, ck[d] = r;
+        } else {  // a later neighbour of p, not its descendant: after the earlier ones
+          const std::size_t d = pb + n_lower[sp] + n_later[sp]++;
+          nq[d] = q, anc[d] = b >= 0 ? b : S, ck[d] = r;
+        }
+      }
+      for (std::uint32_t m = lm & ~setm; m; m &= m - 1) {  // not set yet: its input grows
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
         const auto sj = static_cast<std::size_t>(j);
-        const Index p = pos[sj];
-        if (p >= 0) {  // set before: an earlier neighbour of q; q is a later one of p
-          const std::size_t e = sq * Ks + nl++;
-          nq[e] = p, ck[e] = static_cast<std::uint16_t>(k);
-          const auto r = static_cast<std::uint16_t>(reverse[k]);
-          const auto sp = static_cast<std::size_t>(p);
-          const std::size_t pb = sp * Ks;
-          Index b = parent;  // q's nearest ancestor at or before p
-          while (b > p) b = self[static_cast<std::size_t>(b)] == S ? -1 : self[static_cast<std::size_t>(b)];
-          if (b == p) {  // a descendant of p: from the top down
-            const std::size_t d = pb + Ks - 1 - n_below[sp]++;
-            nq[d] = q, ck[d] = r;
-          } else {  // a later neighbour of p, not its descendant: after the earlier ones
-            const std::size_t d = pb + n_lower[sp] + n_later[sp]++;
-            nq[d] = q, anc[d] = b >= 0 ? b : S, ck[d] = r;
-          }
-          continue;
-        }
         lacc[sj] += w[k] * x;
         const std::uint32_t kj = key_of(lacc[sj]);
         const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, top + kWindow - 1);
