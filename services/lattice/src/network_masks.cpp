@@ -50,16 +50,15 @@ void NetworkCore<T>::rebuild_masks_full() {
       for (std::size_t k = 0; k < nk; ++k) {
         const auto& bt = between_flat_[pb + k];
         if (bt.empty()) continue;
-        const std::uint32_t bit = 1u << k;
         const std::uint8_t* in = inside_.data() + row + off_[pb + k];
-        if (bt.size() == 2) {
+        if (bt.size() == 2) {  // no branch in the loop, so that it vectorises
           const std::uint8_t *b0 = blocked_.data() + row + bt[0], *b1 = blocked_.data() + row + bt[1];
-          for (int x = 0; x < n0; ++x) m[x] |= in[x] != 0 && (b0[x] | b1[x]) != 0 ? bit : 0u;
+          for (int x = 0; x < n0; ++x) m[x] |= static_cast<std::uint32_t>((in[x] != 0) & ((b0[x] | b1[x]) != 0)) << k;
         } else {
           for (int x = 0; x < n0; ++x) {
             std::uint8_t any = 0;
             for (const auto b : bt) any |= blocked_[static_cast<std::size_t>(row + x + b)];
-            m[x] |= in[x] != 0 && any != 0 ? bit : 0u;
+            m[x] |= static_cast<std::uint32_t>((in[x] != 0) & (any != 0)) << k;
           }
         }
       }
@@ -207,6 +206,13 @@ void NetworkCore<T>::rebuild_irregular() {
     if (!inplace_) irr_cell_.clear();  // the box kernel's lists are overwritten from the start
     irr_begin_.assign(1, 0);
     irr_k_.clear();
+    if (!inplace_) {  // room for the lists at once (grown by push_back, their copies were a tenth of a first step)
+      std::size_t masked = 0;
+      const std::uint32_t* mk = mask_.data();
+#pragma omp simd reduction(+ : masked)
+      for (std::size_t j = 0; j < mask_.size(); ++j) masked += mk[j] != 0;
+      irr_cell_.reserve(masked), irr_begin_.reserve(masked + 1), irr_k_.reserve(masked * nb_.size());
+    }
     const int n0 = shape_.size(0), n1 = shape_.size(1), n2 = shape_.size(2);
     const std::uint32_t all = inplace_ ? ((1u << 27) - 1u) & ~(1u << 13) : nb_.size() >= 32 ? ~0u : (1u << nb_.size()) - 1u;
     std::size_t i = 0;  // dense index, x fastest
