@@ -270,6 +270,23 @@ void distance_1d(const double* f, int n, double* d, int* v, double* z) {
   }
 }
 
+// The same where every f[p] is 0 (an obstacle) or `far` (the first axis' pass): the squared
+// distance to the nearest 0 before or after q, in two scans — what distance_1d gives there
+// (a parabola over `far` never reaches below one over a 0: `far` exceeds every n²), without
+// its division per sample.
+void distance_1d_binary(const double* f, int n, double* d, double far) {
+  int last = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == 0.0) last = q;
+    d[q] = last < 0 ? far : 1.0 * (q - last) * (q - last);
+  }
+  int next = -1;
+  for (int q = n - 1; q >= 0; --q) {
+    if (f[q] == 0.0) next = q;
+    if (next >= 0) d[q] = std::min(d[q], 1.0 * (next - q) * (next - q));
+  }
+}
+
 }  // namespace
 
 std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked) {
@@ -287,15 +304,21 @@ std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t>
     std::vector<double> f(static_cast<std::size_t>(m)), d(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(m) + 1);
     std::vector<int> v(static_cast<std::size_t>(m));
     const std::int64_t stride = ix.stride(a);
-    // Every line along axis a: the cells with coordinate 0 on it.
-    for (std::size_t start = 0; start < g.size(); ++start) {
-      const Cell c0 = ix.cell(static_cast<std::int64_t>(start));
-      if (c0[a] != 0) continue;
-      for (int q = 0; q < m; ++q) f[static_cast<std::size_t>(q)] = g[start + static_cast<std::size_t>((q % n) * stride)];
-      distance_1d(f.data(), m, d.data(), v.data(), z.data());
-      const int off = periodic ? n : 0;
-      for (int q = 0; q < n; ++q) g[start + static_cast<std::size_t>(q * stride)] = d[static_cast<std::size_t>(q + off)];
-    }
+    // Every line along axis a: from each cell with coordinate 0 on it, the other axes' every
+    // value (visited directly: a coordinate division per cell of the lattice, to find them among
+    // all cells, was most of this function's time — 2.9 ms of a 256 × 256 map's).
+    const int e0 = a == 0 ? 1 : ix.extent(0), e1 = a == 1 ? 1 : ix.extent(1), e2 = a == 2 ? 1 : ix.extent(2);
+    for (int c2 = 0; c2 < e2; ++c2)
+      for (int c1 = 0; c1 < e1; ++c1)
+        for (int c0 = 0; c0 < e0; ++c0) {
+          const auto start = static_cast<std::size_t>(ix.index({c0, c1, c2}));
+          for (int r = 0; r < m; r += n)  // the line once, or three times over (no modulo per cell)
+            for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(r + q)] = g[start + static_cast<std::size_t>(q * stride)];
+          if (a == 0) distance_1d_binary(f.data(), m, d.data(), kFar);
+          else distance_1d(f.data(), m, d.data(), v.data(), z.data());
+          const int off = periodic ? n : 0;
+          for (int q = 0; q < n; ++q) g[start + static_cast<std::size_t>(q * stride)] = d[static_cast<std::size_t>(q + off)];
+        }
   }
   for (auto& x : g) x = x >= kFar / 2 ? std::numeric_limits<double>::infinity() : std::sqrt(x);
   return g;
