@@ -305,8 +305,8 @@ std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t>
     std::vector<int> v(static_cast<std::size_t>(m));
     const std::int64_t stride = ix.stride(a);
     // Every line along axis a: from each cell with coordinate 0 on it, the other axes' every
-    // value (visited directly: a coordinate division per cell of the lattice, to find them among
-    // all cells, was most of this function's time — 2.9 ms of a 256 × 256 map's).
+    // value (visited directly: finding them among all cells by a coordinate division per cell
+    // took 1.3 of a 256 × 256 map's 2.9 ms).
     const int e0 = a == 0 ? 1 : ix.extent(0), e1 = a == 1 ? 1 : ix.extent(1), e2 = a == 2 ? 1 : ix.extent(2);
     for (int c2 = 0; c2 < e2; ++c2)
       for (int c1 = 0; c1 < e1; ++c1)
