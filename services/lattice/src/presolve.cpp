@@ -140,11 +140,12 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // Each position has K slots, one per legal connection, in the order the sweep sums them: from
   // the bottom its earlier neighbours (connection k ascending), then the later ones that are not
   // its descendants; from the top down its descendants (those two in the order they are set). A
-  // sweep reads them in three counted loops; with a loop per class over the bits of a mask (k
-  // ascending in each) the sweeps took 16 % longer.
+  // sweep reads them in two counted loops; with a loop per class over the bits of a mask (k
+  // ascending in each) the sweeps took 16–20 % longer.
   constexpr Index S = std::numeric_limits<Index>::max();
   const auto Ks = static_cast<std::size_t>(K);
-  // By slot: the neighbour's position, its ancestor's (later neighbours only), the connection.
+  // By slot: the neighbour's position, its ancestor's (the sentinel for an earlier neighbour; not
+  // used for a descendant), the connection.
   // Each is written before it is read (the counts say which are), so they are left uninitialised.
   // 16 bits, not 8: a store through a byte type may alias anything, and the pass reloaded around it.
   const std::unique_ptr<Index[]> nq(new Index[sz * Ks]), anc(new Index[sz * Ks]);
@@ -209,7 +210,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index p = pos[static_cast<std::size_t>(i + off[k])];
         const std::size_t e = sq * Ks + nl++;
-        nq[e] = p, ck[e] = static_cast<std::uint16_t>(k);
+        nq[e] = p, anc[e] = S, ck[e] = static_cast<std::uint16_t>(k);  // no ancestor: fc = 1
         const auto r = static_cast<std::uint16_t>(reverse[k]);
         const auto sp = static_cast<std::size_t>(p);
         const std::size_t pb = sp * Ks;
@@ -255,7 +256,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   for (auto& a : self) a = a == S ? n : a;
   for (Index q = 0; q < n; ++q) {
     const auto sq = static_cast<std::size_t>(q);
-    for (std::size_t e = sq * Ks + n_lower[sq], end = e + n_later[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
+    for (std::size_t e = sq * Ks, end = e + n_lower[sq] + n_later[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
   }
   v.push_back(0.0);
   // By position: new / old in this sweep. In lacc's memory, which the pass no longer needs (n + 1
@@ -271,9 +272,10 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const std::size_t base = sq * Ks;
       const double vs = v[sq], vo = vs * fc[static_cast<std::size_t>(self[sq])];
       double ln = 0, cc = 0;
-      const std::size_t e1 = base + n_lower[sq], e2 = e1 + n_later[sq];
-      for (std::size_t e = base; e < e1; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
-      for (std::size_t e = e1; e < e2; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])] * fc[static_cast<std::size_t>(anc[e])];
+      // The earlier neighbours, then the later ones (an earlier one's ancestor is the sentinel,
+      // fc = 1: the same sum bit for bit as a loop of its own, one loop fewer).
+      const std::size_t e2 = base + n_lower[sq] + n_later[sq];
+      for (std::size_t e = base; e < e2; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])] * fc[static_cast<std::size_t>(anc[e])];
       for (std::size_t e = base + Ks - n_below[sq]; e < base + Ks; ++e) cc += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
       const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
       // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
