@@ -150,8 +150,9 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // 16 bits, not 8: a store through a byte type may alias anything, and the pass reloaded around it.
   const std::unique_ptr<Index[]> nq(new Index[sz * Ks]), anc(new Index[sz * Ks]);
   const std::unique_ptr<std::uint16_t[]> ck(new std::uint16_t[sz * Ks]);
-  // By position: the slots of each class (set when the cell is, so left uninitialised too).
-  const std::unique_ptr<std::uint16_t[]> n_lower(new std::uint16_t[sz]), n_later(new std::uint16_t[sz]), n_below(new std::uint16_t[sz]);
+  // By position: the slots from the bottom (earlier and later neighbours) and from the top
+  // (descendants), set when the cell is (so left uninitialised too).
+  const std::unique_ptr<std::uint16_t[]> n_up(new std::uint16_t[sz]), n_below(new std::uint16_t[sz]);
   std::vector<Index> self;                      // by position: the parent's (S: none, a target)
   std::vector<double> v;                        // by position: the activity
   std::vector<double> lacc(sz, 0.0);
@@ -204,7 +205,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       v.push_back(x);
       const Index parent = is_target[si] ? -1 : bp;
       self.push_back(parent >= 0 ? parent : S);
-      n_later[sq] = 0, n_below[sq] = 0;
+      n_below[sq] = 0;
       std::uint16_t nl = 0;  // q's earlier neighbours so far
       for (std::uint32_t m = setm; m; m &= m - 1) {  // set before: an earlier neighbour of q; q is a later one of p
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
@@ -220,7 +221,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
           const std::size_t d = pb + Ks - 1 - n_below[sp]++;
           nq[d] = q, ck[d] = r;
         } else {  // a later neighbour of p, not its descendant: after the earlier ones
-          const std::size_t d = pb + n_lower[sp] + n_later[sp]++;
+          const std::size_t d = pb + n_up[sp]++;
           nq[d] = q, anc[d] = b >= 0 ? b : S, ck[d] = r;
         }
       }
@@ -233,7 +234,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, top + kWindow - 1);
         if (queued[sj] != b) push(j, b);
       }
-      n_lower[sq] = nl;
+      n_up[sq] = nl;  // the later neighbours' slots follow
     };
     for (const auto& t : targets) push(at(t[0], t[1]), 0);
     // The values fall in this order: once one is below min_activity the far field would be
@@ -256,7 +257,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   for (auto& a : self) a = a == S ? n : a;
   for (Index q = 0; q < n; ++q) {
     const auto sq = static_cast<std::size_t>(q);
-    for (std::size_t e = sq * Ks, end = e + n_lower[sq] + n_later[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
+    for (std::size_t e = sq * Ks, end = e + n_up[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
   }
   v.push_back(0.0);
   // By position: new / old in this sweep. In lacc's memory, which the pass no longer needs (n + 1
@@ -274,7 +275,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       double ln = 0, cc = 0;
       // The earlier neighbours, then the later ones (an earlier one's ancestor is the sentinel,
       // fc = 1: the same sum bit for bit as a loop of its own, one loop fewer).
-      const std::size_t e2 = base + n_lower[sq] + n_later[sq];
+      const std::size_t e2 = base + n_up[sq];
       for (std::size_t e = base; e < e2; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])] * fc[static_cast<std::size_t>(anc[e])];
       for (std::size_t e = base + Ks - n_below[sq]; e < base + Ks; ++e) cc += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
       const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
