@@ -206,7 +206,9 @@ void NetworkCore<T>::rebuild_irregular() {
     if (!inplace_) irr_cell_.clear();  // the box kernel's lists are overwritten from the start
     irr_begin_.assign(1, 0);
     irr_k_.clear();
-    if (!inplace_) {  // room for the lists at once (grown by push_back, their copies were a tenth of a first step)
+    // Room for the lists at once on the first build (grown by push_back, their copies were a tenth
+    // of a first step); later rebuilds (obstacles changed) keep the capacity they have.
+    if (!inplace_ && irr_k_.capacity() == 0) {
       std::size_t masked = 0;
       const std::uint32_t* mk = mask_.data();
 #pragma omp simd reduction(+ : masked)
