@@ -226,7 +226,8 @@ BENCHMARK(BM_BostonPlan)->Args({1, 0})->Args({2, 0})->Args({2, 1})->ArgNames({"t
 
 // The same for Boston_2_256's plan (settle and path): one thread, then two under `policy`,
 // alternately; speedup as above (target >= 1.6 alone, >= 0.9 beside a busy process). presolve:
-// 1 the default plan (the presolve, serial, then Jacobi), 0 the thesis' Jacobi from rest.
+// 1 the default plan (the presolve, on two threads where a core is free, then Jacobi), 0 the
+// thesis' Jacobi from rest.
 void BM_BostonPlanTwoThreadsAgainstOne(benchmark::State& state) {
   const auto& m = boston();
   using Policy = binn::lattice::NetworkThreadPolicy;

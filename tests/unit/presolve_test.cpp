@@ -85,8 +85,9 @@ TEST(Presolve, BostonSettlesToJacobisLandscapeInAFewSweeps) {
   EXPECT_NEAR(confirmed.activity[far] / jacobi.activity[far], 1.0, 1e-5);
 }
 
-// The presolve is serial and the Jacobi iterations after it are bit for bit the same for any
-// thread count, so a plan with two threads is the one-thread plan exactly.
+// The presolve on two threads (a plan with threads >= 2 and a free core; fixed: always) and the
+// Jacobi iterations after it are bit for bit the same for any thread count, so a plan with two
+// threads is the one-thread plan exactly.
 TEST(Presolve, APlanIsTheSameBitForBitWithTwoThreads) {
   const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
   const Shape s = Shape::grid2d(m.width, m.height);
@@ -99,6 +100,59 @@ TEST(Presolve, APlanIsTheSameBitForBitWithTwoThreads) {
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.start_activity, b.start_activity);  // exactly
   EXPECT_EQ(a.path, b.path);
+}
+
+// The presolve on two threads against one, result by result: the landscape bit for bit, the
+// sweeps, the last change, the progress calls (in order, from either thread). Boston's 12th sweep
+// is the last, so the 13th, begun beside it, is undone every time; the small maps finish their
+// order before the sweeps begin; a tolerance of 0 runs to the cap of 200 sweeps; min_activity
+// above the landscape stops the label-setting pass on both threads. Each is run several times:
+// a race would show as a difference now and then.
+TEST(Presolve, TwoThreadsGiveTheOneThreadResultBitForBit) {
+  struct Case {
+    std::string map;
+    Cell goal;
+    double tolerance, min_activity;
+  };
+  const std::vector<Case> cases = {{"Boston_2_256.map", {74, 247, 0}, 2.5e-7, 1e-250},
+                                   {"Boston_2_256.map", {254, 4, 0}, 2.5e-7, 1e-250},
+                                   {"arena.map", {10, 10, 0}, 2.5e-7, 1e-250},
+                                   {"maze-32-32-2.map", {1, 1, 0}, 2.5e-7, 1e-250},
+                                   {"room-32-32-4.map", {30, 2, 0}, 2.5e-7, 1e-250},
+                                   {"random-32-32-20.map", {16, 16, 0}, 0.0, 1e-250},
+                                   {"Boston_2_256.map", {74, 247, 0}, 2.5e-7, 1e-30}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.map + " goal " + std::to_string(c.goal[0]) + "," + std::to_string(c.goal[1]));
+    const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/" + c.map);
+    const Shape s = Shape::grid2d(m.width, m.height);
+    ASSERT_FALSE(m.blocked[static_cast<std::size_t>(c.goal[1] * m.width + c.goal[0])]);
+    const Neighbourhood nb(s, NeighbourhoodSpec{});
+    const Cell targets[] = {c.goal};
+    std::vector<std::pair<int, double>> calls_one;
+    const auto one = presolve_steady(s, m.blocked, targets, ModelParams{}, nb, c.tolerance, c.min_activity,
+                                     [&](int k, double ch) { calls_one.emplace_back(k, ch); }, 1);
+    if (c.min_activity > 1e-100) {
+      EXPECT_FALSE(one.used);
+      EXPECT_NE(one.why_not.find("below min_activity"), std::string::npos) << one.why_not;
+    } else {
+      ASSERT_TRUE(one.used) << one.why_not;
+      EXPECT_EQ(one.sweeps, c.tolerance == 0.0 ? 200 : static_cast<int>(calls_one.size()));
+    }
+    for (int run = 0; run < (c.map == "Boston_2_256.map" ? 4 : 20); ++run) {
+      std::vector<std::pair<int, double>> calls_two;
+      const auto two = presolve_steady(s, m.blocked, targets, ModelParams{}, nb, c.tolerance, c.min_activity,
+                                       [&](int k, double ch) { calls_two.emplace_back(k, ch); }, 2);
+      ASSERT_EQ(two.used, one.used) << "run " << run;
+      EXPECT_EQ(two.why_not, one.why_not);
+      EXPECT_EQ(two.sweeps, one.sweeps) << "run " << run;
+      EXPECT_EQ(two.max_change, one.max_change) << "run " << run;  // exactly
+      EXPECT_EQ(calls_two, calls_one) << "run " << run;
+      ASSERT_EQ(two.activity.size(), one.activity.size());
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < one.activity.size(); ++i) differ += two.activity[i] != one.activity[i] ? 1 : 0;
+      ASSERT_EQ(differ, 0u) << "run " << run << ": cells that differ";
+    }
+  }
 }
 
 // plan() with the presolve (the default) and without it (Jacobi from rest, the thesis' settle)

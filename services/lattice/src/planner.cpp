@@ -63,6 +63,16 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The presolve's threads: two where two were asked for, this process may run on two cores and
+// (the adaptive policy) no other work keeps the second one busy; its two threads wait for each
+// other spinning, as a step's do (docs/performance.md "The presolve on two threads").
+int presolve_threads(const PlanOptions& opt) {
+  if (opt.threads < 2 || usable_cores() < 2) return 1;
+  if (opt.thread_policy != NetworkThreadPolicy::Adaptive) return 2;
+  const int others = busy_other_cores();
+  return others < 0 || usable_cores() - others >= 2 ? 2 : 1;
+}
+
 template <class T>
 PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, const Cell& start,
                      const Cell& goal, const PlanOptions& opt) {
@@ -81,8 +91,8 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     // 2,164) took the other of two near-equal neighbours. The Jacobi iterations that follow decide
     // when it is settled, as from rest.
     const Cell targets[] = {goal};
-    const PresolveResult pre =
-        presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance / 4, 1e-250, opt.on_presolve_sweep);
+    const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance / 4, 1e-250,
+                                               opt.on_presolve_sweep, presolve_threads(opt));
     if (pre.used) {
       net.set_activity(pre.activity);
       r.presolve_sweeps = pre.sweeps;

@@ -5,10 +5,15 @@
 #include "binn/lattice/presolve.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <thread>
+
+#include <omp.h>
 
 #include "binn/lattice/error.hpp"
 
@@ -31,11 +36,44 @@ inline std::uint32_t key_of(double x) { return static_cast<std::uint32_t>(std::b
 
 using Index = std::int32_t;
 
+// The label-setting order's progress and the sweeps' end, shared by the presolve's two threads.
+class Pipeline {
+ public:
+  // The pass has set `done` positions.
+  void publish(Index done) { at_.store(done, std::memory_order_release); }
+  // It is done with n positions (−1: stopped, too low).
+  void finish(Index n) {
+    n_.store(n, std::memory_order_relaxed);
+    done_.store(true, std::memory_order_release);
+  }
+  // Positions of the order there are so far (all of them once it is done; −1: stopped), and
+  // whether it is done.
+  [[nodiscard]] std::pair<Index, bool> order_so_far() const {
+    if (done_.load(std::memory_order_acquire)) return {n_.load(std::memory_order_relaxed), true};
+    return {at_.load(std::memory_order_acquire), false};
+  }
+  // Sweep s is the last (set before its end is published; the first such sweep stands).
+  void stop_after(int s) {
+    int was = last_.load(std::memory_order_relaxed);
+    while (s < was && !last_.compare_exchange_weak(was, s, std::memory_order_release, std::memory_order_relaxed)) {
+    }
+  }
+  [[nodiscard]] bool stopped_before(int s) const { return last_.load(std::memory_order_acquire) < s; }
+  [[nodiscard]] int last() const { return last_.load(std::memory_order_acquire); }
+
+ private:
+  alignas(64) std::atomic<Index> at_{0};
+  std::atomic<Index> n_{0};
+  std::atomic<bool> done_{false};
+  alignas(64) std::atomic<int> last_{std::numeric_limits<int>::max()};
+};
+
+
 }  // namespace
 
 PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const Cell> targets,
                                const ModelParams& params, const Neighbourhood& nb, double tolerance, double min_activity,
-                               const std::function<void(int, double)>& on_sweep) {
+                               const std::function<void(int, double)>& on_sweep, int threads) {
   PresolveResult out;
   const Indexer ix(shape);
   if (blocked.size() != ix.total()) throw ParameterError("presolve: occupancy size does not match the lattice");
@@ -133,33 +171,267 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // nearest updated ancestor — or, when that chain reaches the cell being updated, it is a
   // descendant and scales with it (the implicit part, C). Order and tree are fixed, so each
   // connection's class and ancestor are found once, here: when a cell is set, for each set
-  // neighbour (earlier) and, seen from that neighbour, for the new cell (later). The arrays by
-  // position grow as cells are set; "no ancestor" is S while they do, then position n, a
-  // sentinel with fc = 1 and value 0.
+  // neighbour (earlier) and, seen from that neighbour, for the new cell (later). "No ancestor"
+  // (and a root's parent) is position Z = the padded map's size, past every real one: a sentinel
+  // with fc = 1.
   //
   // Each position has K slots, one per legal connection, in the order the sweep sums them: from
   // the bottom its earlier neighbours (connection k ascending), then the later ones that are not
   // its descendants; from the top down its descendants (those two in the order they are set). A
   // sweep reads them in two counted loops; with a loop per class over the bits of a mask (k
   // ascending in each) the sweeps took 16–20 % longer.
-  constexpr Index S = std::numeric_limits<Index>::max();
+  //
+  // On two threads (`threads` ≥ 2) the same arithmetic in the same order, as a pipeline of
+  // stages, each a pass over the positions trailing the one before it on the other thread
+  // (docs/performance.md "The presolve on two threads"): 0 the label-setting order (thread 0),
+  // 1 the slots (thread 1), 2 sweep 1 (thread 0), 3 sweep 2 (thread 1), … A stage takes a
+  // position once the stage before it is past every neighbour of it, so each position reads
+  // exactly the values it reads on one thread; a sweep begun before the one ahead of it has
+  // decided to stop is undone. The landscape is the same bit for bit for any thread count.
+  const auto Z = static_cast<Index>(sz);
   const auto Ks = static_cast<std::size_t>(K);
-  // By slot: the neighbour's position, its ancestor's (the sentinel for an earlier neighbour; not
-  // used for a descendant), the connection.
+  const bool piped = threads >= 2 && tolerance < 1.0;
+  // By slot: the neighbour's position, its ancestor's (Z for an earlier neighbour; not used for a
+  // descendant), the connection.
   // Each is written before it is read (the counts say which are), so they are left uninitialised.
   // 16 bits, not 8: a store through a byte type may alias anything, and the pass reloaded around it.
   const std::unique_ptr<Index[]> nq(new Index[sz * Ks]), anc(new Index[sz * Ks]);
   const std::unique_ptr<std::uint16_t[]> ck(new std::uint16_t[sz * Ks]);
   // By position: the slots from the bottom (earlier and later neighbours) and from the top
-  // (descendants), set when the cell is (so left uninitialised too).
+  // (descendants), set when the cell is (so left uninitialised too); the cell; the parent's
+  // position (Z: none, a target); the activity (and Z's, 0).
   const std::unique_ptr<std::uint16_t[]> n_up(new std::uint16_t[sz]), n_below(new std::uint16_t[sz]);
-  std::vector<Index> self;                      // by position: the parent's (S: none, a target)
-  std::vector<double> v;                        // by position: the activity
-  std::vector<double> lacc(sz, 0.0);
-  std::vector<Index> pos(sz, -1), order;  // by cell: its position (−1: not set); by position: the cell
+  const std::unique_ptr<Index[]> order(new Index[sz]), self(new Index[sz]);
+  const std::unique_ptr<double[]> v(new double[sz + 1]);
+  v[sz] = 0.0;
+  std::vector<double> lacc(sz + 1, 0.0);
+  std::vector<Index> pos(sz, -1);            // by cell: its position (−1: not set)
   std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
-  order.reserve(sz);  // reserved, not touched: a large map whose pass stops early costs little
-  self.reserve(sz), v.reserve(sz + 1);
+  Index n = 0;                               // positions set
+  Pipeline pipe;
+
+  // Stage 1 (inline on one thread): position q's set neighbours p, from q's slots (the label-setting
+  // pass wrote them from the bottom, n_up[q] of them), learn of q: a descendant of p or a later
+  // neighbour (with the nearest ancestor of q at or before p). It reads nothing the pass is
+  // still writing (on two threads a cache line both wrote would travel between the cores).
+  const auto slots = [&](Index q) {
+    const auto sq = static_cast<std::size_t>(q);
+    const Index parent = self[sq] == Z ? -1 : self[sq];
+    for (std::size_t e = sq * Ks, end = e + n_up[sq]; e < end; ++e) {
+      const Index p = nq[e];
+      const auto r = static_cast<std::uint16_t>(reverse[ck[e]]);
+      const auto sp = static_cast<std::size_t>(p);
+      const std::size_t pb = sp * Ks;
+      Index b = parent;  // q's nearest ancestor at or before p
+      while (b > p) b = self[static_cast<std::size_t>(b)] == Z ? -1 : self[static_cast<std::size_t>(b)];
+      if (b == p) {  // a descendant of p: from the top down
+        const std::size_t d = pb + Ks - 1 - n_below[sp]++;
+        nq[d] = q, ck[d] = r;
+      } else {  // a later neighbour of p, not its descendant: after the earlier ones
+        const std::size_t d = pb + n_up[sp]++;
+        nq[d] = q, anc[d] = b >= 0 ? b : Z, ck[d] = r;
+      }
+    }
+  };
+
+  // 2. The sweeps' update of position q with this sweep's factors (fc); mr: the sweep's largest
+  // relative change so far.
+  // (Captured by value, raw pointers and constants: by reference, a store to fc or v might
+  // change A, B or E for all the compiler knows, and the sweeps took 15 % longer.)
+  const auto update = [vp = v.get(), nqp = nq.get(), ancp = anc.get(), ckp = ck.get(), upp = n_up.get(), belowp = n_below.get(),
+                       selfp = self.get(), wp = w.data(), Ks, Z, A, B, E](std::size_t sq, double* fc, double mr) {
+    const std::size_t base = sq * Ks;
+    const double vs = vp[sq], vo = vs * fc[static_cast<std::size_t>(selfp[sq])];
+    double ln = 0, cc = 0;
+    // The earlier neighbours, then the later ones (an earlier one's ancestor is the sentinel,
+    // fc = 1: the same sum bit for bit as a loop of its own, one loop fewer).
+    const std::size_t e2 = base + upp[sq];
+    for (std::size_t e = base; e < e2; ++e) ln += wp[ckp[e]] * vp[static_cast<std::size_t>(nqp[e])] * fc[static_cast<std::size_t>(ancp[e])];
+    for (std::size_t e = base + Ks - belowp[sq]; e < base + Ks; ++e) cc += wp[ckp[e]] * vp[static_cast<std::size_t>(nqp[e])];
+    const double ip = selfp[sq] == Z ? E : 0.0, kk = A + ip + ln;  // a root is a target
+    // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
+    // ξ_i(K + C·ξ_i) = B([I]^+ + ln + C·ξ_i), linearised in the denominator at the current
+    // value; solved for the factor f = ξ_i(new) / ξ_i(stored) with one division.
+    double f;
+    if (B * cc < kImplicitBelow * kk * vs) {
+      f = B * (ip + ln) / (kk * vs + (vo - B) * cc);
+    } else {
+      ln += cc * (vo / vs);
+      f = B * (ip + ln) / ((A + ip + ln) * vs);
+    }
+    const double xn = f * vs, r = std::abs(xn - vo);
+    if (r > mr * xn) mr = r / xn;
+    fc[sq] = f;
+    vp[sq] = xn;
+    return mr;
+  };
+  // By position: new / old in this sweep. In lacc's memory once the label-setting pass is done
+  // with it (one array of the map's size fewer to allocate and fault in per plan).
+  double* const fc1 = lacc.data();
+  double max_change = 1.0;
+  const auto serial_sweeps = [&] {
+    while (max_change > tolerance && out.sweeps < kMaxSweeps) {
+      ++out.sweeps;
+      double mr = 0;
+      for (Index q = 0; q < n; ++q) mr = update(static_cast<std::size_t>(q), fc1, mr);
+      max_change = mr;
+      if (on_sweep) on_sweep(out.sweeps, max_change);
+    }
+  };
+
+  // Two threads. Sweep s takes positions [c0, c1) once sweep s − 1 is past every neighbour of
+  // them (past far[c1 − 1]), sweep 1 once their slots are complete; sweep s runs on one thread
+  // when the sweep before it changed a value by more than the tolerance, here it may begin
+  // before that is known (then it is undone). Up to kRing sweeps are under way at once, each
+  // owned by the thread that began it, with its own factors and the values it replaced (`old`),
+  // in lane s % kRing; a lane's progress is (sweep << 32) | positions done.
+  constexpr int kRing = 4;
+  constexpr Index kChunk = 64;
+  struct alignas(64) Lane {
+    std::atomic<std::uint64_t> at{0};  // (sweep << 32) | positions done
+    std::atomic<bool> busy{false};     // a thread is advancing it (then it alone reads what follows)
+    double *fc, *old;
+    double mr;
+  };
+  // Allocated here, on the calling thread: memory a worker thread allocates comes from its own
+  // arena, which glibc gives back to the system on free (each plan then faulted its pages in
+  // again, ~1,200 faults on Boston); untouched lanes cost no memory.
+  const std::unique_ptr<Lane[]> lanes(piped ? new Lane[kRing] : nullptr);
+  const std::unique_ptr<double[]> lane_mem(piped ? new double[kRing * (2 * sz + 1)] : nullptr);
+  for (int r = 0; piped && r < kRing; ++r) {
+    lanes[r].fc = lane_mem.get() + static_cast<std::size_t>(r) * (2 * sz + 1);
+    lanes[r].old = lanes[r].fc + sz + 1;
+  }
+  const auto tick = [](int sweep, Index done) { return (static_cast<std::uint64_t>(sweep) << 32) | static_cast<std::uint32_t>(done); };
+  // By position, from stage 1: its set neighbours so far, the last of them, and the farthest
+  // position any neighbour of it or of a position before it has (final once `complete` is past).
+  const std::unique_ptr<std::uint16_t[]> seen(piped ? new std::uint16_t[sz] : nullptr);
+  const std::unique_ptr<Index[]> last_nb(piped ? new Index[sz] : nullptr), far(piped ? new Index[sz] : nullptr);
+  struct alignas(64) Shared {
+    std::atomic<Index> complete{0};  // positions whose slots are all written (stage 1)
+    std::atomic<int> next{1};        // the next sweep to begin
+  };
+  Shared sh;
+  std::array<double, kMaxSweeps + 1> change_of{};
+  // The order's length once the label-setting pass is done (n, which that thread alone reads
+  // while it grows); until then more than any position.
+  const auto order_length = [&] {
+    const auto [have, done] = pipe.order_so_far();
+    return done ? have : std::numeric_limits<Index>::max() - kChunk;
+  };
+  // Whether sweep s may take the positions up to c1.
+  const auto may = [&](int s, Index c1) {
+    if (s == 1) return sh.complete.load(std::memory_order_acquire) >= c1;
+    const std::uint64_t before = lanes[(s - 1) % kRing].at.load(std::memory_order_acquire);
+    if (before < tick(s - 1, c1)) return false;  // then far[c1 − 1] is final
+    return before >= tick(s - 1, far[static_cast<std::size_t>(c1 - 1)] + 1);
+  };
+  // Sweep s (in `lane`, held) as far as it may go.
+  const auto advance = [&](int s, Lane& lane, bool& did) {
+    Index c = static_cast<Index>(lane.at.load(std::memory_order_relaxed) & 0xffffffffu);
+    double mr = lane.mr;
+    double* const fc = lane.fc;
+    double* const old = lane.old;
+    const Index nt = order_length();
+    while (c < nt) {
+      const Index c1 = std::min(c + kChunk, nt);
+      // In this order: a sweep publishes its end after deciding whether it is the last, so once
+      // the one before is seen far enough, so is its decision.
+      if (!may(s, c1) || pipe.stopped_before(s)) return void(lane.mr = mr);
+      for (Index q = c; q < c1; ++q) {
+        const auto sq = static_cast<std::size_t>(q);
+        old[sq] = v[sq];
+        mr = update(sq, fc, mr);
+      }
+      c = c1;
+      did = true;
+      if (c1 < nt) lane.at.store(tick(s, c1), std::memory_order_release);
+    }
+    change_of[static_cast<std::size_t>(s)] = lane.mr = mr;
+    const bool last = !(mr > tolerance) || s == kMaxSweeps;
+    if (last) pipe.stop_after(s);
+    if (on_sweep) on_sweep(s, mr);  // before the sweep behind it may finish: in order
+    lane.at.store(tick(s, nt), std::memory_order_release);
+  };
+  // Begins the next sweep if its lane is free and the sweep before it has begun.
+  const auto begin = [&] {
+    int s = sh.next.load(std::memory_order_acquire);
+    if (s > kMaxSweeps || pipe.stopped_before(s)) return false;
+    Lane& lane = lanes[s % kRing];
+    if (s > 1 && lanes[(s - 1) % kRing].at.load(std::memory_order_acquire) < tick(s - 1, 0)) return false;
+    if (s > kRing && lane.at.load(std::memory_order_acquire) < tick(s - kRing, order_length())) return false;
+    if (!sh.next.compare_exchange_strong(s, s + 1, std::memory_order_acq_rel)) return false;
+    lane.fc[sz] = 1.0;
+    lane.mr = 0.0;
+    lane.at.store(tick(s, 0), std::memory_order_release);
+    return true;
+  };
+  // Stage 1 (thread 1, beside the label-setting pass): the slots, and which positions are complete.
+  Index slotted = 0, done_to = 0, far_run = 0;
+  const auto advance_slots = [&](bool& did) {
+    const auto [have, order_done] = pipe.order_so_far();
+    if (have < 0) return false;  // stopped: too low
+    // Two chunks behind the order while it grows: the slots of the positions the pass is setting
+    // share cache lines with theirs (n_up, the slots from the bottom).
+    for (const Index upto = order_done ? have : have - 2 * kChunk; slotted < upto; ++slotted) {
+      const Index q = slotted;
+      const auto sq = static_cast<std::size_t>(q);
+      slots(q);
+      seen[sq] = n_up[sq];
+      last_nb[sq] = q;
+      for (std::size_t e = sq * Ks, end = e + n_up[sq]; e < end; ++e) {
+        const auto sp = static_cast<std::size_t>(nq[e]);
+        ++seen[sp];
+        last_nb[sp] = q;
+      }
+      did = true;
+    }
+    const bool all = order_done && slotted == have;
+
+    Index to = done_to;
+    for (; to < slotted; ++to) {
+      const auto st = static_cast<std::size_t>(to);
+      if (!all && seen[st] != std::popcount(legal[static_cast<std::size_t>(order[st])])) break;
+      far[st] = far_run = std::max(far_run, last_nb[st]);
+    }
+    if (to != done_to) sh.complete.store(done_to = to, std::memory_order_release);
+    return !all;
+  };
+  // A thread's loop: the slots (thread 1), then every sweep under way, oldest first, that no
+  // other thread is advancing, then a new one; until the last sweep is done.
+  const auto work = [&](bool with_slots) {
+    bool slots_left = with_slots;
+    for (int idle = 0;;) {
+      bool did = false;
+      if (slots_left) {
+        slots_left = advance_slots(did);
+        if (pipe.order_so_far().first < 0) return;
+      }
+      const int next = sh.next.load(std::memory_order_acquire);
+      for (int s = std::max(1, next - kRing); s < next; ++s) {
+        Lane& lane = lanes[s % kRing];
+        const std::uint64_t a = lane.at.load(std::memory_order_acquire);
+        if (static_cast<int>(a >> 32) != s || static_cast<Index>(a & 0xffffffffu) >= order_length()) continue;
+        if (lane.busy.exchange(true, std::memory_order_acquire)) continue;
+        const std::uint64_t held = lane.at.load(std::memory_order_relaxed);  // still s, not done?
+        if (static_cast<int>(held >> 32) == s && static_cast<Index>(held & 0xffffffffu) < order_length()) advance(s, lane, did);
+        lane.busy.store(false, std::memory_order_release);
+      }
+      if (pipe.stopped_before(std::numeric_limits<int>::max())) return;  // the last sweep is done
+      if (begin()) did = true;
+      if (did) {
+        idle = 0;
+      } else if (++idle < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  };
+
+  bool too_low = false, piped_run = false;
   {
     // Keyed by lacc, not by the tentative value B·lacc/(A + lacc): the same order (it rises with
     // lacc), without a division per update. A cell's key is at most kWindow − 1 buckets below
@@ -177,18 +449,24 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     const double c_est = (B / A) * (1.0 + kLookahead);
     const auto set = [&](Index i) {
       const auto si = static_cast<std::size_t>(i);
+      const Index q = n;  // its position
+      const auto sq = static_cast<std::size_t>(q);
       const double ip = is_target[si] ? E : 0.0, ln = lacc[si];
       double al = 0, cc = 0, best = 0;
       Index bp = -1;
       const std::uint32_t lm = legal[si];
       std::uint32_t setm = 0;
+      std::uint16_t nl = 0;  // q's earlier neighbours: its slots from the bottom, k ascending
       for (std::uint32_t m = lm; m; m &= m - 1) {
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const auto sj = static_cast<std::size_t>(i + off[k]);
-        if (pos[sj] >= 0) {
+        const Index p = pos[sj];
+        if (p >= 0) {
           setm |= 1u << k;
-          const double t = w[k] * v[static_cast<std::size_t>(pos[sj])];
-          if (t > best) best = t, bp = pos[sj];
+          const double t = w[k] * v[static_cast<std::size_t>(p)];
+          if (t > best) best = t, bp = p;
+          const std::size_t e = sq * Ks + nl++;
+          nq[e] = p, anc[e] = Z, ck[e] = static_cast<std::uint16_t>(k);  // no ancestor: fc = 1
         } else {
           al += w[k] * lacc[sj];
           cc += w[k] * w[k];
@@ -198,33 +476,14 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       const double kk = A + ip + ln;
       // eq. (2.7) at rest, ξ_i(A + [I]^+ + L) = B([I]^+ + L), with L = ln + al + cc·ξ_i.
       const double x = B * cc < kImplicitBelow * kk ? B * (ip + ln + al) / (kk + al - B * cc) : B * (ip + ln) / kk;
-      const auto q = static_cast<Index>(order.size());
-      const auto sq = static_cast<std::size_t>(q);
-      order.push_back(i);
+      n = q + 1;
+      order[sq] = i;
       pos[si] = q;
-      v.push_back(x);
-      const Index parent = is_target[si] ? -1 : bp;
-      self.push_back(parent >= 0 ? parent : S);
-      n_below[sq] = 0;
-      std::uint16_t nl = 0;  // q's earlier neighbours so far
-      for (std::uint32_t m = setm; m; m &= m - 1) {  // set before: an earlier neighbour of q; q is a later one of p
-        const auto k = static_cast<std::size_t>(std::countr_zero(m));
-        const Index p = pos[static_cast<std::size_t>(i + off[k])];
-        const std::size_t e = sq * Ks + nl++;
-        nq[e] = p, anc[e] = S, ck[e] = static_cast<std::uint16_t>(k);  // no ancestor: fc = 1
-        const auto r = static_cast<std::uint16_t>(reverse[k]);
-        const auto sp = static_cast<std::size_t>(p);
-        const std::size_t pb = sp * Ks;
-        Index b = parent;  // q's nearest ancestor at or before p
-        while (b > p) b = self[static_cast<std::size_t>(b)] == S ? -1 : self[static_cast<std::size_t>(b)];
-        if (b == p) {  // a descendant of p: from the top down
-          const std::size_t d = pb + Ks - 1 - n_below[sp]++;
-          nq[d] = q, ck[d] = r;
-        } else {  // a later neighbour of p, not its descendant: after the earlier ones
-          const std::size_t d = pb + n_up[sp]++;
-          nq[d] = q, anc[d] = b >= 0 ? b : S, ck[d] = r;
-        }
-      }
+      v[sq] = x;
+      self[sq] = is_target[si] || bp < 0 ? Z : bp;
+      n_up[sq] = nl, n_below[sq] = 0;  // the later neighbours' slots follow the earlier ones
+      if (!piped) slots(q);
+      else if ((q & 63) == 63) pipe.publish(q + 1);
       for (std::uint32_t m = lm & ~setm; m; m &= m - 1) {  // not set yet: its input grows
         const auto k = static_cast<std::size_t>(std::countr_zero(m));
         const Index j = i + off[k];
@@ -234,68 +493,52 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
         const std::int32_t b = std::clamp(kj >= top_key ? 0 : static_cast<std::int32_t>(top_key - kj), top, top + kWindow - 1);
         if (queued[sj] != b) push(j, b);
       }
-      n_up[sq] = nl;  // the later neighbours' slots follow
+      return x;
     };
-    for (const auto& t : targets) push(at(t[0], t[1]), 0);
-    // The values fall in this order: once one is below min_activity the far field would be
-    // needed, and the pass stops there instead of setting the rest of a large map.
-    bool too_low = false;
-    for (top = 0; top <= last && !too_low; ++top) {
-      auto& bucket = ring[static_cast<std::size_t>(top % kWindow)];
-      for (std::size_t h = 0; h < bucket.size() && !too_low; ++h) {  // grows while emptied: first in, first out
-        const Index c = bucket[h];
-        if (pos[static_cast<std::size_t>(c)] < 0 && queued[static_cast<std::size_t>(c)] == top) {
-          set(c);
-          too_low = v[order.size() - 1] < min_activity;
+    const auto label = [&] {
+      for (const auto& t : targets) push(at(t[0], t[1]), 0);
+      // The values fall in this order: once one is below min_activity the far field would be
+      // needed, and the pass stops there instead of setting the rest of a large map.
+      for (top = 0; top <= last && !too_low; ++top) {
+        auto& bucket = ring[static_cast<std::size_t>(top % kWindow)];
+        for (std::size_t h = 0; h < bucket.size() && !too_low; ++h) {  // grows while emptied: first in, first out
+          const Index c = bucket[h];
+          if (pos[static_cast<std::size_t>(c)] < 0 && queued[static_cast<std::size_t>(c)] == top) too_low = set(c) < min_activity;
+        }
+        bucket.clear();
+      }
+    };
+    fc1[Z] = 1.0;  // (the pass never touches lacc's last entry)
+    if (!piped) {
+      label();
+      if (!too_low) serial_sweeps();
+    } else {
+#pragma omp parallel num_threads(2)
+      {
+        if (omp_get_num_threads() != 2) {  // one thread after all (a nested region): in turn
+          label();
+          if (!too_low) {
+            for (Index q = 0; q < n; ++q) slots(q);
+            serial_sweeps();
+          }
+        } else if (omp_get_thread_num() == 0) {
+          piped_run = true;
+          label();
+          pipe.finish(too_low ? -1 : n);
+          if (!too_low) work(false);
+        } else {
+          work(true);
         }
       }
-      bucket.clear();
     }
     if (too_low) return out.why_not = "the landscape reaches below min_activity (where the far field takes over: docs/numerics.md)", out;
   }
-  const auto n = static_cast<Index>(order.size());
-  for (auto& a : self) a = a == S ? n : a;
-  for (Index q = 0; q < n; ++q) {
-    const auto sq = static_cast<std::size_t>(q);
-    for (std::size_t e = sq * Ks, end = e + n_up[sq]; e < end; ++e) anc[e] = anc[e] == S ? n : anc[e];
-  }
-  v.push_back(0.0);
-  // By position: new / old in this sweep. In lacc's memory, which the pass no longer needs (n + 1
-  // ≤ its padded size): two arrays of the map's size fewer to allocate and fault in per plan.
-  const std::span<double> fc(lacc.data(), static_cast<std::size_t>(n) + 1);
-  std::fill(fc.begin(), fc.end(), 1.0);
-  double max_change = 1.0;
-  while (max_change > tolerance && out.sweeps < kMaxSweeps) {
-    ++out.sweeps;
-    double mr = 0;
-    for (Index q = 0; q < n; ++q) {
-      const auto sq = static_cast<std::size_t>(q);
-      const std::size_t base = sq * Ks;
-      const double vs = v[sq], vo = vs * fc[static_cast<std::size_t>(self[sq])];
-      double ln = 0, cc = 0;
-      // The earlier neighbours, then the later ones (an earlier one's ancestor is the sentinel,
-      // fc = 1: the same sum bit for bit as a loop of its own, one loop fewer).
-      const std::size_t e2 = base + n_up[sq];
-      for (std::size_t e = base; e < e2; ++e) ln += w[ck[e]] * v[static_cast<std::size_t>(nq[e])] * fc[static_cast<std::size_t>(anc[e])];
-      for (std::size_t e = base + Ks - n_below[sq]; e < base + Ks; ++e) cc += w[ck[e]] * v[static_cast<std::size_t>(nq[e])];
-      const double ip = self[sq] == n ? E : 0.0, kk = A + ip + ln;  // a root is a target
-      // eq. (2.7) at rest with the descendants' input C·ξ_i, C = cc / ξ_i(stored):
-      // ξ_i(K + C·ξ_i) = B([I]^+ + ln + C·ξ_i), linearised in the denominator at the current
-      // value; solved for the factor f = ξ_i(new) / ξ_i(stored) with one division.
-      double f;
-      if (B * cc < kImplicitBelow * kk * vs) {
-        f = B * (ip + ln) / (kk * vs + (vo - B) * cc);
-      } else {
-        ln += cc * (vo / vs);
-        f = B * (ip + ln) / ((A + ip + ln) * vs);
-      }
-      const double xn = f * vs, r = std::abs(xn - vo);
-      if (r > mr * xn) mr = r / xn;
-      fc[sq] = f;
-      v[sq] = xn;
-    }
-    max_change = mr;
-    if (on_sweep) on_sweep(out.sweeps, max_change);
+  if (piped_run) {
+    out.sweeps = pipe.last(), max_change = change_of[static_cast<std::size_t>(out.sweeps)];
+    // A sweep begun after the last: its values back (one after it took no position it did not).
+    const Lane& after = lanes[(out.sweeps + 1) % kRing];
+    const std::uint64_t got = after.at.load(std::memory_order_acquire);
+    if (static_cast<int>(got >> 32) == out.sweeps + 1) std::copy(after.old, after.old + (got & 0xffffffffu), v.get());
   }
   out.max_change = max_change;
   std::fill(lacc.begin(), lacc.end(), 0.0);  // the activity by cell, in lacc's memory again

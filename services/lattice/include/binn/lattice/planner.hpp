@@ -37,13 +37,16 @@ struct PlanOptions {
   /// sweeps instead of as many Jacobi iterations as the map is deep) where the network
   /// qualifies — double precision, a 2-D lattice, the shunting model; the Jacobi iterations
   /// that follow decide as before when it is settled. false: Jacobi from rest, the thesis' settle.
+  /// With threads >= 2 it runs on two threads where a second core is free (the adaptive policy
+  /// asks /proc/stat; fixed and timed always), the same landscape bit for bit.
   bool presolve{true};
   NetworkThreadPolicy thread_policy{NetworkThreadPolicy::Adaptive};  ///< Network::set_threads' policy
   /// Called after every steady-state iteration: the iteration (1, 2, …), the cap, and how
   /// many neurons still changed by more than the tolerance (0: settled). For progress reports.
   std::function<void(int iteration, int cap, std::size_t changing)> on_iteration;
   /// Called after every presolve sweep (PlanOptions::presolve): the sweep (1, 2, …) and its
-  /// largest relative change. For progress reports.
+  /// largest relative change. For progress reports (on two threads from either, one call at a
+  /// time, in order).
   std::function<void(int sweep, double change)> on_presolve_sweep;
 
   /// @throws ParameterError naming the field and range.

@@ -46,9 +46,12 @@ struct PresolveResult {
 /// used = false and nothing is computed. Also used = false when the landscape reaches below
 /// min_activity (where the number type needs the far field: docs/numerics.md); the label-setting
 /// pass stops as soon as it gets there. on_sweep (if set) is called after every sweep with the
-/// sweep's number and its largest relative change (for progress reports).
+/// sweep's number and its largest relative change (for progress reports; on two threads from
+/// either, one call at a time, in order). threads >= 2: two threads, as a pipeline of passes
+/// over the label-setting order (the same landscape bit for bit as one thread's).
 PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const Cell> targets,
                                const ModelParams& params, const Neighbourhood& nb, double tolerance,
-                               double min_activity = 1e-250, const std::function<void(int, double)>& on_sweep = {});
+                               double min_activity = 1e-250, const std::function<void(int, double)>& on_sweep = {},
+                               int threads = 1);
 
 }  // namespace binn::lattice
