@@ -154,7 +154,8 @@ TEST(Planner, RejectsBlockedOrOutsideStartAndGoal) {
 }
 
 // The distance transform behind a plan's clearance equals clearance() cell by cell: random
-// 2-D maps, an x, y, θ lattice whose θ axis wraps, and a map without obstacles.
+// 2-D maps, an x, y, θ lattice whose θ axis wraps, and a map without obstacles; on two and
+// three threads (each axis' lines shared out) the same values exactly.
 TEST(Planner, ClearancesAreTheDistanceToTheNearestObstacleEverywhere) {
   std::mt19937 rng(7);
   for (const Shape& shape : {Shape::grid2d(31, 17), Shape({Axis{9, 1.0, false}, Axis{7, 1.0, false}, Axis{12, 0.5, true}})}) {
@@ -163,6 +164,8 @@ TEST(Planner, ClearancesAreTheDistanceToTheNearestObstacleEverywhere) {
       std::bernoulli_distribution b(density);
       for (auto& x : blocked) x = b(rng) ? 1 : 0;
       const auto all = clearances(shape, blocked);
+      EXPECT_EQ(clearances(shape, blocked, 2), all) << shape.describe() << " density " << density;
+      EXPECT_EQ(clearances(shape, blocked, 3), all) << shape.describe() << " density " << density;
       const Indexer ix(shape);
       for (std::size_t i = 0; i < blocked.size(); ++i) {
         const double want = clearance(shape, blocked, ix.cell(static_cast<std::int64_t>(i)));

@@ -63,9 +63,10 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The presolve's threads: two where two were asked for, this process may run on two cores and
-// (the adaptive policy) no other work keeps the second one busy; its two threads wait for each
-// other spinning, as a step's do (docs/performance.md "The presolve on two threads").
+// The presolve's and the clearance's threads: two where two were asked for, this process may run
+// on two cores and (the adaptive policy) no other work keeps the second one busy; the presolve's
+// two threads wait for each other spinning, as a step's do (docs/performance.md "The presolve on
+// two threads").
 int presolve_threads(const PlanOptions& opt) {
   if (opt.threads < 2 || usable_cores() < 2) return 1;
   if (opt.thread_policy != NetworkThreadPolicy::Adaptive) return 2;
@@ -83,6 +84,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   net.set_obstacles(blocked);
   net.set_target(goal, true);
   PlanResult r;
+  const int helpers = presolve_threads(opt);  // also the clearance's threads
   if (opt.presolve && std::is_same_v<T, double> && !opt.car) {
     // To a quarter of the tolerance: about 3e-7 of each cell's activity from the fixed point,
     // closer than Jacobi's own stop (~5e-6 on Boston), so that near-ties are decided as the fixed
@@ -92,7 +94,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
     // when it is settled, as from rest.
     const Cell targets[] = {goal};
     const PresolveResult pre = presolve_steady(shape, blocked, targets, opt.model, net.neighbourhood(), opt.tolerance / 4, 1e-250,
-                                               opt.on_presolve_sweep, presolve_threads(opt));
+                                               opt.on_presolve_sweep, helpers);
     if (pre.used) {
       net.set_activity(pre.activity);
       r.presolve_sweeps = pre.sweeps;
@@ -137,7 +139,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
                                                                                    : " (" + unreached(net, shape, blocked, goal, at) + ")");
   r.min_clearance = std::numeric_limits<double>::infinity();
   if (!r.path.empty()) {
-    const auto dist = clearances(shape, blocked);  // linear in the map (clearance() per cell was cubic on open maps)
+    const auto dist = clearances(shape, blocked, helpers);  // linear in the map (clearance() per cell was cubic on open maps)
     const Indexer ix(shape);
     double sum = 0;
     for (const auto& c : r.path) {

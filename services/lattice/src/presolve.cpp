@@ -285,7 +285,11 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // before that is known (then it is undone). Up to kRing sweeps are under way at once, each
   // owned by the thread that began it, with its own factors and the values it replaced (`old`),
   // in lane s % kRing; a lane's progress is (sweep << 32) | positions done.
-  constexpr int kRing = 4;
+  // Eight lanes (16 bytes a cell each: 8.6 MB on Boston_2_256), fewer on a map so large that they
+  // would take more than 64 MiB. Any number gives the same result; on Boston eight took
+  // 1.42–1.46 × less time than one thread, four 1.37–1.40 ×, sixteen 1.31 × (a chain of sweeps
+  // each waiting for the one ahead of it).
+  const int kRing = static_cast<int>(std::clamp<std::size_t>((std::size_t{64} << 20) / (16 * sz + 16), 2, 8));
   constexpr Index kChunk = 64;
   struct alignas(64) Lane {
     std::atomic<std::uint64_t> at{0};  // (sweep << 32) | positions done

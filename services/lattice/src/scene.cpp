@@ -289,7 +289,7 @@ void distance_1d_binary(const double* f, int n, double* d, double far) {
 
 }  // namespace
 
-std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked) {
+std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked, int threads) {
   const Indexer ix(shape);
   const int F = shape.axes();
   // Squared distances; "no obstacle yet" is a large finite value (the envelope needs finite
@@ -301,24 +301,29 @@ std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t>
     const int n = shape.size(a);
     const bool periodic = shape.axis(a).periodic;
     const int m = periodic ? 3 * n : n;  // a periodic line three times over: the middle copy sees both wraps
-    std::vector<double> f(static_cast<std::size_t>(m)), d(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(m) + 1);
-    std::vector<int> v(static_cast<std::size_t>(m));
     const std::int64_t stride = ix.stride(a);
     // Every line along axis a: from each cell with coordinate 0 on it, the other axes' every
     // value (visited directly: finding them among all cells by a coordinate division per cell
-    // took 1.3 of a 256 × 256 map's 2.9 ms).
+    // took 1.3 of a 256 × 256 map's 2.9 ms). Lines are independent: on `threads` threads each
+    // takes a contiguous block of them (neighbouring columns share cache lines).
     const int e0 = a == 0 ? 1 : ix.extent(0), e1 = a == 1 ? 1 : ix.extent(1), e2 = a == 2 ? 1 : ix.extent(2);
-    for (int c2 = 0; c2 < e2; ++c2)
-      for (int c1 = 0; c1 < e1; ++c1)
-        for (int c0 = 0; c0 < e0; ++c0) {
-          const auto start = static_cast<std::size_t>(ix.index({c0, c1, c2}));
-          for (int r = 0; r < m; r += n)  // the line once, or three times over (no modulo per cell)
-            for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(r + q)] = g[start + static_cast<std::size_t>(q * stride)];
-          if (a == 0) distance_1d_binary(f.data(), m, d.data(), kFar);
-          else distance_1d(f.data(), m, d.data(), v.data(), z.data());
-          const int off = periodic ? n : 0;
-          for (int q = 0; q < n; ++q) g[start + static_cast<std::size_t>(q * stride)] = d[static_cast<std::size_t>(q + off)];
-        }
+    const std::int64_t lines = std::int64_t{e0} * e1 * e2;
+#pragma omp parallel num_threads(threads) if (threads > 1 && lines > 1)
+    {
+      std::vector<double> f(static_cast<std::size_t>(m)), d(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(m) + 1);
+      std::vector<int> v(static_cast<std::size_t>(m));
+#pragma omp for schedule(static)
+      for (std::int64_t l = 0; l < lines; ++l) {
+        const auto c0 = static_cast<int>(l % e0), c1 = static_cast<int>((l / e0) % e1), c2 = static_cast<int>(l / (std::int64_t{e0} * e1));
+        const auto start = static_cast<std::size_t>(ix.index({c0, c1, c2}));
+        for (int r = 0; r < m; r += n)  // the line once, or three times over (no modulo per cell)
+          for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(r + q)] = g[start + static_cast<std::size_t>(q * stride)];
+        if (a == 0) distance_1d_binary(f.data(), m, d.data(), kFar);
+        else distance_1d(f.data(), m, d.data(), v.data(), z.data());
+        const int off = periodic ? n : 0;
+        for (int q = 0; q < n; ++q) g[start + static_cast<std::size_t>(q * stride)] = d[static_cast<std::size_t>(q + off)];
+      }
+    }
   }
   for (auto& x : g) x = x >= kFar / 2 ? std::numeric_limits<double>::infinity() : std::sqrt(x);
   return g;

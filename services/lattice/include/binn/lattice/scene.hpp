@@ -174,6 +174,7 @@ double clearance(const Shape& shape, std::span<const std::uint8_t> blocked, cons
 /// transform of Felzenszwalb and Huttenlocher ("Distance transforms of sampled functions",
 /// Theory of Computing 8, 2012), one pass per axis, periodic axes wrapped. Linear in the number
 /// of cells, where clearance() of every cell of a path on an open map is cubic in its size.
-std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked);
+/// `threads` > 1: each axis' lines shared among that many OpenMP threads (the same values).
+std::vector<double> clearances(const Shape& shape, std::span<const std::uint8_t> blocked, int threads = 1);
 
 }  // namespace binn::lattice
