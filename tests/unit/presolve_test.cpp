@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
@@ -152,6 +153,34 @@ TEST(Presolve, TwoThreadsGiveTheOneThreadResultBitForBit) {
       for (std::size_t i = 0; i < one.activity.size(); ++i) differ += two.activity[i] != one.activity[i] ? 1 : 0;
       ASSERT_EQ(differ, 0u) << "run " << run << ": cells that differ";
     }
+  }
+}
+
+// The presolve keeps its arrays per thread between calls: a call after one that stopped early
+// (below min_activity: buckets left full) and a smaller map after a larger one give what a
+// fresh thread's first call gives, bit for bit.
+TEST(Presolve, KeptArraysChangeNoLaterResult) {
+  const auto boston = tools::load_map(std::string(BINN_DATA_DIR) + "/Boston_2_256.map");
+  const auto maze = tools::load_map(std::string(BINN_DATA_DIR) + "/maze-32-32-2.map");
+  const Shape sb = Shape::grid2d(boston.width, boston.height), sm = Shape::grid2d(maze.width, maze.height);
+  const Cell tb[] = {{74, 247, 0}}, tm[] = {{1, 1, 0}};
+  const auto run = [&](bool big, double min_activity, int threads) {
+    return presolve_steady(big ? sb : sm, big ? boston.blocked : maze.blocked, big ? tb : tm, ModelParams{},
+                           Neighbourhood(big ? sb : sm, NeighbourhoodSpec{}), 2.5e-7, min_activity, {}, threads);
+  };
+  PresolveResult fresh_big, fresh_small;
+  std::thread([&] { fresh_big = run(true, 1e-250, 1); }).join();
+  std::thread([&] { fresh_small = run(false, 1e-250, 1); }).join();
+  ASSERT_TRUE(fresh_big.used && fresh_small.used);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    EXPECT_FALSE(run(true, 1e-30, threads).used);  // stops early
+    const auto big = run(true, 1e-250, threads);
+    EXPECT_EQ(big.sweeps, fresh_big.sweeps);
+    EXPECT_TRUE(big.activity == fresh_big.activity);
+    const auto small = run(false, 1e-250, threads);
+    EXPECT_EQ(small.sweeps, fresh_small.sweeps);
+    EXPECT_TRUE(small.activity == fresh_small.activity);
   }
 }
 

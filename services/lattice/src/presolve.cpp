@@ -36,6 +36,24 @@ inline std::uint32_t key_of(double x) { return static_cast<std::uint32_t>(std::b
 
 using Index = std::int32_t;
 
+// The presolve's arrays, kept per thread between calls: freed and allocated again, a plan's
+// arrays came back from the system as fresh pages — ~1,000 page faults (~3.5 ms on this VM) of
+// Boston's ~18 ms when plans alternated with other work (glibc gives a large freed block back).
+// Each array only grows; its contents are written before they are read (or filled here).
+struct Workspace {
+  std::vector<std::uint8_t> free, is_target;
+  std::vector<std::uint32_t> legal;
+  std::vector<Index> nq, anc, order, self, pos, queued, last_nb, far;
+  std::vector<std::uint16_t> ck, n_up, n_below, seen;
+  std::vector<double> v, lacc, lane_mem;
+  std::vector<std::vector<Index>> ring;
+};
+template <class T>
+T* room(std::vector<T>& a, std::size_t n) {
+  if (a.size() < n) a.resize(n);
+  return a.data();
+}
+
 // The label-setting order's progress and the sweeps' end, shared by the presolve's two threads.
 class Pipeline {
  public:
@@ -104,7 +122,9 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   std::vector<Index> off;  // padded flat offset per connection k
   for (const auto& o : offs) off.push_back(static_cast<Index>(o.delta[1] * stride + o.delta[0]));
   const auto sz = static_cast<std::size_t>(total);
-  std::vector<std::uint8_t> free(sz, 0);  // inside and not blocked
+  thread_local Workspace ws;
+  std::uint8_t* const free = room(ws.free, sz);  // inside and not blocked
+  std::fill_n(free, sz, std::uint8_t{0});
   for (int y = 0; y < n1; ++y)
     for (int x = 0; x < n0; ++x) free[static_cast<std::size_t>(at(x, y))] = blocked[static_cast<std::size_t>(ix.index({x, y, 0}))] ? 0 : 1;
   // Connection k of a cell (free or blocked) reaches a free cell with no blocked or outside
@@ -118,7 +138,8 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       for (const auto& b : o.between) between.push_back(static_cast<Index>(b[1] * stride + b[0]));
     between_at.push_back(between.size());
   }
-  std::vector<std::uint32_t> legal(sz, 0);
+  std::uint32_t* const legal = room(ws.legal, sz);
+  std::fill_n(legal, sz, 0u);
   // Connection by connection, a row at a time (a vectorised AND of the end's and the between
   // cells' free bytes; cell by cell with a loop per connection this was most of the set-up).
   for (int k = 0; k < K; ++k) {
@@ -127,8 +148,8 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     check.insert(check.end(), between.begin() + static_cast<std::ptrdiff_t>(between_at[sk]), between.begin() + static_cast<std::ptrdiff_t>(between_at[sk + 1]));
     for (int y = 0; y < n1; ++y) {
       const std::size_t row = static_cast<std::size_t>(at(0, y));
-      std::uint32_t* lg = legal.data() + row;
-      const std::uint8_t* fr = free.data() + row;
+      std::uint32_t* lg = legal + row;
+      const std::uint8_t* fr = free + row;
       if (check.size() == 1) {
         const std::uint8_t* a = fr + check[0];
         for (int x = 0; x < n0; ++x) lg[x] |= static_cast<std::uint32_t>(a[x]) << k;
@@ -144,7 +165,8 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
       }
     }
   }
-  std::vector<std::uint8_t> is_target(sz, 0);
+  std::uint8_t* const is_target = room(ws.is_target, sz);
+  std::fill_n(is_target, sz, std::uint8_t{0});
   for (const auto& t : targets) {
     if (!shape.contains(t)) throw ParameterError("presolve: a target outside the lattice");
     const auto p = static_cast<std::size_t>(at(t[0], t[1]));
@@ -195,18 +217,24 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // descendant), the connection.
   // Each is written before it is read (the counts say which are), so they are left uninitialised.
   // 16 bits, not 8: a store through a byte type may alias anything, and the pass reloaded around it.
-  const std::unique_ptr<Index[]> nq(new Index[sz * Ks]), anc(new Index[sz * Ks]);
-  const std::unique_ptr<std::uint16_t[]> ck(new std::uint16_t[sz * Ks]);
+  Index* const nq = room(ws.nq, sz * Ks);
+  Index* const anc = room(ws.anc, sz * Ks);
+  std::uint16_t* const ck = room(ws.ck, sz * Ks);
   // By position: the slots from the bottom (earlier and later neighbours) and from the top
   // (descendants), set when the cell is (so left uninitialised too); the cell; the parent's
   // position (Z: none, a target); the activity (and Z's, 0).
-  const std::unique_ptr<std::uint16_t[]> n_up(new std::uint16_t[sz]), n_below(new std::uint16_t[sz]);
-  const std::unique_ptr<Index[]> order(new Index[sz]), self(new Index[sz]);
-  const std::unique_ptr<double[]> v(new double[sz + 1]);
+  std::uint16_t* const n_up = room(ws.n_up, sz);
+  std::uint16_t* const n_below = room(ws.n_below, sz);
+  Index* const order = room(ws.order, sz);
+  Index* const self = room(ws.self, sz);
+  double* const v = room(ws.v, sz + 1);
   v[sz] = 0.0;
-  std::vector<double> lacc(sz + 1, 0.0);
-  std::vector<Index> pos(sz, -1);            // by cell: its position (−1: not set)
-  std::vector<std::int32_t> queued(sz, -1);  // the bucket a cell waits in
+  double* const lacc = room(ws.lacc, sz + 1);
+  std::fill_n(lacc, sz + 1, 0.0);
+  Index* const pos = room(ws.pos, sz);  // by cell: its position (−1: not set)
+  std::fill_n(pos, sz, Index{-1});
+  std::int32_t* const queued = room(ws.queued, sz);  // the bucket a cell waits in
+  std::fill_n(queued, sz, std::int32_t{-1});
   Index n = 0;                               // positions set
   Pipeline pipe;
 
@@ -238,8 +266,8 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // relative change so far.
   // (Captured by value, raw pointers and constants: by reference, a store to fc or v might
   // change A, B or E for all the compiler knows, and the sweeps took 15 % longer.)
-  const auto update = [vp = v.get(), nqp = nq.get(), ancp = anc.get(), ckp = ck.get(), upp = n_up.get(), belowp = n_below.get(),
-                       selfp = self.get(), wp = w.data(), Ks, Z, A, B, E](std::size_t sq, double* fc, double mr) {
+  const auto update = [vp = v, nqp = nq, ancp = anc, ckp = ck, upp = n_up, belowp = n_below, selfp = self, wp = w.data(), Ks, Z, A, B,
+                       E](std::size_t sq, double* fc, double mr) {
     const std::size_t base = sq * Ks;
     const double vs = vp[sq], vo = vs * fc[static_cast<std::size_t>(selfp[sq])];
     double ln = 0, cc = 0;
@@ -267,7 +295,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   };
   // By position: new / old in this sweep. In lacc's memory once the label-setting pass is done
   // with it (one array of the map's size fewer to allocate and fault in per plan).
-  double* const fc1 = lacc.data();
+  double* const fc1 = lacc;
   double max_change = 1.0;
   const auto serial_sweeps = [&] {
     while (max_change > tolerance && out.sweeps < kMaxSweeps) {
@@ -301,16 +329,17 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // arena, which glibc gives back to the system on free (each plan then faulted its pages in
   // again, ~1,200 faults on Boston); untouched lanes cost no memory.
   const std::unique_ptr<Lane[]> lanes(piped ? new Lane[kRing] : nullptr);
-  const std::unique_ptr<double[]> lane_mem(piped ? new double[kRing * (2 * sz + 1)] : nullptr);
+  double* const lane_mem = piped ? room(ws.lane_mem, static_cast<std::size_t>(kRing) * (2 * sz + 1)) : nullptr;
   for (int r = 0; piped && r < kRing; ++r) {
-    lanes[r].fc = lane_mem.get() + static_cast<std::size_t>(r) * (2 * sz + 1);
+    lanes[r].fc = lane_mem + static_cast<std::size_t>(r) * (2 * sz + 1);
     lanes[r].old = lanes[r].fc + sz + 1;
   }
   const auto tick = [](int sweep, Index done) { return (static_cast<std::uint64_t>(sweep) << 32) | static_cast<std::uint32_t>(done); };
   // By position, from stage 1: its set neighbours so far, the last of them, and the farthest
   // position any neighbour of it or of a position before it has (final once `complete` is past).
-  const std::unique_ptr<std::uint16_t[]> seen(piped ? new std::uint16_t[sz] : nullptr);
-  const std::unique_ptr<Index[]> last_nb(piped ? new Index[sz] : nullptr), far(piped ? new Index[sz] : nullptr);
+  std::uint16_t* const seen = piped ? room(ws.seen, sz) : nullptr;
+  Index* const last_nb = piped ? room(ws.last_nb, sz) : nullptr;
+  Index* const far = piped ? room(ws.far, sz) : nullptr;
   struct alignas(64) Shared {
     std::atomic<Index> complete{0};  // positions whose slots are all written (stage 1)
     std::atomic<int> next{1};        // the next sweep to begin
@@ -443,7 +472,9 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     // ring hold them all.
     constexpr std::int32_t kWindow = 64;
     const std::uint32_t top_key = key_of(wsum * B);
-    std::vector<std::vector<Index>> ring(kWindow);
+    std::vector<std::vector<Index>>& ring = ws.ring;  // (a pass stopped early left some full)
+    ring.resize(kWindow);
+    for (auto& bucket : ring) bucket.clear();
     std::int32_t top = 0, last = 0;
     const auto push = [&](Index c, std::int32_t b) {
       ring[static_cast<std::size_t>(b % kWindow)].push_back(c);
@@ -542,11 +573,11 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     // A sweep begun after the last: its values back (one after it took no position it did not).
     const Lane& after = lanes[(out.sweeps + 1) % kRing];
     const std::uint64_t got = after.at.load(std::memory_order_acquire);
-    if (static_cast<int>(got >> 32) == out.sweeps + 1) std::copy(after.old, after.old + (got & 0xffffffffu), v.get());
+    if (static_cast<int>(got >> 32) == out.sweeps + 1) std::copy(after.old, after.old + (got & 0xffffffffu), v);
   }
   out.max_change = max_change;
-  std::fill(lacc.begin(), lacc.end(), 0.0);  // the activity by cell, in lacc's memory again
-  const std::vector<double>& gv = lacc;
+  std::fill_n(lacc, sz + 1, 0.0);  // the activity by cell, in lacc's memory again
+  const double* const gv = lacc;
   for (Index q = 0; q < n; ++q) lacc[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])] = v[static_cast<std::size_t>(q)];
 
   // The dense landscape: the solved cells, 0 where no way reaches a target, and each obstacle's
