@@ -25,7 +25,7 @@ add_executable(binn_unit_tests
   unit/statistics_test.cpp
   unit/isa_test.cpp
 )
-target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core PkgConfig::CAIRO GTest::gtest_main)
+target_link_libraries(binn_unit_tests PRIVATE binn::lattice binn::world binn::control binn::tools_core PkgConfig::CAIRO GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(binn_unit_tests PRIVATE BINN_DATA_DIR="${BINN_DATA_DIR}"
                            BINN_SCENARIOS="${PROJECT_SOURCE_DIR}/world/scenarios" BINN_DOCS="${PROJECT_SOURCE_DIR}/docs")
 binn_set_warnings(binn_unit_tests)

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <thread>
 
+#include <omp.h>
+
 #include "binn/lattice/network.hpp"
 #include "binn/lattice/planner.hpp"
 #include "movingai.hpp"
@@ -153,6 +155,28 @@ TEST(Presolve, TwoThreadsGiveTheOneThreadResultBitForBit) {
       for (std::size_t i = 0; i < one.activity.size(); ++i) differ += two.activity[i] != one.activity[i] ? 1 : 0;
       ASSERT_EQ(differ, 0u) << "run " << run << ": cells that differ";
     }
+  }
+}
+
+// Called inside a parallel region (nested: one thread for the presolve's own region), threads = 2
+// runs its stages in turn on the one thread it gets: the same result.
+TEST(Presolve, TwoThreadsAskedForInsideAParallelRegionGiveTheSameResult) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/arena.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  const Cell targets[] = {{10, 10, 0}};
+  const Neighbourhood nb(s, NeighbourhoodSpec{});
+  const auto one = presolve_steady(s, m.blocked, targets, ModelParams{}, nb, 2.5e-7, 1e-250, {}, 1);
+  ASSERT_TRUE(one.used);
+  std::vector<PresolveResult> inner(2);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);  // the presolve's region is nested: one thread
+#pragma omp parallel num_threads(2)
+  inner[static_cast<std::size_t>(omp_get_thread_num())] = presolve_steady(s, m.blocked, targets, ModelParams{}, nb, 2.5e-7, 1e-250, {}, 2);
+  omp_set_max_active_levels(levels);
+  for (const auto& r : inner) {
+    EXPECT_EQ(r.sweeps, one.sweeps);
+    EXPECT_EQ(r.max_change, one.max_change);
+    EXPECT_TRUE(r.activity == one.activity);
   }
 }
 

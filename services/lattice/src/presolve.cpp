@@ -204,10 +204,10 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   // ascending in each) the sweeps took 16–20 % longer.
   //
   // On two threads (`threads` ≥ 2) the same arithmetic in the same order, as a pipeline of
-  // stages, each a pass over the positions trailing the one before it on the other thread
-  // (docs/performance.md "The presolve on two threads"): 0 the label-setting order (thread 0),
-  // 1 the slots (thread 1), 2 sweep 1 (thread 0), 3 sweep 2 (thread 1), … A stage takes a
-  // position once the stage before it is past every neighbour of it, so each position reads
+  // passes over the positions, each trailing the one before it (docs/performance.md "The
+  // presolve on two threads"): the label-setting order (thread 0), the rest of the slots
+  // (thread 1, beside it), then sweep 1, 2, … on whichever thread is free. A pass takes a
+  // position once the one before it is past every neighbour of it, so each position reads
   // exactly the values it reads on one thread; a sweep begun before the one ahead of it has
   // decided to stop is undone. The landscape is the same bit for bit for any thread count.
   const auto Z = static_cast<Index>(sz);
@@ -238,10 +238,11 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   Index n = 0;                               // positions set
   Pipeline pipe;
 
-  // Stage 1 (inline on one thread): position q's set neighbours p, from q's slots (the label-setting
-  // pass wrote them from the bottom, n_up[q] of them), learn of q: a descendant of p or a later
-  // neighbour (with the nearest ancestor of q at or before p). It reads nothing the pass is
-  // still writing (on two threads a cache line both wrote would travel between the cores).
+  // The rest of q's slots (inline on one thread): its set neighbours p, from q's slots (the
+  // label-setting pass wrote them from the bottom, n_up[q] of them), learn of q: a descendant of p
+  // or a later neighbour (with the nearest ancestor of q at or before p). On two threads it reads
+  // only what the pass has finished with (a cache line both threads write travels between the
+  // cores at every write: reading the cells' positions here, the pass ran at half its speed).
   const auto slots = [&](Index q) {
     const auto sq = static_cast<std::size_t>(q);
     const Index parent = self[sq] == Z ? -1 : self[sq];
@@ -293,8 +294,8 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     vp[sq] = xn;
     return mr;
   };
-  // By position: new / old in this sweep. In lacc's memory once the label-setting pass is done
-  // with it (one array of the map's size fewer to allocate and fault in per plan).
+  // By position: new / old in this sweep (one thread). In lacc's memory once the label-setting
+  // pass is done with it.
   double* const fc1 = lacc;
   double max_change = 1.0;
   const auto serial_sweeps = [&] {
@@ -335,13 +336,14 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     lanes[r].old = lanes[r].fc + sz + 1;
   }
   const auto tick = [](int sweep, Index done) { return (static_cast<std::uint64_t>(sweep) << 32) | static_cast<std::uint32_t>(done); };
-  // By position, from stage 1: its set neighbours so far, the last of them, and the farthest
-  // position any neighbour of it or of a position before it has (final once `complete` is past).
+  // By position, from the slots' pass (two threads): its set neighbours so far, the last of them,
+  // and the farthest position any neighbour of it or of a position before it has (final once
+  // `complete` is past).
   std::uint16_t* const seen = piped ? room(ws.seen, sz) : nullptr;
   Index* const last_nb = piped ? room(ws.last_nb, sz) : nullptr;
   Index* const far = piped ? room(ws.far, sz) : nullptr;
   struct alignas(64) Shared {
-    std::atomic<Index> complete{0};  // positions whose slots are all written (stage 1)
+    std::atomic<Index> complete{0};  // positions whose slots are all written (thread 1)
     std::atomic<int> next{1};        // the next sweep to begin
   };
   Shared sh;
@@ -399,7 +401,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     lane.at.store(tick(s, 0), std::memory_order_release);
     return true;
   };
-  // Stage 1 (thread 1, beside the label-setting pass): the slots, and which positions are complete.
+  // Thread 1, beside the label-setting pass: the slots, and which positions are complete.
   Index slotted = 0, done_to = 0, far_run = 0;
   const auto advance_slots = [&](bool& did) {
     const auto [have, order_done] = pipe.order_so_far();

@@ -48,7 +48,9 @@ struct PresolveResult {
 /// pass stops as soon as it gets there. on_sweep (if set) is called after every sweep with the
 /// sweep's number and its largest relative change (for progress reports; on two threads from
 /// either, one call at a time, in order). threads >= 2: two threads, as a pipeline of passes
-/// over the label-setting order (the same landscape bit for bit as one thread's).
+/// over the label-setting order (the same landscape bit for bit as one thread's). Its arrays
+/// are kept per calling thread for the next call (about 120 bytes a cell of the map, 250 with
+/// two threads; freed and allocated again, they cost a plan ~1,000 page faults).
 PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t> blocked, std::span<const Cell> targets,
                                const ModelParams& params, const Neighbourhood& nb, double tolerance,
                                double min_activity = 1e-250, const std::function<void(int, double)>& on_sweep = {},
