@@ -131,7 +131,11 @@ grep -q '"success": true' "$work/run/summary.json" || { show; fail "the run's su
 if [[ $mode == server ]]; then
   erc=0
   wait "$clock_pid" || erc=$?
-  [[ $erc == 0 ]] && grep -q '"tick":0' "$work/clock.json" || { show; cat "$work/clock.json"; fail "binn echo binn/clock on host 3 exited $erc without tick 0"; }
+  # Host 3 acknowledged tick 0 before the run went on (the world says so); the
+  # echo itself may print a later tick: binn/clock is keep-last 1, and tick 0 can be replaced in
+  # its reader before the echo takes it (CI once printed tick 2).
+  [[ $erc == 0 ]] && grep -q '"tick":' "$work/clock.json" || { show; cat "$work/clock.json"; fail "binn echo binn/clock on host 3 exited $erc without a tick"; }
+  grep -q "tick 0 acknowledged by every reader, the 1 observer(s) included" "$work/world.log" || { show; fail "the world did not see host 3's observer acknowledge tick 0"; }
 fi
 erc=0
 wait "$echo_pid" || erc=$?

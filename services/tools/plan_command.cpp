@@ -491,7 +491,7 @@ void add_plan_command(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--max-iterations", o.max_iterations, "cap on settling iterations (0 = 20 x (width+height) + 100)")
       ->capture_default_str();
-  cmd->add_option("--threads", o.threads, "worker threads for the lattice update (capped at this computer's cores, with a warning)")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads for the lattice update, and (2 or more) two for the presolve and the clearance where a second core is free (capped at this computer's cores, with a warning)")->capture_default_str();
   cmd->callback([args, exit_code, a_opt]() {
     auto& a = *args;
     a.kind = *scenario::parse_robot_kind(a.robot);  // one of them: --robot's check

@@ -656,6 +656,8 @@ void WorldRun::observers_have_tick_0() {
                      clock_w_.get()->wait_for_acknowledgments(patience) == binn::dds::RETCODE_OK_;
   if (!acked)
     spdlog::warn("world: tick 0 not acknowledged by every observer within {} s; an observer may miss ticks", o_.ready_wait);
+  else
+    spdlog::info("world: tick 0 acknowledged by every reader, the {} observer(s) included", o_.observers);
 }
 
 void WorldRun::run_ticks() {
