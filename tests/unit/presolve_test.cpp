@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include <omp.h>
@@ -177,6 +178,25 @@ TEST(Presolve, TwoThreadsAskedForInsideAParallelRegionGiveTheSameResult) {
     EXPECT_EQ(r.sweeps, one.sweeps);
     EXPECT_EQ(r.max_change, one.max_change);
     EXPECT_TRUE(r.activity == one.activity);
+  }
+}
+
+// An exception from the progress callback leaves presolve_steady() as on one thread (on two,
+// once both threads are done: not through the parallel region, which would end the program).
+TEST(Presolve, AnExceptionFromTheProgressCallbackReachesTheCaller) {
+  const auto m = tools::load_map(std::string(BINN_DATA_DIR) + "/arena.map");
+  const Shape s = Shape::grid2d(m.width, m.height);
+  const Cell targets[] = {{10, 10, 0}};
+  const Neighbourhood nb(s, NeighbourhoodSpec{});
+  for (const int threads : {1, 2}) {
+    int calls = 0;
+    const auto stop_at_3 = [&](int sweep, double) {
+      ++calls;
+      if (sweep == 3) throw std::runtime_error("stop at sweep 3");
+    };
+    EXPECT_THROW(presolve_steady(s, m.blocked, targets, ModelParams{}, nb, 2.5e-7, 1e-250, stop_at_3, threads), std::runtime_error)
+        << threads << " thread(s)";
+    EXPECT_GE(calls, 3);
   }
 }
 

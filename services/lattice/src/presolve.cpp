@@ -9,6 +9,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -348,6 +349,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
   };
   Shared sh;
   std::array<double, kMaxSweeps + 1> change_of{};
+  std::exception_ptr failed;  // the first exception from on_sweep (calls come one at a time, in order)
   // The order's length once the label-setting pass is done (n, which that thread alone reads
   // while it grows); until then more than any position.
   const auto order_length = [&] {
@@ -385,7 +387,13 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     change_of[static_cast<std::size_t>(s)] = lane.mr = mr;
     const bool last = !(mr > tolerance) || s == kMaxSweeps;
     if (last) pipe.stop_after(s);
-    if (on_sweep) on_sweep(s, mr);  // before the sweep behind it may finish: in order
+    if (on_sweep) {  // before the sweep behind it may finish: in order
+      try {
+        on_sweep(s, mr);
+      } catch (...) {  // out of presolve_steady() once both threads are done, not through OpenMP
+        if (!failed) failed = std::current_exception();
+      }
+    }
     lane.at.store(tick(s, nt), std::memory_order_release);
   };
   // Begins the next sweep if its lane is free and the sweep before it has begun.
@@ -570,6 +578,7 @@ PresolveResult presolve_steady(const Shape& shape, std::span<const std::uint8_t>
     }
     if (too_low) return out.why_not = "the landscape reaches below min_activity (where the far field takes over: docs/numerics.md)", out;
   }
+  if (failed) std::rethrow_exception(failed);
   if (piped_run) {
     out.sweeps = pipe.last(), max_change = change_of[static_cast<std::size_t>(out.sweeps)];
     // A sweep begun after the last: its values back (one after it took no position it did not).

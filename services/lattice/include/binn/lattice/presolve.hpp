@@ -47,7 +47,8 @@ struct PresolveResult {
 /// min_activity (where the number type needs the far field: docs/numerics.md); the label-setting
 /// pass stops as soon as it gets there. on_sweep (if set) is called after every sweep with the
 /// sweep's number and its largest relative change (for progress reports; on two threads from
-/// either, one call at a time, in order). threads >= 2: two threads, as a pipeline of passes
+/// either, one call at a time, in order; an exception from it leaves presolve_steady() once
+/// both threads are done). threads >= 2: two threads, as a pipeline of passes
 /// over the label-setting order (the same landscape bit for bit as one thread's). Its arrays
 /// are kept per calling thread for the next call (about 120 bytes a cell of the map, 250 with
 /// two threads; freed and allocated again, they cost a plan ~1,000 page faults).
