@@ -67,11 +67,12 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // on two cores and (the adaptive policy) no other work keeps the second one busy; the presolve's
 // two threads wait for each other spinning, as a step's do (docs/performance.md "The presolve on
 // two threads").
-int presolve_threads(const PlanOptions& opt) {
-  if (opt.threads < 2 || usable_cores() < 2) return 1;
+int helper_threads(const PlanOptions& opt) {
+  const int cores = usable_cores();
+  if (opt.threads < 2 || cores < 2) return 1;
   if (opt.thread_policy != NetworkThreadPolicy::Adaptive) return 2;
   const int others = busy_other_cores();
-  return others < 0 || usable_cores() - others >= 2 ? 2 : 1;
+  return others < 0 || cores - others >= 2 ? 2 : 1;
 }
 
 template <class T>
@@ -84,7 +85,7 @@ PlanResult plan_with(const Shape& shape, std::span<const std::uint8_t> blocked, 
   net.set_obstacles(blocked);
   net.set_target(goal, true);
   PlanResult r;
-  const int helpers = presolve_threads(opt);  // also the clearance's threads
+  const int helpers = helper_threads(opt);  // the presolve's and the clearance's
   if (opt.presolve && std::is_same_v<T, double> && !opt.car) {
     // To a quarter of the tolerance: about 3e-7 of each cell's activity from the fixed point,
     // closer than Jacobi's own stop (~5e-6 on Boston), so that near-ties are decided as the fixed
